@@ -1,0 +1,130 @@
+// The typed, validated case (SPEC §5). Parsed once from YAML by io/; nothing downstream sees YAML.
+// Defaults here are the documented defaults of the case file.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rheology/Viscosity.h"
+
+namespace moldfill::sim {
+
+enum class BcType { no_slip, velocity, traction_free, wetting };
+
+/// One boundary segment of a side: [from, to] along the side's coordinate (x for bottom/top,
+/// y for left/right).
+struct BcSegment {
+  double from = -1e300, to = 1e300;
+  BcType type = BcType::no_slip;
+  std::array<double, 2> value{0, 0};  // for BcType::velocity
+};
+
+struct SideBc {
+  std::vector<BcSegment> segments;  // ordered, covering the side
+};
+
+struct Boundaries {
+  SideBc bottom, right, top, left;  // SPEC order of the case file: bottom, top, left, right
+  bool given = false;               // false: implied by filling (or defaults)
+};
+
+enum class DryWalls { traction_free, free_slip };
+
+struct Filling {
+  double inlet_velocity = 1;
+  double buffer_length = 1;
+  std::optional<double> initial_fill_length;  // default: buffer_length
+  DryWalls dry_walls = DryWalls::traction_free;
+  double fill_length() const { return initial_fill_length.value_or(buffer_length); }
+};
+
+enum class Motion { free, prescribed };
+
+struct ParticleSpec {
+  double x = 0, y = 0;
+  std::optional<double> radius;  // default particles.radius
+  Motion motion = Motion::free;
+  std::array<double, 2> velocity{0, 0};
+  double omega = 0;
+};
+
+struct Injection {
+  int per_set = 0;
+  double interval = 1;
+  double until = 0;
+  unsigned seed = 1;
+  bool same_pattern = true;
+  double min_gap = 0;
+  bool on_overlap_error = false;  // on_overlap: skip (false) | error (true)
+};
+
+struct RandomPlacement {
+  int count = 0;
+  std::array<double, 2> region{0, 0};  // x range
+  unsigned seed = 1;
+  double min_gap = 0;
+};
+
+struct Repulsion {
+  bool enabled = false;
+  double range = 0;     // gap below which it acts (default: set by validation)
+  double strength = 0;  // force scale
+};
+
+struct Particles {
+  bool given = false;
+  double radius = 0.025;
+  std::optional<int> collocation_points;  // default ⌈8 R / h_e⌉
+  std::optional<Injection> injection;
+  std::optional<RandomPlacement> random;
+  Repulsion repulsion;
+  std::vector<ParticleSpec> list;
+};
+
+struct TimeSpec {
+  double dt = 0.01;
+  double end = 0;  // 0: one steady solve
+};
+
+enum class LinearSolverKind { automatic, mumps, umfpack };
+
+struct SolverSpec {
+  LinearSolverKind linear = LinearSolverKind::automatic;
+  double picard_tol = 1e-6;
+  int picard_max_iter = 50;
+  bool reuse = true;  // reuse: auto (true) | none (false)
+};
+
+struct LineProbe {
+  std::array<double, 2> from{0, 0}, to{0, 0};
+  int n = 2;
+};
+
+struct OutputSpec {
+  std::optional<double> interval;  // default: end time (one output at the end, plus t = 0)
+  bool fields = true;
+  bool figures = true;
+  std::optional<double> checkpoint_interval;
+  std::vector<std::array<double, 2>> probes;
+  std::vector<LineProbe> lines;
+};
+
+struct Case {
+  std::string name = "unnamed";
+  double length = 1, height = 1;
+  bool periodic_x = false;
+  int nx = 10, ny = 10;
+  rheology::FluidModel fluid = rheology::Newtonian{1.0};
+  double air_viscosity = 1e-3;
+  std::array<double, 2> body_force{0, 0};
+  std::optional<Filling> filling;
+  Boundaries boundaries;
+  Particles particles;
+  TimeSpec time;
+  SolverSpec solver;
+  OutputSpec output;
+};
+
+}  // namespace moldfill::sim

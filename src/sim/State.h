@@ -1,0 +1,54 @@
+// The state of a run: what a checkpoint holds and what observers read (const) at output times.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "stokes/Solution.h"
+
+namespace moldfill::sim {
+
+struct State {
+  double t = 0;
+  int step = 0;
+  /// Pseudo-concentration, Q1disc: 4 values per element e at phi[4e + k], k as in fe::Q1.
+  /// Empty when the case has no filling section (all fluid, φ ≡ 1).
+  std::vector<double> phi;
+  /// Wetted marks per Q2 node (1 wetted); empty without filling.
+  std::vector<char> wetted;
+  /// The flow solved at time t (u^n, p^n).
+  stokes::FlowSolution flow;
+};
+
+/// Timing and solver statistics of one step (one row of log.csv).
+struct StepStats {
+  int step = 0;
+  double t = 0;
+  double seconds = 0;
+  int picard_iterations = 0;
+  int n_particles = 0;
+  int overlaps = 0;
+  int wall_penetrations = 0;
+  int points_outside = 0;
+  int dropped_points = 0;
+  int skipped_injections = 0;
+  // stage breakdown (seconds)
+  double t_assembly = 0, t_analysis = 0, t_factorization = 0, t_solve = 0, t_concentration = 0,
+         t_particles = 0, t_output = 0;
+};
+
+/// Reads the state at output times; never changes it. Implemented in io/.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  /// Called once before the first step.
+  virtual void on_start(const State&) {}
+  /// Called at every output time with a consistent state (φ^n, X^n, u^n at t^n).
+  virtual void on_output(const State&) {}
+  /// Called after every step with its statistics.
+  virtual void on_step(const StepStats&) {}
+  /// Called once at the end with all step statistics.
+  virtual void on_finish(const State&, const std::vector<StepStats>&) {}
+};
+
+}  // namespace moldfill::sim

@@ -1,0 +1,41 @@
+#include "stokes/Solution.h"
+
+#include <cmath>
+
+namespace moldfill::stokes {
+
+double PointValue::shear_rate() const {
+  const double s = dudy + dvdx;
+  return std::sqrt(2 * dudx * dudx + 2 * dvdy * dvdy + s * s);
+}
+
+PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, int i, int j, double xi, double eta) {
+  const int e = grid.element(i, j);
+  const auto nodes = grid.element_q2_nodes(e);
+  const auto N = fe::Q2::values(xi, eta);
+  std::array<double, 9> gx{}, gy{};
+  fe::Q2::gradients(xi, eta, gx, gy);
+  const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
+  PointValue r;
+  for (int a = 0; a < 9; ++a) {
+    const double ua = s.velocity[2 * nodes[a]], va = s.velocity[2 * nodes[a] + 1];
+    r.u += N[a] * ua;
+    r.v += N[a] * va;
+    r.dudx += jx * gx[a] * ua;
+    r.dudy += jy * gy[a] * ua;
+    r.dvdx += jx * gx[a] * va;
+    r.dvdy += jy * gy[a] * va;
+  }
+  if (!s.pressure.empty()) {
+    const double dx = 0.5 * xi * grid.hx(), dy = 0.5 * eta * grid.hy();
+    r.p = s.pressure[3 * e] + s.pressure[3 * e + 1] * dx + s.pressure[3 * e + 2] * dy;
+  }
+  return r;
+}
+
+PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, double x, double y) {
+  const auto loc = grid.locate(x, y);
+  return evaluate(grid, s, loc.i, loc.j, loc.xi, loc.eta);
+}
+
+}  // namespace moldfill::stokes
