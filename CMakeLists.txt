@@ -30,6 +30,7 @@ find_package(GTest REQUIRED)
 find_path(MUMPS_SEQ_INCLUDE mpi.h PATHS /usr/include/mumps_seq REQUIRED NO_DEFAULT_PATH)
 find_library(DMUMPS_SEQ dmumps_seq REQUIRED)
 find_library(MUMPS_COMMON_SEQ mumps_common_seq REQUIRED)
+find_library(MPISEQ mpiseq_seq REQUIRED)
 find_library(UMFPACK umfpack REQUIRED)
 find_path(SUITESPARSE_INCLUDE umfpack.h PATHS /usr/include/suitesparse REQUIRED)
 # OpenBLAS linked directly so that its kernels win over the reference BLAS for MUMPS' frontal work.
@@ -51,7 +52,7 @@ target_include_directories(moldfill_lib SYSTEM PRIVATE ${MUMPS_SEQ_INCLUDE} ${SU
 target_compile_definitions(moldfill_lib PUBLIC MOLDFILL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(moldfill_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt CLI11::CLI11
                       nlohmann_json::nlohmann_json PkgConfig::CAIRO
-                      PRIVATE ${DMUMPS_SEQ} ${MUMPS_COMMON_SEQ} ${UMFPACK} ${BLAS_LIB})
+                      PRIVATE ${DMUMPS_SEQ} ${MUMPS_COMMON_SEQ} ${MPISEQ} ${UMFPACK} ${BLAS_LIB})
 
 add_executable(moldfill src/app/main.cpp)
 target_link_libraries(moldfill PRIVATE moldfill_lib)

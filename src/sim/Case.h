@@ -8,29 +8,16 @@
 #include <vector>
 
 #include "rheology/Viscosity.h"
+#include "stokes/BoundaryConditions.h"
 
 namespace moldfill::sim {
 
-enum class BcType { no_slip, velocity, traction_free, wetting };
-
-/// One boundary segment of a side: [from, to] along the side's coordinate (x for bottom/top,
-/// y for left/right).
-struct BcSegment {
-  double from = -1e300, to = 1e300;
-  BcType type = BcType::no_slip;
-  std::array<double, 2> value{0, 0};  // for BcType::velocity
-};
-
-struct SideBc {
-  std::vector<BcSegment> segments;  // ordered, covering the side
-};
-
-struct Boundaries {
-  SideBc bottom, right, top, left;  // SPEC order of the case file: bottom, top, left, right
-  bool given = false;               // false: implied by filling (or defaults)
-};
-
-enum class DryWalls { traction_free, free_slip };
+// Boundary condition types live with the Stokes module that applies them.
+using stokes::BcSegment;
+using stokes::BcType;
+using stokes::Boundaries;
+using stokes::DryWalls;
+using stokes::SideBc;
 
 struct Filling {
   double inlet_velocity = 1;

@@ -1,0 +1,179 @@
+#include "linalg/DirectSolver.h"
+
+#include <dmumps_c.h>
+
+#include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
+#include <chrono>
+#include <stdexcept>
+
+extern "C" void openblas_set_num_threads(int);
+
+namespace moldfill::linalg {
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// MUMPS, sequential, symmetric indefinite (SYM=2). Measured on the 400 × 40 paper system: the
+// default analysis (ICNTL(12)=0 picks a compressed ordering with maximum matching) takes ~10 s,
+// the plain AMD ordering (ICNTL(7)=0, ICNTL(12)=1) 0.14 s with a similar factorization time.
+class MumpsSolver final : public DirectSolver {
+ public:
+  MumpsSolver() {
+    id_.comm_fortran = -987654;  // USE_COMM_WORLD of the sequential MPI stub
+    id_.par = 1;
+    id_.sym = 2;
+    id_.job = -1;
+    dmumps_c(&id_);
+    check("initialization");
+    icntl(1) = -1;  // no error/diagnostic/global output streams
+    icntl(2) = -1;
+    icntl(3) = -1;
+    icntl(4) = 0;
+    icntl(7) = 0;    // AMD
+    icntl(12) = 1;   // usual ordering, no compression/matching
+    icntl(14) = 60;  // workspace relaxation (%): delayed pivots of the zero-diagonal rows
+  }
+  ~MumpsSolver() override {
+    id_.job = -2;
+    dmumps_c(&id_);
+  }
+  std::string name() const override { return "mumps"; }
+
+  void analyze(const SymmetricMatrix& A) override {
+    const double t0 = now();
+    load_pattern(A);
+    id_.job = 1;
+    dmumps_c(&id_);
+    check("analysis");
+    stats_.t_analysis += now() - t0;
+    ++stats_.analyses;
+  }
+  void factorize(const SymmetricMatrix& A) override {
+    const double t0 = now();
+    if (A.n() != id_.n || static_cast<std::size_t>(A.nnz()) != irn_.size())
+      throw std::logic_error("mumps: factorize with a pattern that was not analysed");
+    a_.assign(A.values().begin(), A.values().end());
+    id_.a = a_.data();
+    for (int attempt = 0;; ++attempt) {
+      id_.job = 2;
+      dmumps_c(&id_);
+      // -8/-9: workspace too small (delayed pivots beyond the estimate): relax and retry.
+      if ((id_.infog[0] == -8 || id_.infog[0] == -9) && attempt < 4) {
+        icntl(14) *= 2;
+        continue;
+      }
+      break;
+    }
+    check("factorization");
+    stats_.delayed_pivots = id_.infog[12];
+    stats_.factor_flops = id_.rinfog[2];
+    stats_.t_factorization += now() - t0;
+    ++stats_.factorizations;
+  }
+  void solve(std::span<double> b) override {
+    const double t0 = now();
+    if (static_cast<int>(b.size()) != id_.n) throw std::logic_error("mumps: rhs size mismatch");
+    id_.nrhs = 1;
+    id_.lrhs = id_.n;
+    id_.rhs = b.data();
+    id_.job = 3;
+    dmumps_c(&id_);
+    check("solve");
+    stats_.t_solve += now() - t0;
+    ++stats_.solves;
+  }
+
+ private:
+  MUMPS_INT& icntl(int k) { return id_.icntl[k - 1]; }
+  void load_pattern(const SymmetricMatrix& A) {
+    const auto rp = A.row_ptr();
+    const auto cols = A.cols();
+    irn_.resize(cols.size());
+    jcn_.resize(cols.size());
+    for (int i = 0; i < A.n(); ++i)
+      for (int k = rp[i]; k < rp[i + 1]; ++k) {
+        irn_[k] = i + 1;
+        jcn_[k] = cols[k] + 1;
+      }
+    a_.assign(A.values().begin(), A.values().end());
+    id_.n = A.n();
+    id_.nnz = static_cast<MUMPS_INT8>(cols.size());
+    id_.irn = irn_.data();
+    id_.jcn = jcn_.data();
+    id_.a = a_.data();
+  }
+  void check(const char* what) const {
+    if (id_.infog[0] < 0) {
+      std::string msg = std::string("MUMPS ") + what + " failed: INFOG(1) = " + std::to_string(id_.infog[0]) +
+                        ", INFOG(2) = " + std::to_string(id_.infog[1]);
+      if (id_.infog[0] == -10) msg += " (the matrix is numerically singular)";
+      throw std::runtime_error(msg);
+    }
+  }
+  DMUMPS_STRUC_C id_{};
+  std::vector<MUMPS_INT> irn_, jcn_;
+  std::vector<double> a_;
+};
+
+// UMFPACK through Eigen on the full (both triangles) matrix: an independent LU to cross-check.
+class UmfpackSolver final : public DirectSolver {
+ public:
+  std::string name() const override { return "umfpack"; }
+  void analyze(const SymmetricMatrix& A) override {
+    const double t0 = now();
+    build_full(A);
+    lu_.analyzePattern(full_);
+    if (lu_.info() != Eigen::Success) throw std::runtime_error("UMFPACK analysis failed");
+    stats_.t_analysis += now() - t0;
+    ++stats_.analyses;
+  }
+  void factorize(const SymmetricMatrix& A) override {
+    const double t0 = now();
+    build_full(A);
+    lu_.factorize(full_);
+    if (lu_.info() != Eigen::Success) throw std::runtime_error("UMFPACK factorization failed (singular matrix?)");
+    stats_.t_factorization += now() - t0;
+    ++stats_.factorizations;
+  }
+  void solve(std::span<double> b) override {
+    const double t0 = now();
+    Eigen::Map<Eigen::VectorXd> bb(b.data(), static_cast<Eigen::Index>(b.size()));
+    Eigen::VectorXd x = lu_.solve(bb);
+    bb = x;
+    stats_.t_solve += now() - t0;
+    ++stats_.solves;
+  }
+
+ private:
+  void build_full(const SymmetricMatrix& A) {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(2 * A.nnz());
+    const auto rp = A.row_ptr();
+    const auto cols = A.cols();
+    const auto vals = A.values();
+    for (int i = 0; i < A.n(); ++i)
+      for (int k = rp[i]; k < rp[i + 1]; ++k) {
+        t.emplace_back(i, cols[k], vals[k]);
+        if (cols[k] != i) t.emplace_back(cols[k], i, vals[k]);
+      }
+    full_.resize(A.n(), A.n());
+    full_.setFromTriplets(t.begin(), t.end());
+  }
+  Eigen::SparseMatrix<double> full_;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu_;
+};
+
+}  // namespace
+
+std::unique_ptr<DirectSolver> make_solver(Backend backend) {
+  if (backend == Backend::umfpack) return std::make_unique<UmfpackSolver>();
+  return std::make_unique<MumpsSolver>();
+}
+
+void set_thread_count(int n) { openblas_set_num_threads(n); }
+
+}  // namespace moldfill::linalg
