@@ -7,7 +7,8 @@ namespace moldfill::fe {
 
 void gauss_legendre(int n, std::vector<double>& p, std::vector<double>& w) {
   // Newton iteration on P_n from the Chebyshev guess; n is small, so this costs nothing.
-  if (n < 1 || n > 12) throw std::invalid_argument("gauss_legendre: n must be 1..12, got " + std::to_string(n));
+  if (n < 1 || n > 12)
+    throw std::invalid_argument("gauss_legendre: n must be 1..12, got " + std::to_string(n));
   p.assign(n, 0.0);
   w.assign(n, 0.0);
   for (int k = 0; k < n; ++k) {

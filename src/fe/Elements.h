@@ -32,9 +32,7 @@
 namespace moldfill::fe {
 
 /// 1D quadratic Lagrange basis on nodes -1, 0, 1 and its derivative.
-inline std::array<double, 3> lagrange2(double s) {
-  return {0.5 * s * (s - 1), 1 - s * s, 0.5 * s * (s + 1)};
-}
+inline std::array<double, 3> lagrange2(double s) { return {0.5 * s * (s - 1), 1 - s * s, 0.5 * s * (s + 1)}; }
 inline std::array<double, 3> lagrange2_d(double s) { return {s - 0.5, -2 * s, s + 0.5}; }
 /// 1D linear Lagrange basis on nodes -1, 1.
 inline std::array<double, 2> lagrange1(double s) { return {0.5 * (1 - s), 0.5 * (1 + s)}; }

@@ -135,7 +135,8 @@ class UmfpackSolver final : public DirectSolver {
     const double t0 = now();
     build_full(A);
     lu_.factorize(full_);
-    if (lu_.info() != Eigen::Success) throw std::runtime_error("UMFPACK factorization failed (singular matrix?)");
+    if (lu_.info() != Eigen::Success)
+      throw std::runtime_error("UMFPACK factorization failed (singular matrix?)");
     stats_.t_factorization += now() - t0;
     ++stats_.factorizations;
   }

@@ -32,9 +32,7 @@ struct CarreauYasuda {
 /// Cross: (η − η∞)/(η0 − η∞) = 1/[1 + (λγ̇)^(1−n)].
 struct Cross {
   double eta0 = 1, eta_inf = 0, lambda = 1, n = 1;
-  double operator()(double g) const {
-    return eta_inf + (eta0 - eta_inf) / (1 + std::pow(lambda * g, 1 - n));
-  }
+  double operator()(double g) const { return eta_inf + (eta0 - eta_inf) / (1 + std::pow(lambda * g, 1 - n)); }
   double derivative(double g) const {
     if (g <= 0) return 0;
     const double m = 1 - n, lm = std::pow(lambda * g, m);
@@ -46,9 +44,7 @@ struct Cross {
 struct PowerLaw {
   double k = 1, n = 1, shear_rate_min = 1e-3;
   double operator()(double g) const { return k * std::pow(std::max(g, shear_rate_min), n - 1); }
-  double derivative(double g) const {
-    return g < shear_rate_min ? 0.0 : k * (n - 1) * std::pow(g, n - 2);
-  }
+  double derivative(double g) const { return g < shear_rate_min ? 0.0 : k * (n - 1) * std::pow(g, n - 2); }
 };
 
 using FluidModel = std::variant<Newtonian, CarreauYasuda, Cross, PowerLaw>;

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "mesh/Grid.h"
+
+#include <gtest/gtest.h>
 
 using moldfill::mesh::Grid;
 

@@ -1,0 +1,101 @@
+// Inertia-free generalized Newtonian flow on the regular grid, Q2 velocity / P1disc pressure:
+//
+//   find (u, p):  ∫ 2η* D(u):D(v) − ∫ p ∇·v = ∫ f·v      for all v
+//                 −∫ q ∇·u                  = 0          for all q
+//
+// a symmetric indefinite saddle-point system, solved by a sparse direct factorization. Unknowns:
+// [ u (2 per Q2 node) | p (3 per element) | μ (mean-pressure multiplier, only when the pressure is
+// defined up to a constant) | extra rows (particle multipliers and velocities, see ExtraRows) ].
+// Dirichlet dofs stay in the system with their coupling moved to the right-hand side, so the
+// pattern (and the symbolic analysis) does not depend on which wall nodes are wetted.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "fe/Elements.h"
+#include "linalg/DirectSolver.h"
+#include "mesh/Grid.h"
+#include "rheology/Viscosity.h"
+#include "stokes/BoundaryConditions.h"
+#include "stokes/Solution.h"
+
+namespace moldfill::stokes {
+
+/// Quadrature of the momentum equation: 3 × 3 Gauss, exact for the Q2×Q2 stiffness at constant η
+/// (degree 4 per direction) and for the Q2×P1 divergence terms.
+inline constexpr int n_quad_1d = 3;
+inline constexpr int n_quad = n_quad_1d * n_quad_1d;
+
+/// Load per unit volume: a uniform part plus an optional field f(x, y) (manufactured solutions).
+struct BodyForce {
+  std::array<double, 2> uniform{0, 0};
+  std::function<std::array<double, 2>(double, double)> field;
+  bool empty() const { return uniform[0] == 0 && uniform[1] == 0 && !field; }
+};
+
+/// Timing of the last solve (seconds) and counters.
+struct SolveTimes {
+  double assembly = 0, analysis = 0, factorization = 0, solve = 0;
+  int iterations = 0;
+};
+
+class StokesSystem {
+ public:
+  StokesSystem(const mesh::Grid& grid, linalg::Backend backend);
+
+  const mesh::Grid& grid() const { return grid_; }
+  int n_velocity_dofs() const { return 2 * grid_.n_q2_nodes(); }
+  int n_pressure_dofs() const { return 3 * grid_.n_elements(); }
+
+  /// Assemble with η* at every quadrature point (eta_q[n_quad·e + q]), body force f per unit
+  /// volume and the velocity constraints; factorize and solve.
+  FlowSolution solve(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
+                     SolveTimes& times);
+
+  const linalg::DirectSolver& solver() const { return *solver_; }
+
+ private:
+  void build_pattern(bool with_nullspace);
+  void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
+
+  const mesh::Grid& grid_;
+  linalg::Backend backend_;
+  std::unique_ptr<linalg::DirectSolver> solver_;
+  linalg::SymmetricMatrix A_;
+  std::vector<double> rhs_;
+  bool pattern_nullspace_ = false, pattern_built_ = false, analysed_ = false;
+  int n_dofs_ = 0, mu_dof_ = -1;
+  // Per element: position in A_.values() of local pair (l1, l2), 21 × 21, or -1 (lower triangle).
+  std::vector<int> elem_pos_;
+  std::vector<int> mu_pos_;  // position of (p_e0, μ) per element
+  int mu_diag_pos_ = -1;
+  // Reference data on the uniform element, per quadrature point q: Q2 values and physical gradients.
+  fe::QuadratureRule quad_;
+  std::array<std::array<double, 9>, n_quad> N_, Nx_, Ny_;
+  // Divergence block B[k][l] = −∫ ψ_k ∂_c φ_a (l = 2a + c), identical on every element.
+  std::array<std::array<double, 18>, 3> B_{};
+};
+
+/// η* at the quadrature points of every element from the fluid law, the air viscosity, φ (Q1disc,
+/// 4 per element; empty: all fluid) and the shear rate of `flow` (empty velocity: γ̇ = 0).
+std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology::FluidModel& fluid,
+                                         double eta_air, std::span<const double> phi,
+                                         const FlowSolution& flow);
+
+/// Options of the nonlinear (Picard) loop.
+struct PicardOptions {
+  double tol = 1e-6;
+  int max_iter = 50;
+};
+
+/// Solve the flow for the given fluid and φ, iterating on η*(γ̇) from `initial` for a
+/// shear-thinning law. Throws std::runtime_error when the iteration does not converge.
+FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid, double eta_air,
+                        std::span<const double> phi, const BodyForce& f, const VelocityConstraints& bc,
+                        const FlowSolution& initial, const PicardOptions& options, SolveTimes& times);
+
+}  // namespace moldfill::stokes
