@@ -8,6 +8,13 @@
 
 namespace moldfill::sim {
 
+struct FrontDiagnostics {
+  double fluid_volume = 0;
+  double front_x_center = 0;
+  double front_x_wall = 0;
+  double phi_min = 1, phi_max = 1;
+};
+
 struct State {
   double t = 0;
   int step = 0;
@@ -18,6 +25,12 @@ struct State {
   std::vector<char> wetted;
   /// The flow solved at time t (u^n, p^n).
   stokes::FlowSolution flow;
+  /// Flow-front diagnostics of φ^n (SPEC §5 front.csv), updated before every output.
+  FrontDiagnostics front;
+  /// Time integral of the outflow ∫ φ u·n through every boundary but the inlet (SPEC §1).
+  double fluid_lost = 0;
+  /// ∫φ at t = 0 (the "initial" of volume = initial + Q t − fluid_lost).
+  double initial_volume = 0;
 };
 
 /// Timing and solver statistics of one step (one row of log.csv).
@@ -32,6 +45,7 @@ struct StepStats {
   int points_outside = 0;
   int dropped_points = 0;
   int skipped_injections = 0;
+  int concentration_substeps = 0;  // RK3 substeps taken by the CFL check (1: none needed)
   // stage breakdown (seconds)
   double t_assembly = 0, t_analysis = 0, t_factorization = 0, t_solve = 0, t_concentration = 0,
          t_particles = 0, t_output = 0;

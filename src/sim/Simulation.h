@@ -1,0 +1,67 @@
+// One run of a case: the State and the time loop in the order of SPEC §2, written once here.
+//
+//   per step n (t^n = n Δt):
+//     0  wetting marks from φ^n (wall nodes whose mean trace φ ≥ 0.5 stay wetted)
+//     1  augmented Stokes solve with φ^n, X^n  -> u^n, p^n   (Picard loop if shear-thinning)
+//        outputs at t^n (observers read one consistent state); stop after the last output time
+//     2  φ^{n+1} by DG + TVD-RK3 with u^n frozen
+//     3  particles X^{n+1} by AB2        (particle issue)
+//     4  injection at multiples of t_add (particle issue)
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "concentration/DgAdvection.h"
+#include "mesh/Grid.h"
+#include "sim/Case.h"
+#include "sim/State.h"
+#include "stokes/StokesSystem.h"
+
+namespace moldfill::sim {
+
+/// Run-wide totals for summary.json.
+struct RunTotals {
+  long picard_total = 0;
+  int picard_max = 0;
+  int factorizations = 0;
+  int analyses = 0;
+  int max_concentration_substeps = 1;
+  double phi_min = 1, phi_max = 1;  // over every output time
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Case& c);
+
+  const Case& config() const { return case_; }
+  const mesh::Grid& grid() const { return grid_; }
+  const State& state() const { return state_; }
+  const RunTotals& totals() const { return totals_; }
+  /// Number of steps of the run (0 for a steady solve).
+  int n_steps() const { return n_steps_; }
+  /// Inlet flow rate Q = U h (0 without filling).
+  double flow_rate() const;
+
+  /// Runs to the end time, calling the observers. Throws on a failed solve, a NaN, a Picard
+  /// iteration that does not converge.
+  void run(const std::vector<Observer*>& observers);
+
+ private:
+  void update_wetting();
+  void solve_flow(StepStats& st);
+  void update_front();
+  bool is_output_step(int step) const;
+
+  Case case_;
+  mesh::Grid grid_;
+  State state_;
+  RunTotals totals_;
+  int n_steps_ = 0, output_every_ = 0;
+  stokes::StokesSystem stokes_;
+  std::unique_ptr<concentration::DgAdvection> dg_;
+  concentration::BoundaryInflow inflow_;
+  std::vector<int> bottom_nodes_, top_nodes_;  // Q2 wall-row nodes with x >= d (mold walls)
+};
+
+}  // namespace moldfill::sim
