@@ -1,0 +1,184 @@
+#include "io/output_writer.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "fe/Elements.h"
+#include "rheology/Viscosity.h"
+#include "stokes/Solution.h"
+
+namespace moldfill::io {
+
+namespace fs = std::filesystem;
+
+void prepare_output_dir(const std::string& outdir, bool overwrite) {
+  const fs::path dir(outdir);
+  if (fs::exists(dir)) {
+    if (!fs::is_directory(dir))
+      throw std::invalid_argument("output directory '" + outdir + "' exists and is not a directory");
+    const bool has_run = fs::exists(dir / "summary.json") || fs::exists(dir / "log.csv");
+    if (has_run && !overwrite)
+      throw std::invalid_argument("output directory '" + outdir +
+                                  "' holds a previous run (summary.json or log.csv); use --overwrite "
+                                  "to replace it or choose another directory with -o");
+    if (overwrite) {
+      std::vector<fs::path> doomed;
+      for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        const bool ours = name == "summary.json" || name == "analysis.json" ||
+                          (name.size() > 4 && name.ends_with(".csv")) || name.starts_with("fields") ||
+                          name.starts_with("particles") || name == "figures" || name == "checkpoints";
+        if (ours) doomed.push_back(entry.path());
+      }
+      for (const auto& p : doomed) fs::remove_all(p);
+    }
+  }
+  fs::create_directories(dir);
+}
+
+PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::State& s, double x,
+                         double y) {
+  if (s.flow.velocity.size() != 2 * static_cast<std::size_t>(grid.n_q2_nodes()))
+    throw std::invalid_argument("probe output: velocity has " + std::to_string(s.flow.velocity.size()) +
+                                " values, the grid needs 2 × " + std::to_string(grid.n_q2_nodes()));
+  const auto loc = grid.locate(x, y);
+  // The elements whose closed rectangle holds the point, with the point's reference coordinate.
+  constexpr double tol = 1e-9;
+  struct Along {
+    int n = 0;
+    int index[2];
+    double ref[2];
+  };
+  auto neighbours = [&](int k, double r, int n_k, bool periodic) {
+    Along a;
+    if (std::abs(r + 1) < tol) {
+      a.index[a.n] = k, a.ref[a.n++] = -1;
+      if (k > 0 || periodic) a.index[a.n] = (k + n_k - 1) % n_k, a.ref[a.n++] = 1;
+    } else if (std::abs(r - 1) < tol) {
+      a.index[a.n] = k, a.ref[a.n++] = 1;
+      if (k < n_k - 1 || periodic) a.index[a.n] = (k + 1) % n_k, a.ref[a.n++] = -1;
+    } else {
+      a.index[a.n] = k, a.ref[a.n++] = r;
+    }
+    return a;
+  };
+  const Along ax = neighbours(loc.i, loc.xi, grid.nx(), grid.periodic_x());
+  const Along ay = neighbours(loc.j, loc.eta, grid.ny(), false);
+
+  const auto at = stokes::evaluate(grid, s.flow, loc.i, loc.j, loc.xi, loc.eta);
+  PointSample r;
+  r.u = at.u;
+  r.v = at.v;
+  r.p = r.phi = r.shear_rate = r.viscosity = 0;
+  const bool has_phi = !s.phi.empty();
+  for (int a = 0; a < ax.n; ++a)
+    for (int b = 0; b < ay.n; ++b) {
+      const int i = ax.index[a], j = ay.index[b];
+      const double xi = ax.ref[a], eta = ay.ref[b];
+      const auto pv = stokes::evaluate(grid, s.flow, i, j, xi, eta);
+      double phi = 1;
+      if (has_phi) {
+        const int e = grid.element(i, j);
+        const auto N = fe::Q1::values(xi, eta);
+        phi = 0;
+        for (int k = 0; k < 4; ++k) phi += N[k] * s.phi[4 * e + k];
+      }
+      const double g = pv.shear_rate();
+      r.p += pv.p;
+      r.phi += phi;
+      r.shear_rate += g;
+      r.viscosity += rheology::mixture_viscosity(rheology::fluid_viscosity(c.fluid, g), c.air_viscosity, phi);
+    }
+  const double w = 1.0 / (ax.n * ay.n);
+  r.p *= w;
+  r.phi *= w;
+  r.shear_rate *= w;
+  r.viscosity *= w;
+  return r;
+}
+
+std::vector<ProbePoint> probe_points(const sim::OutputSpec& out) {
+  std::vector<ProbePoint> r;
+  for (std::size_t k = 0; k < out.probes.size(); ++k)
+    r.push_back({fmt::format("p{}", k), out.probes[k][0], out.probes[k][1]});
+  for (std::size_t k = 0; k < out.lines.size(); ++k) {
+    const auto& line = out.lines[k];
+    for (int m = 0; m < line.n; ++m) {
+      const double s = line.n > 1 ? static_cast<double>(m) / (line.n - 1) : 0.0;
+      const double x = m == line.n - 1 ? line.to[0] : line.from[0] + s * (line.to[0] - line.from[0]);
+      const double y = m == line.n - 1 ? line.to[1] : line.from[1] + s * (line.to[1] - line.from[1]);
+      r.push_back({fmt::format("l{}:{}", k, m), x, y});
+    }
+  }
+  return r;
+}
+
+namespace {
+std::vector<std::string> split_columns(const char* columns) {
+  std::vector<std::string> r(1);
+  for (const char* p = columns; *p; ++p) {
+    if (*p == ',')
+      r.emplace_back();
+    else
+      r.back() += *p;
+  }
+  return r;
+}
+std::string created(std::string dir) {
+  fs::create_directories(dir);
+  return dir;
+}
+}  // namespace
+
+OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::string outdir,
+                           nlohmann::json resolved_case, bool append)
+    : case_(c),
+      grid_(grid),
+      outdir_(created(std::move(outdir))),
+      probes_(probe_points(c.output)),
+      probes_csv_((fs::path(outdir_) / "probes.csv").string(), split_columns(probe_columns), append),
+      log_csv_((fs::path(outdir_) / "log.csv").string(), split_columns(log_columns), append),
+      fields_pvd_((fs::path(outdir_) / "fields.pvd").string(), append),
+      started_(std::chrono::steady_clock::now()) {
+  summary_.case_name = c.name;
+  summary_.resolved_case = std::move(resolved_case);
+  if (c.output.fields) fs::create_directories(fs::path(outdir_) / "fields");
+}
+
+void OutputWriter::on_output(const sim::State& s) {
+  for (const auto& pr : probes_) {
+    const PointSample v = sample_point(case_, grid_, s, pr.x, pr.y);
+    probes_csv_.row({s.t, pr.name, pr.x, pr.y, v.u, v.v, v.p, v.phi, v.shear_rate, v.viscosity});
+  }
+  probes_csv_.flush();
+  log_csv_.flush();
+  if (case_.output.fields) {
+    char name[48];
+    std::snprintf(name, sizeof name, "fields_%06d.vtu", s.step);
+    const std::string rel = std::string("fields/") + name;
+    write_fields_vtu((fs::path(outdir_) / rel).string(), case_, grid_, s);
+    fields_pvd_.add(s.t, rel);
+  }
+}
+
+void OutputWriter::on_step(const sim::StepStats& st) {
+  log_csv_.row({st.step, st.t, st.seconds, st.picard_iterations, st.n_particles, st.overlaps,
+                st.wall_penetrations, st.points_outside, st.dropped_points, st.skipped_injections});
+  log_csv_.flush();  // one small write per step: the log is current if the run dies
+}
+
+void OutputWriter::on_finish(const sim::State& s, const std::vector<sim::StepStats>& steps) {
+  probes_csv_.flush();
+  log_csv_.flush();
+  summarize_steps(summary_, steps);
+  summary_.simulated_time = s.t;
+  if (!summary_.wall_time)
+    summary_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  write_summary((fs::path(outdir_) / "summary.json").string(), summary_);
+}
+
+}  // namespace moldfill::io

@@ -1,0 +1,85 @@
+// The run's output directory (SPEC §5) as a sim::Observer: probes.csv and fields.pvd +
+// fields/*.vtu at output times, log.csv at every step, summary.json at the end.
+//
+//   auto dir = prepare_output_dir(outdir, overwrite);
+//   io::OutputWriter out(c, grid, outdir, resolved_case_json);
+//   ... run with &out as an observer; before on_finish the simulation fills
+//   out.summary().final_fluid_volume etc.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "io/csv.h"
+#include "io/summary.h"
+#include "io/vtk.h"
+#include "mesh/Grid.h"
+#include "sim/Case.h"
+#include "sim/State.h"
+
+namespace moldfill::io {
+
+/// Makes outdir ready for a new run and creates it. If it holds a previous run (summary.json or
+/// log.csv) and overwrite is false, throws std::invalid_argument naming --overwrite; with
+/// overwrite, removes moldfill's files only: summary.json, analysis.json, *.csv, fields*,
+/// particles*, figures/, checkpoints/. Throws std::invalid_argument if outdir is not a directory.
+void prepare_output_dir(const std::string& outdir, bool overwrite);
+
+/// The flow and mixture quantities at one point.
+struct PointSample {
+  double u = 0, v = 0, p = 0, phi = 1, shear_rate = 0, viscosity = 0;
+};
+
+/// Samples the state at (x, y). u, v from the element Grid::locate finds (continuous anyway);
+/// p, φ, γ̇ and η* (discontinuous) are the means of the traces of every element whose closed
+/// rectangle holds the point (1, 2 or 4, across the periodic seam too), as in the .vtu.
+/// η* = mixture(η_f(γ̇_e), η_air, φ_e) per element, then averaged; φ = 1 without State::phi.
+/// @throws std::out_of_range for a point outside the domain.
+PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::State& s, double x, double y);
+
+/// The probe points of a case in probes.csv order: "p0", "p1", … then "l<k>:<m>" for point m of
+/// line k (n equally spaced points from `from` to `to` inclusive).
+struct ProbePoint {
+  std::string name;
+  double x = 0, y = 0;
+};
+std::vector<ProbePoint> probe_points(const sim::OutputSpec& out);
+
+class OutputWriter : public sim::Observer {
+ public:
+  static constexpr const char* probe_columns = "t,probe,x,y,u,v,p,phi,shear_rate,viscosity";
+  static constexpr const char* log_columns =
+      "step,t,seconds,picard_iterations,n_particles,overlaps,wall_penetrations,points_outside,"
+      "dropped_points,skipped_injections";
+
+  /// Opens (truncating, or appending when append is true: a restart) probes.csv and log.csv in
+  /// outdir, creating outdir and outdir/fields as needed. Call prepare_output_dir first for a
+  /// new run; for a restart, trim the tables (drop_csv_rows_from) before constructing.
+  OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::string outdir, nlohmann::json resolved_case,
+               bool append = false);
+
+  void on_output(const sim::State& s) override;
+  void on_step(const sim::StepStats& st) override;
+  void on_finish(const sim::State& s, const std::vector<sim::StepStats>& steps) override;
+
+  /// The summary written by on_finish; fill the caller's numbers (volumes, φ range, area
+  /// fraction, linear-solver statistics, ...) before. on_finish fills steps, timing, Picard and
+  /// diagnostic counts from the step statistics, and wall_time if unset.
+  SummaryData& summary() { return summary_; }
+  const std::string& outdir() const { return outdir_; }
+
+ private:
+  sim::Case case_;
+  mesh::Grid grid_;
+  std::string outdir_;
+  std::vector<ProbePoint> probes_;
+  CsvWriter probes_csv_, log_csv_;
+  PvdCollection fields_pvd_;
+  SummaryData summary_;
+  std::chrono::steady_clock::time_point started_;
+};
+
+}  // namespace moldfill::io

@@ -1,0 +1,82 @@
+// ParaView output of the flow on the grid (SPEC §5: fields.pvd + fields/*.vtu).
+//
+// The .vtu is an UnstructuredGrid of VTK_BIQUADRATIC_QUAD cells (type 28) whose points are the
+// Q2 nodes, so the Q2 velocity is written without loss. VTK's node order for type 28 against
+// our local Q2 order (fe/Elements.h):
+//
+//      3 ---- 6 ---- 2          ours:  6 ---- 7 ---- 8
+//      |             |                 |             |
+//      7      8      5                 3      4      5
+//      |             |                 |             |
+//      0 ---- 4 ---- 1                 0 ---- 1 ---- 2
+//
+// i.e. corners counter-clockwise, then mid-edges bottom, right, top, left, then the centre.
+// Points are the unwrapped (2nx+1)×(2ny+1) lattice, point index I + (2nx+1)·J; with periodic_x
+// column 2nx duplicates column 0's data so that the picture is not wrapped.
+//
+// Point data (all at the Q2 nodes):
+//   velocity            (u, v, 0)
+//   perturbed_velocity  (u − U, v, 0), U = filling inlet velocity (0 without filling)
+//   pressure            P1disc, discontinuous: mean of the traces of the elements at the node
+//   shear_rate          γ̇, discontinuous: evaluated in each element at the node, then averaged
+//   viscosity           η* = mixture(η_f(γ̇_e), η_air, φ_e) per element at the node, then averaged
+//   phi                 (only when State::phi is non-empty) Q1disc: mean of the traces
+// "Averaged" = arithmetic mean over the elements sharing the node (1, 2 or 4; across the
+// periodic seam too). Cell data: pressure_mean = the element's constant P1disc dof (its mean).
+// Field data: TimeValue (t), CYCLE (step), CaseName (string).
+//
+// Encoding: binary, appended raw (VTK's own default layout without compression): one UInt64
+// byte count before each array, little/big endian as the host, Float64 data, Int64 connectivity.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mesh/Grid.h"
+#include "sim/Case.h"
+#include "sim/State.h"
+
+namespace moldfill::io {
+
+/// Fields at the unwrapped Q2 lattice, point index I + n_cols·J (n_cols = 2nx+1, n_rows = 2ny+1).
+struct NodalFields {
+  int n_cols = 0, n_rows = 0;
+  std::vector<double> u, v, pressure, shear_rate, viscosity;
+  /// Empty when State::phi is empty.
+  std::vector<double> phi;
+  int n_points() const { return n_cols * n_rows; }
+};
+
+/// The nodal fields written to the .vtu (averages of element traces as described above).
+NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::State& s);
+
+/// Writes the .vtu of state s to path (through a temporary file renamed into place).
+/// @throws std::runtime_error when the file cannot be written.
+void write_fields_vtu(const std::string& path, const sim::Case& c, const mesh::Grid& grid,
+                      const sim::State& s);
+
+/// A .pvd collection (ParaView's time series), rewritten whole at each add().
+class PvdCollection {
+ public:
+  struct Entry {
+    double t = 0;
+    std::string file;  // relative to the .pvd's directory
+  };
+  /// @param[in] path  the .pvd file; if it exists and append is true its entries are read back
+  ///                  (a restart continues the series), otherwise the series starts empty.
+  explicit PvdCollection(std::string path, bool append = false);
+  /// Adds (or replaces, same file name) an entry, drops entries with a later time, and rewrites
+  /// the .pvd through a temporary file renamed into place, so the file is always valid.
+  void add(double t, const std::string& file);
+  const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
+  void write() const;
+  std::string path_;
+  std::vector<Entry> entries_;
+};
+
+/// Writes text to path via path + ".tmp" and a rename (atomic on POSIX).
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace moldfill::io
