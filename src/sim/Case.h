@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "particles/ParticleSet.h"
 #include "rheology/Viscosity.h"
 #include "stokes/BoundaryConditions.h"
 
@@ -27,7 +28,7 @@ struct Filling {
   double fill_length() const { return initial_fill_length.value_or(buffer_length); }
 };
 
-enum class Motion { free, prescribed };
+using Motion = particles::Motion;
 
 struct ParticleSpec {
   double x = 0, y = 0;
