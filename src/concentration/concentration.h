@@ -1,0 +1,59 @@
+// Time stepping of φ (SPEC §2 step 2) and the flow-front diagnostics (SPEC §5, front.csv).
+//
+// SSP/TVD-RK3 of Shu & Osher (1988) on dφ/dt = L(φ), L from DgAdvection (u frozen):
+//
+//   φ¹     = φⁿ + Δt L(φⁿ)
+//   φ²     = 3/4 φⁿ + 1/4 (φ¹ + Δt L(φ¹))
+//   φⁿ⁺¹   = 1/3 φⁿ + 2/3 (φ² + Δt L(φ²))
+//
+// i.e. the Butcher tableau  c = (0, 1, 1/2),  a21 = 1, a31 = a32 = 1/4,  b = (1/6, 1/6, 2/3).
+// Boundary fluxes are integrated with the same b, so, L being linear and conservative,
+// ∫φⁿ⁺¹ − ∫φⁿ = Σ_sides (in − out) holds to round-off.
+#pragma once
+
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "concentration/DgAdvection.h"
+
+namespace moldfill::concentration {
+
+struct StepResult {
+  int n_substeps = 1;
+  double dt_stable = 0;  ///< the CFL-limited Δt of the frozen velocity
+  SideFluxes flux;       ///< time integrals over the step, per side
+  /// ∫∫ φ u·n over u·n > 0 on every side but the inlet (SPEC §1 fluid_lost) over the step.
+  double fluid_lost = 0;
+};
+
+/// One TVD-RK3 step of size dt, no CFL check; adds the time-integrated fluxes to *flux.
+void rk3_step(DgAdvection& op, std::span<double> phi, double dt, SideFluxes* flux = nullptr);
+
+/// Advance φ by dt with the velocity frozen in op: n_sub = ⌈dt / dt_stable⌉ equal RK3 substeps.
+/// @param[in,out] phi  4 values per element
+StepResult advance_concentration(DgAdvection& op, std::span<double> phi, double dt);
+
+/// φ = 1 for x < fill_length, 0 elsewhere, L2-projected on Q1disc (exact in uncut elements).
+/// @note In the element cut at x = c, t = (c − x₀)/hx, the projection is φ = 4t − 3t² on its left
+///       and 3t² − 2t on its right nodes: ∫φ = fill_length·H exactly (the reason to project rather
+///       than interpolate), at the price of an over/undershoot up to 1.25/−0.25 at t = 1/2. The
+///       reference cases cut on element edges, where the result is the exact 0/1 step.
+std::vector<double> project_initial_fill(const mesh::Grid& grid, double fill_length);
+
+/// ∫_Ω φ.
+double fluid_volume(const mesh::Grid& grid, std::span<const double> phi);
+/// {min, max} of the nodal values.
+std::pair<double, double> phi_range(std::span<const double> phi);
+
+/// The largest x where φ on the centre line y = H/2 crosses 0.5. Along the line φ is sampled at the
+/// ends of every element (its own traces: φ is linear in x inside an element, and a jump between
+/// elements is a crossing at the edge); on an element edge y = H/2 the mean of the two traces.
+/// Returns L when φ ≥ 0.5 at the right end of the line, 0 when φ < 0.5 everywhere.
+double front_x_center(const mesh::Grid& grid, std::span<const double> phi);
+
+/// φ at every Q2 node (Grid index): the mean of the traces of the elements that share the node
+/// (SPEC §1 wetting rule), the Q1 traces evaluated at corners, mid-edges and centres.
+std::vector<double> nodal_mean_phi_q2(const mesh::Grid& grid, std::span<const double> phi);
+
+}  // namespace moldfill::concentration
