@@ -43,7 +43,7 @@ class MumpsSolver final : public DirectSolver {
   }
   std::string name() const override { return "mumps"; }
 
-  void analyze(const SymmetricMatrix& A) override {
+  void analyze(const SystemView& A) override {
     const double t0 = now();
     load_pattern(A);
     id_.job = 1;
@@ -52,12 +52,11 @@ class MumpsSolver final : public DirectSolver {
     stats_.t_analysis += now() - t0;
     ++stats_.analyses;
   }
-  void factorize(const SymmetricMatrix& A) override {
+  void factorize(const SystemView& A) override {
     const double t0 = now();
-    if (A.n() != id_.n || static_cast<std::size_t>(A.nnz()) != irn_.size())
+    if (A.n != id_.n || static_cast<std::size_t>(A.nnz()) != irn_.size())
       throw std::logic_error("mumps: factorize with a pattern that was not analysed");
-    a_.assign(A.values().begin(), A.values().end());
-    id_.a = a_.data();
+    load_values(A);
     for (int attempt = 0;; ++attempt) {
       id_.job = 2;
       dmumps_c(&id_);
@@ -89,21 +88,32 @@ class MumpsSolver final : public DirectSolver {
 
  private:
   MUMPS_INT& icntl(int k) { return id_.icntl[k - 1]; }
-  void load_pattern(const SymmetricMatrix& A) {
-    const auto rp = A.row_ptr();
-    const auto cols = A.cols();
-    irn_.resize(cols.size());
-    jcn_.resize(cols.size());
-    for (int i = 0; i < A.n(); ++i)
+  void load_pattern(const SystemView& A) {
+    const auto rp = A.base->row_ptr();
+    const auto cols = A.base->cols();
+    const std::size_t nb = cols.size(), ne = A.extra_i.size();
+    irn_.resize(nb + ne);
+    jcn_.resize(nb + ne);
+    for (int i = 0; i < A.base->n(); ++i)
       for (int k = rp[i]; k < rp[i + 1]; ++k) {
         irn_[k] = i + 1;
         jcn_[k] = cols[k] + 1;
       }
-    a_.assign(A.values().begin(), A.values().end());
-    id_.n = A.n();
-    id_.nnz = static_cast<MUMPS_INT8>(cols.size());
+    for (std::size_t k = 0; k < ne; ++k) {
+      irn_[nb + k] = A.extra_i[k] + 1;
+      jcn_[nb + k] = A.extra_j[k] + 1;
+    }
+    id_.n = A.n;
+    id_.nnz = static_cast<MUMPS_INT8>(nb + ne);
     id_.irn = irn_.data();
     id_.jcn = jcn_.data();
+    load_values(A);
+  }
+  void load_values(const SystemView& A) {
+    const auto v = A.base->values();
+    a_.resize(v.size() + A.extra_v.size());
+    std::copy(v.begin(), v.end(), a_.begin());
+    std::copy(A.extra_v.begin(), A.extra_v.end(), a_.begin() + static_cast<std::ptrdiff_t>(v.size()));
     id_.a = a_.data();
   }
   void check(const char* what) const {
@@ -123,7 +133,7 @@ class MumpsSolver final : public DirectSolver {
 class UmfpackSolver final : public DirectSolver {
  public:
   std::string name() const override { return "umfpack"; }
-  void analyze(const SymmetricMatrix& A) override {
+  void analyze(const SystemView& A) override {
     const double t0 = now();
     build_full(A);
     lu_.analyzePattern(full_);
@@ -131,7 +141,7 @@ class UmfpackSolver final : public DirectSolver {
     stats_.t_analysis += now() - t0;
     ++stats_.analyses;
   }
-  void factorize(const SymmetricMatrix& A) override {
+  void factorize(const SystemView& A) override {
     const double t0 = now();
     build_full(A);
     lu_.factorize(full_);
@@ -150,18 +160,22 @@ class UmfpackSolver final : public DirectSolver {
   }
 
  private:
-  void build_full(const SymmetricMatrix& A) {
+  void build_full(const SystemView& A) {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(2 * A.nnz());
-    const auto rp = A.row_ptr();
-    const auto cols = A.cols();
-    const auto vals = A.values();
-    for (int i = 0; i < A.n(); ++i)
+    const auto rp = A.base->row_ptr();
+    const auto cols = A.base->cols();
+    const auto vals = A.base->values();
+    for (int i = 0; i < A.base->n(); ++i)
       for (int k = rp[i]; k < rp[i + 1]; ++k) {
         t.emplace_back(i, cols[k], vals[k]);
         if (cols[k] != i) t.emplace_back(cols[k], i, vals[k]);
       }
-    full_.resize(A.n(), A.n());
+    for (std::size_t k = 0; k < A.extra_i.size(); ++k) {
+      t.emplace_back(A.extra_i[k], A.extra_j[k], A.extra_v[k]);
+      if (A.extra_i[k] != A.extra_j[k]) t.emplace_back(A.extra_j[k], A.extra_i[k], A.extra_v[k]);
+    }
+    full_.resize(A.n, A.n);
     full_.setFromTriplets(t.begin(), t.end());
   }
   Eigen::SparseMatrix<double> full_;

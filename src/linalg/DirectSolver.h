@@ -3,6 +3,7 @@
 // matrix, to cross-check). Usage: analyze(A) once per pattern, factorize(A) per matrix, solve(b).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -19,13 +20,24 @@ struct SolverStats {
   double factor_flops = 0;  // MUMPS RINFOG(3), last factorization
 };
 
+/// A symmetric system as a fixed-pattern part plus extra entries (row, col, value) in either
+/// triangle, e.g. the particle constraint rows whose pattern changes every step. Duplicates sum.
+struct SystemView {
+  const SymmetricMatrix* base = nullptr;
+  int n = 0;  ///< total size, >= base->n()
+  std::span<const int> extra_i, extra_j;
+  std::span<const double> extra_v;
+  std::int64_t nnz() const { return base->nnz() + static_cast<std::int64_t>(extra_i.size()); }
+};
+inline SystemView view(const SymmetricMatrix& A) { return {&A, A.n(), {}, {}, {}}; }
+
 class DirectSolver {
  public:
   virtual ~DirectSolver() = default;
   /// Symbolic analysis of the pattern of A.
-  virtual void analyze(const SymmetricMatrix& A) = 0;
+  virtual void analyze(const SystemView& A) = 0;
   /// Numerical factorization of A (same pattern as the last analysis).
-  virtual void factorize(const SymmetricMatrix& A) = 0;
+  virtual void factorize(const SystemView& A) = 0;
   /// Solve A x = b with the last factorization; b is overwritten by x.
   virtual void solve(std::span<double> b) = 0;
   virtual std::string name() const = 0;

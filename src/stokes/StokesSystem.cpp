@@ -154,31 +154,119 @@ void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
     if (bc.fixed[r]) rhs_[r] = vals[rp[r]] * bc.value[r];  // the diagonal is first in its row
 }
 
+void StokesSystem::assemble_rings(const VelocityConstraints& bc, const RigidRings& rr) {
+  xi_.clear(), xj_.clear(), xv_.clear();
+  point_dof_.assign(rr.points.size(), -1);
+  ring_dof_.assign(rr.rings.size(), -1);
+  int next = n_dofs_;
+  for (std::size_t k = 0; k < rr.points.size(); ++k)
+    if (rr.points[k].active) point_dof_[k] = next, next += 2;
+  for (std::size_t i = 0; i < rr.rings.size(); ++i)
+    if (rr.rings[i].free) ring_dof_[i] = next, next += 3;
+  n_total_ = next;
+  rhs_.resize(n_total_);
+  std::fill(rhs_.begin() + n_dofs_, rhs_.end(), 0.0);
+  auto add = [&](int i, int j, double v) { xi_.push_back(i), xj_.push_back(j), xv_.push_back(v); };
+  for (std::size_t k = 0; k < rr.points.size(); ++k) {
+    const int l = point_dof_[k];
+    if (l < 0) continue;
+    const auto& pt = rr.points[k];
+    const auto loc = grid_.locate(pt.x, pt.y);
+    const auto nodes = grid_.element_q2_nodes(grid_.element(loc.i, loc.j));
+    const auto N = fe::Q2::values(loc.xi, loc.eta);
+    for (int a = 0; a < 9; ++a)
+      for (int c = 0; c < 2; ++c) {
+        const int dof = 2 * nodes[a] + c;
+        if (bc.fixed[dof]) {
+          rhs_[l + c] -= N[a] * bc.value[dof];  // known wall velocity moves to the rhs
+        } else {
+          add(dof, l + c, N[a]);
+        }
+      }
+    add(l, l, 0.0), add(l + 1, l + 1, 0.0);
+    const Ring& ring = rr.rings[pt.particle];
+    const int r = ring_dof_[pt.particle];
+    if (r >= 0) {  // − (U + ω k × r):  k × r = (−r_y, r_x)
+      add(l, r, -1.0);
+      add(l + 1, r + 1, -1.0);
+      add(l, r + 2, pt.ry);
+      add(l + 1, r + 2, -pt.rx);
+    } else {
+      rhs_[l] += ring.velocity[0] - ring.velocity[2] * pt.ry;
+      rhs_[l + 1] += ring.velocity[1] + ring.velocity[2] * pt.rx;
+    }
+  }
+  for (std::size_t i = 0; i < rr.rings.size(); ++i)
+    if (ring_dof_[i] >= 0)
+      for (int c = 0; c < 3; ++c) add(ring_dof_[i] + c, ring_dof_[i] + c, 0.0);
+}
+
 FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce& f,
-                                 const VelocityConstraints& bc, SolveTimes& times) {
+                                 const VelocityConstraints& bc, SolveTimes& times, RigidRings* rings) {
   const double t0 = now();
   if (!pattern_built_ || pattern_nullspace_ != bc.pressure_nullspace) build_pattern(bc.pressure_nullspace);
   assemble(eta_q, f, bc);
+  const bool with_rings = rings && !rings->empty();
+  if (with_rings) {
+    assemble_rings(bc, *rings);
+    for (std::size_t i = 0; i < rings->rings.size(); ++i) {
+      int n_active = 0;
+      const Ring& r = rings->rings[i];
+      for (int k = r.first_point; k < r.first_point + r.n_points; ++k) n_active += rings->points[k].active;
+      if (r.free && n_active < 2)
+        throw std::runtime_error(
+            "particle " + std::to_string(r.id) + ": only " + std::to_string(n_active) +
+            " collocation point(s) left after the rank rule: its motion is undetermined");
+    }
+  } else {
+    xi_.clear(), xj_.clear(), xv_.clear();
+    n_total_ = n_dofs_;
+    rhs_.resize(n_dofs_);
+  }
+  const linalg::SystemView sys{&A_, n_total_, xi_, xj_, xv_};
   const double t1 = now();
   times.assembly += t1 - t0;
   const auto& st = solver_->stats();
   const double ta = st.t_analysis, tf = st.t_factorization, ts = st.t_solve;
-  if (!analysed_) {
-    solver_->analyze(A_);
+  // The fluid-only pattern is analysed once; particle rows change the pattern every step.
+  if (!analysed_ || with_rings || analysed_with_rings_) {
+    solver_->analyze(sys);
     analysed_ = true;
+    analysed_with_rings_ = with_rings;
   }
-  solver_->factorize(A_);
+  try {
+    solver_->factorize(sys);
+  } catch (const std::runtime_error& e) {
+    std::string msg = e.what();
+    if (with_rings) msg += " (with " + std::to_string(rings->rings.size()) + " particles: a near contact?)";
+    throw std::runtime_error(msg);
+  }
   std::vector<double> x = rhs_;
   solver_->solve(x);
   times.analysis += st.t_analysis - ta;
   times.factorization += st.t_factorization - tf;
   times.solve += st.t_solve - ts;
+  for (double v : x)
+    if (!std::isfinite(v)) throw std::runtime_error("Stokes solve produced a NaN or Inf");
   FlowSolution s;
   const int n_u = n_velocity_dofs(), n_p = n_pressure_dofs();
   s.velocity.assign(x.begin(), x.begin() + n_u);
   s.pressure.assign(x.begin() + n_u, x.begin() + n_u + n_p);
-  for (double v : x)
-    if (!std::isfinite(v)) throw std::runtime_error("Stokes solve produced a NaN or Inf");
+  if (with_rings) {
+    for (auto& r : rings->rings) r.load = {0, 0, 0};
+    for (std::size_t k = 0; k < rings->points.size(); ++k) {
+      if (point_dof_[k] < 0) continue;
+      const auto& pt = rings->points[k];
+      const double lx = x[point_dof_[k]], ly = x[point_dof_[k] + 1];
+      auto& load = rings->rings[pt.particle].load;
+      load[0] += lx;
+      load[1] += ly;
+      load[2] += pt.rx * ly - pt.ry * lx;
+    }
+    for (std::size_t i = 0; i < rings->rings.size(); ++i)
+      if (ring_dof_[i] >= 0)
+        for (int c = 0; c < 3; ++c) rings->rings[i].velocity[c] = x[ring_dof_[i] + c];
+  }
   return s;
 }
 
@@ -214,12 +302,14 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology:
 
 FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid, double eta_air,
                         std::span<const double> phi, const BodyForce& f, const VelocityConstraints& bc,
-                        const FlowSolution& initial, const PicardOptions& options, SolveTimes& times) {
+                        const FlowSolution& initial, const PicardOptions& options, SolveTimes& times,
+                        RigidRings* rings) {
+  if (rings) drop_redundant_points(system.grid(), bc, *rings);
   const bool newtonian = rheology::is_newtonian(fluid);
   FlowSolution u = initial;
   for (int it = 1; it <= options.max_iter; ++it) {
     const auto eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
-    FlowSolution next = system.solve(eta, f, bc, times);
+    FlowSolution next = system.solve(eta, f, bc, times, rings);
     times.iterations = it;
     if (newtonian) return next;
     double d2 = 0, n2 = 0;

@@ -21,6 +21,7 @@
 #include "mesh/Grid.h"
 #include "rheology/Viscosity.h"
 #include "stokes/BoundaryConditions.h"
+#include "stokes/RigidRings.h"
 #include "stokes/Solution.h"
 
 namespace moldfill::stokes {
@@ -52,22 +53,29 @@ class StokesSystem {
   int n_pressure_dofs() const { return 3 * grid_.n_elements(); }
 
   /// Assemble with η* at every quadrature point (eta_q[n_quad·e + q]), body force f per unit
-  /// volume and the velocity constraints; factorize and solve.
+  /// volume, the velocity constraints and the rigid rings (their active points; may be null);
+  /// factorize and solve. Writes the free rings' velocities and every ring's load into *rings.
   FlowSolution solve(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
-                     SolveTimes& times);
+                     SolveTimes& times, RigidRings* rings = nullptr);
 
   const linalg::DirectSolver& solver() const { return *solver_; }
 
  private:
   void build_pattern(bool with_nullspace);
   void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
+  void assemble_rings(const VelocityConstraints& bc, const RigidRings& rr);
 
   const mesh::Grid& grid_;
   linalg::Backend backend_;
   std::unique_ptr<linalg::DirectSolver> solver_;
   linalg::SymmetricMatrix A_;
   std::vector<double> rhs_;
-  bool pattern_nullspace_ = false, pattern_built_ = false, analysed_ = false;
+  bool pattern_nullspace_ = false, pattern_built_ = false, analysed_ = false, analysed_with_rings_ = false;
+  // Particle rows of this step: extra entries and their dofs (after the fluid and μ).
+  std::vector<int> xi_, xj_;
+  std::vector<double> xv_;
+  std::vector<int> point_dof_, ring_dof_;  // λ_k at point_dof_[k] (−1 inactive), (U,V,ω) at ring_dof_[i]
+  int n_total_ = 0;
   int n_dofs_ = 0, mu_dof_ = -1;
   // Per element: position in A_.values() of local pair (l1, l2), 21 × 21, or -1 (lower triangle).
   std::vector<int> elem_pos_;
@@ -96,6 +104,7 @@ struct PicardOptions {
 /// shear-thinning law. Throws std::runtime_error when the iteration does not converge.
 FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid, double eta_air,
                         std::span<const double> phi, const BodyForce& f, const VelocityConstraints& bc,
-                        const FlowSolution& initial, const PicardOptions& options, SolveTimes& times);
+                        const FlowSolution& initial, const PicardOptions& options, SolveTimes& times,
+                        RigidRings* rings = nullptr);
 
 }  // namespace moldfill::stokes

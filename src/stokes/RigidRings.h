@@ -1,0 +1,58 @@
+// Rigid-ring particle constraints by point collocation (SPEC §1–2), the rows that the particles
+// add to the Stokes system:
+//
+//   momentum rows      + Σ_k λ_k · v(x_k)
+//   constraint rows    u(x_k) − (U_i + ω_i k × (x_k − X_i)) = 0        (2 per point)
+//   free particles     Σ_k λ_k = 0,   Σ_k (x_k − X_i) × λ_k = 0        (U_i, ω_i unknown)
+//
+// Sign of the reported load: with +Σ λ_k·v(x_k) on the left of the momentum equation, λ_k is the
+// force the ring puts on the fluid with a minus sign, so the load of the fluid on the ring is
+// F_i = +Σ_k λ_k and T_i = +Σ_k (x_k − X_i) × λ_k (a body towed at +U through fluid at rest has
+// F_x < 0). It includes the body force on the fluid inside the ring; zero for free particles.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mesh/Grid.h"
+#include "stokes/BoundaryConditions.h"
+
+namespace moldfill::stokes {
+
+struct RingPoint {
+  double x = 0, y = 0;    // position in the domain (wrapped with periodic_x)
+  double rx = 0, ry = 0;  // offset from the particle centre
+  int particle = 0;
+  bool active = true;  // false: outside the domain or dropped by the rank rule this step
+};
+
+struct Ring {
+  int id = 0;  // for messages
+  bool free = true;
+  std::array<double, 3> velocity{0, 0, 0};  // (U, V, ω): given when prescribed, solved when free
+  std::array<double, 3> load{0, 0, 0};      // (fx, fy, torque) from the multipliers
+  int first_point = 0, n_points = 0;
+};
+
+struct RigidRings {
+  std::vector<Ring> rings;
+  std::vector<RingPoint> points;
+  int points_outside = 0;  // skipped: outside the domain
+  int dropped_points = 0;  // dropped by the rank rule
+  bool empty() const { return rings.empty(); }
+};
+
+/// Relative singular-value threshold of the per-element rank rule (see drop_redundant_points).
+inline constexpr double rank_tolerance = 1e-2;
+
+/// The rank rule of SPEC §2. For each element, the constraint rows of its active points restricted
+/// to the element's free velocity dofs (per component) must be independent: while the smallest
+/// singular value of that small matrix is below rank_tolerance times the largest row norm, drop the
+/// most crowded point — the one closest to a point of another ring (or to the wall for a ring's own
+/// points) — and every point tied with it, so that mirror-image set-ups give mirror-image results.
+/// Marks points outside the domain inactive (counted in points_outside).
+void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr);
+
+}  // namespace moldfill::stokes
