@@ -142,6 +142,7 @@ OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::stri
       probes_(probe_points(c.output)),
       probes_csv_((fs::path(outdir_) / "probes.csv").string(), split_columns(probe_columns), append),
       log_csv_((fs::path(outdir_) / "log.csv").string(), split_columns(log_columns), append),
+      front_csv_((fs::path(outdir_) / "front.csv").string(), split_columns(front_columns), append),
       fields_pvd_((fs::path(outdir_) / "fields.pvd").string(), append),
       started_(std::chrono::steady_clock::now()) {
   summary_.case_name = c.name;
@@ -155,6 +156,8 @@ void OutputWriter::on_output(const sim::State& s) {
     probes_csv_.row({s.t, pr.name, pr.x, pr.y, v.u, v.v, v.p, v.phi, v.shear_rate, v.viscosity});
   }
   probes_csv_.flush();
+  front_csv_.row({s.t, s.front.fluid_volume, s.front.front_x_center, s.front.front_x_wall});
+  front_csv_.flush();
   log_csv_.flush();
   if (case_.output.fields) {
     char name[48];

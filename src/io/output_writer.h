@@ -51,6 +51,7 @@ std::vector<ProbePoint> probe_points(const sim::OutputSpec& out);
 class OutputWriter : public sim::Observer {
  public:
   static constexpr const char* probe_columns = "t,probe,x,y,u,v,p,phi,shear_rate,viscosity";
+  static constexpr const char* front_columns = "t,fluid_volume,front_x_center,front_x_wall";
   static constexpr const char* log_columns =
       "step,t,seconds,picard_iterations,n_particles,overlaps,wall_penetrations,points_outside,"
       "dropped_points,skipped_injections";
@@ -76,7 +77,7 @@ class OutputWriter : public sim::Observer {
   mesh::Grid grid_;
   std::string outdir_;
   std::vector<ProbePoint> probes_;
-  CsvWriter probes_csv_, log_csv_;
+  CsvWriter probes_csv_, log_csv_, front_csv_;
   PvdCollection fields_pvd_;
   SummaryData summary_;
   std::chrono::steady_clock::time_point started_;
