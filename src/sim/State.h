@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "particles/ParticleSet.h"
 #include "stokes/Solution.h"
 
 namespace moldfill::sim {
@@ -25,6 +26,8 @@ struct State {
   std::vector<char> wetted;
   /// The flow solved at time t (u^n, p^n).
   stokes::FlowSolution flow;
+  /// Particles X^n, Θ^n with U^n, ω^n and the loads of the solve at t^n (and the AB2 history).
+  particles::ParticleSet particles;
   /// Flow-front diagnostics of φ^n (SPEC §5 front.csv), updated before every output.
   FrontDiagnostics front;
   /// Time integral of the outflow ∫ φ u·n through every boundary but the inlet (SPEC §1).
