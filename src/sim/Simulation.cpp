@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "concentration/concentration.h"
+#include "particles/placement.h"
 
 namespace moldfill::sim {
 
@@ -38,6 +39,143 @@ Simulation::Simulation(const Case& c)
   } else {
     state_.initial_volume = c.length * c.height;
   }
+  add_initial_particles();
+}
+
+namespace {
+int collocation_points(const Case& c, const mesh::Grid& g, double radius) {
+  return c.particles.collocation_points.value_or(
+      particles::default_collocation_points(radius, g.hx(), g.hy()));
+}
+}  // namespace
+
+void Simulation::add_initial_particles() {
+  const auto& pc = case_.particles;
+  auto& P = state_.particles;
+  for (const auto& s : pc.list) {
+    const double R = s.radius.value_or(pc.radius);
+    P.add(next_id_++, 0, s.x, s.y, R, collocation_points(case_, grid_, R), s.motion, s.velocity, s.omega);
+  }
+  if (pc.random) {
+    const auto& r = *pc.random;
+    const double R = pc.radius, g = r.min_gap;
+    std::mt19937_64 gen(r.seed);
+    const double x0 = case_.periodic_x ? r.region[0] : std::max(r.region[0], R + g);
+    const double x1 = case_.periodic_x ? r.region[1] : std::min(r.region[1], case_.length - R - g);
+    auto centres = particles::place_random(r.count, {x0, x1}, {R + g, case_.height - R - g}, 2 * R + g, gen,
+                                           "particles.random");
+    for (const auto& xy : centres) {
+      for (int i = 0; i < P.size(); ++i)
+        if (std::hypot(P.x[i] - xy[0], P.y[i] - xy[1]) < P.radius[i] + R + g)
+          throw std::invalid_argument("particles.random: a random particle at (" + std::to_string(xy[0]) +
+                                      ", " + std::to_string(xy[1]) + ") overlaps listed particle " +
+                                      std::to_string(P.id[i]));
+      P.add(next_id_++, 0, xy[0], xy[1], R, collocation_points(case_, grid_, R));
+    }
+  }
+  if (pc.injection) {
+    const auto& inj = *pc.injection;
+    injection_gen_.seed(inj.seed);
+    inject_every_ = std::max(1, static_cast<int>(std::llround(inj.interval / case_.time.dt)));
+    inject_set(1);  // the first set at t = 0
+  }
+}
+
+void Simulation::inject_set(int set_number) {
+  const auto& inj = *case_.particles.injection;
+  const double R = case_.particles.radius, g = inj.min_gap;
+  if (pattern_.empty() || !inj.same_pattern) {
+    const auto reg = particles::injection_region(case_.filling->buffer_length, case_.height, R, g);
+    pattern_ =
+        particles::place_random(inj.per_set, reg.x, reg.y, 2 * R + g, injection_gen_, "particles.injection");
+  }
+  auto& P = state_.particles;
+  const int n_before = P.size();
+  for (const auto& xy : pattern_) {
+    int clash = -1;
+    for (int i = 0; i < n_before && clash < 0; ++i)
+      if (std::hypot(P.x[i] - xy[0], P.y[i] - xy[1]) < P.radius[i] + R + g) clash = i;
+    if (clash >= 0) {
+      if (inj.on_overlap_error)
+        throw std::runtime_error("injection of set " + std::to_string(set_number) +
+                                 " at t = " + std::to_string(state_.t) + ": the new particle at (" +
+                                 std::to_string(xy[0]) + ", " + std::to_string(xy[1]) +
+                                 ") overlaps particle " + std::to_string(P.id[clash]) +
+                                 " (particles.injection.on_overlap: error)");
+      ++totals_.skipped_injections;
+      continue;
+    }
+    P.add(next_id_++, set_number, xy[0], xy[1], R, collocation_points(case_, grid_, R));
+  }
+  n_sets_ = set_number;
+}
+
+stokes::RigidRings Simulation::build_rings() const {
+  const auto& P = state_.particles;
+  stokes::RigidRings rr;
+  rr.rings.resize(P.size());
+  for (int i = 0; i < P.size(); ++i) {
+    auto& r = rr.rings[i];
+    r.id = P.id[i];
+    r.free = P.motion[i] == particles::Motion::free;
+    if (!r.free) r.velocity = {P.u[i], P.v[i], P.omega[i]};
+    r.first_point = static_cast<int>(rr.points.size());
+    r.n_points = P.n_points[i];
+    for (int k = 0; k < P.n_points[i]; ++k) {
+      const auto off = particles::collocation_offset(P.radius[i], P.n_points[i], k);
+      stokes::RingPoint pt;
+      pt.rx = off[0];
+      pt.ry = off[1];
+      pt.x = grid_.wrap_x(P.x[i] + off[0]);
+      pt.y = P.y[i] + off[1];
+      pt.particle = i;
+      rr.points.push_back(pt);
+    }
+  }
+  apply_repulsion(rr);
+  return rr;
+}
+
+// Optional short-range repulsion (off in the reference cases): F = strength (1 − gap/range)²
+// along the line of centres for gaps below range, against the walls likewise.
+void Simulation::apply_repulsion(stokes::RigidRings& rr) const {
+  const auto& rep = case_.particles.repulsion;
+  if (!rep.enabled) return;
+  const auto& P = state_.particles;
+  auto force = [&](double gap) {
+    return gap < rep.range ? rep.strength * std::pow(1 - std::max(gap, 0.0) / rep.range, 2) : 0.0;
+  };
+  for (int i = 0; i < P.size(); ++i) {
+    for (int j = i + 1; j < P.size(); ++j) {
+      double dx = P.x[j] - P.x[i];
+      if (grid_.periodic_x()) dx -= case_.length * std::round(dx / case_.length);
+      const double dy = P.y[j] - P.y[i], dist = std::hypot(dx, dy);
+      const double f = force(dist - P.radius[i] - P.radius[j]);
+      if (f == 0 || dist == 0) continue;
+      rr.rings[i].external[0] -= f * dx / dist, rr.rings[i].external[1] -= f * dy / dist;
+      rr.rings[j].external[0] += f * dx / dist, rr.rings[j].external[1] += f * dy / dist;
+    }
+    rr.rings[i].external[1] += force(P.y[i] - P.radius[i]) - force(case_.height - P.y[i] - P.radius[i]);
+  }
+}
+
+void Simulation::remove_departed() {
+  auto& P = state_.particles;
+  const bool outlet_open = !case_.periodic_x && !case_.boundaries.right.segments.empty() &&
+                           case_.boundaries.right.segments.front().type == stokes::BcType::traction_free;
+  for (int i = P.size() - 1; i >= 0; --i) {
+    const bool out_x = !case_.periodic_x && (P.x[i] > case_.length || P.x[i] < 0);
+    const bool out_y = P.y[i] < 0 || P.y[i] > case_.height;
+    if (!out_x && !out_y) continue;
+    if (out_x && !out_y && P.x[i] > case_.length && outlet_open) {
+      P.remove(i);
+      ++totals_.particles_removed;
+      continue;
+    }
+    throw std::runtime_error("particle " + std::to_string(P.id[i]) +
+                             " left the domain through a wall at t = " + std::to_string(state_.t) +
+                             " (centre (" + std::to_string(P.x[i]) + ", " + std::to_string(P.y[i]) + "))");
+  }
 }
 
 double Simulation::flow_rate() const {
@@ -64,8 +202,24 @@ void Simulation::solve_flow(StepStats& st) {
   stokes::BodyForce f;
   f.uniform = case_.body_force;
   stokes::SolveTimes times;
+  auto rr = build_rings();
   state_.flow = stokes::solve_flow(stokes_, case_.fluid, case_.air_viscosity, state_.phi, f, bc, state_.flow,
-                                   {case_.solver.picard_tol, case_.solver.picard_max_iter}, times);
+                                   {case_.solver.picard_tol, case_.solver.picard_max_iter}, times, &rr);
+  auto& P = state_.particles;
+  for (int i = 0; i < P.size(); ++i) {
+    const auto& r = rr.rings[i];
+    if (r.free) P.u[i] = r.velocity[0], P.v[i] = r.velocity[1], P.omega[i] = r.velocity[2];
+    P.fx[i] = r.load[0], P.fy[i] = r.load[1], P.torque[i] = r.load[2];
+  }
+  const auto contacts = particles::detect_contacts(P, grid_);
+  st.n_particles = P.size();
+  st.overlaps = contacts.overlaps;
+  st.wall_penetrations = contacts.wall_penetrations;
+  st.points_outside = rr.points_outside;
+  st.dropped_points = rr.dropped_points;
+  totals_.dropped_points_max = std::max(totals_.dropped_points_max, rr.dropped_points);
+  totals_.worst_overlap = std::max(totals_.worst_overlap, contacts.worst_overlap);
+  totals_.worst_penetration = std::max(totals_.worst_penetration, contacts.worst_penetration);
   st.picard_iterations = times.iterations;
   st.t_assembly += times.assembly;
   st.t_analysis += times.analysis;
@@ -131,9 +285,18 @@ void Simulation::run(const std::vector<Observer*>& observers) {
       totals_.max_concentration_substeps = std::max(totals_.max_concentration_substeps, r.n_substeps);
       st.t_concentration = now() - tc;
     }
-    // 3, 4: particles and injection (particle issue)
+    const double tp = now();
+    particles::advance_positions(state_.particles, dt, grid_);  // 3
     state_.step = n + 1;
     state_.t = (n + 1) * dt;
+    remove_departed();
+    if (inject_every_ > 0 && (n + 1) % inject_every_ == 0 &&
+        state_.t <= case_.particles.injection->until * (1 + 1e-9)) {  // 4
+      const long skipped = totals_.skipped_injections;
+      inject_set(n_sets_ + 1);
+      st.skipped_injections = static_cast<int>(totals_.skipped_injections - skipped);
+    }
+    st.t_particles = now() - tp;
     st.seconds = now() - t0;
     all.push_back(st);
     for (auto* o : observers) o->on_step(st);

@@ -9,7 +9,9 @@
 //     4  injection at multiples of t_add (particle issue)
 #pragma once
 
+#include <array>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "concentration/DgAdvection.h"
@@ -27,6 +29,10 @@ struct RunTotals {
   int factorizations = 0;
   int analyses = 0;
   int max_concentration_substeps = 1;
+  long skipped_injections = 0;
+  int particles_removed = 0;  // centres that left through the traction-free outlet
+  int dropped_points_max = 0;
+  double worst_overlap = 0, worst_penetration = 0;
   double phi_min = 1, phi_max = 1;  // over every output time
 };
 
@@ -51,6 +57,11 @@ class Simulation {
   void update_wetting();
   void solve_flow(StepStats& st);
   void update_front();
+  void add_initial_particles();
+  void inject_set(int set_number);
+  stokes::RigidRings build_rings() const;
+  void remove_departed();
+  void apply_repulsion(stokes::RigidRings& rr) const;
   bool is_output_step(int step) const;
 
   Case case_;
@@ -62,6 +73,9 @@ class Simulation {
   std::unique_ptr<concentration::DgAdvection> dg_;
   concentration::BoundaryInflow inflow_;
   std::vector<int> bottom_nodes_, top_nodes_;  // Q2 wall-row nodes with x >= d (mold walls)
+  int next_id_ = 0, inject_every_ = 0, n_sets_ = 0;
+  std::mt19937_64 injection_gen_;
+  std::vector<std::array<double, 2>> pattern_;  // the injection pattern (same_pattern: drawn once)
 };
 
 }  // namespace moldfill::sim

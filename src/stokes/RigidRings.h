@@ -33,6 +33,7 @@ struct Ring {
   bool free = true;
   std::array<double, 3> velocity{0, 0, 0};  // (U, V, ω): given when prescribed, solved when free
   std::array<double, 3> load{0, 0, 0};      // (fx, fy, torque) from the multipliers
+  std::array<double, 3> external{0, 0, 0};  // non-hydrodynamic force and torque (free rings)
   int first_point = 0, n_points = 0;
 };
 

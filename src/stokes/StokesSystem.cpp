@@ -196,9 +196,13 @@ void StokesSystem::assemble_rings(const VelocityConstraints& bc, const RigidRing
       rhs_[l + 1] += ring.velocity[1] + ring.velocity[2] * pt.rx;
     }
   }
+  // free rows: −Σλ = F_ext, −Σ r×λ = T_ext (load + external = 0)
   for (std::size_t i = 0; i < rr.rings.size(); ++i)
     if (ring_dof_[i] >= 0)
-      for (int c = 0; c < 3; ++c) add(ring_dof_[i] + c, ring_dof_[i] + c, 0.0);
+      for (int c = 0; c < 3; ++c) {
+        add(ring_dof_[i] + c, ring_dof_[i] + c, 0.0);
+        rhs_[ring_dof_[i] + c] = rr.rings[i].external[c];
+      }
 }
 
 FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce& f,

@@ -1,0 +1,209 @@
+// Exact-physics verification of the rigid-ring particles (SPEC §1–2): a free disk in simple shear,
+// disks in a plug flow, a disk on the centre line of Poiseuille flow, mirror symmetry, a prescribed
+// rotating disk's torque, force-freeness from the traction on a contour, a near contact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/Simulation.h"
+
+using namespace moldfill;
+using stokes::BcType;
+
+namespace {
+
+stokes::SideBc side(BcType t, std::array<double, 2> v = {0, 0}) {
+  stokes::SideBc s;
+  s.segments = {{-1e300, 1e300, t, v}};
+  return s;
+}
+
+sim::Case base_case(double L, double H, int nx, int ny, bool periodic) {
+  sim::Case c;
+  c.name = "test";
+  c.length = L, c.height = H, c.nx = nx, c.ny = ny, c.periodic_x = periodic;
+  c.fluid = rheology::Newtonian{1.0};
+  c.time.end = 0;
+  c.output.fields = c.output.figures = false;
+  c.particles.given = true;
+  return c;
+}
+
+sim::ParticleSpec disk(double x, double y, double R) {
+  sim::ParticleSpec p;
+  p.x = x, p.y = y, p.radius = R;
+  return p;
+}
+
+sim::State solve(const sim::Case& c) {
+  sim::Simulation s(c);
+  s.run({});
+  return s.state();
+}
+
+// Couette cell: bottom at −γ̇H/2, top at +γ̇H/2, periodic in x: u = γ̇ (y − H/2).
+sim::Case shear_case(int n, double R, int m = 0) {
+  auto c = base_case(2.0, 1.0, 2 * n, n, true);
+  c.boundaries.bottom = side(BcType::velocity, {-0.5, 0});
+  c.boundaries.top = side(BcType::velocity, {0.5, 0});
+  c.particles.list = {disk(1.0, 0.5, R)};
+  if (m) c.particles.collocation_points = m;
+  return c;
+}
+
+// Traction σ·n integrated on a circle of radius rc around (x0, y0): force and torque.
+std::array<double, 3> contour_load(const sim::Case& c, const sim::State& s, double x0, double y0, double rc) {
+  const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x);
+  const int n = 720;
+  std::array<double, 3> F{0, 0, 0};
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * M_PI * (k + 0.5) / n, nx = std::cos(a), ny = std::sin(a);
+    const double x = x0 + rc * nx, y = y0 + rc * ny;
+    const auto v = stokes::evaluate(g, s.flow, g.wrap_x(x), y);
+    const double eta = 1.0;  // Newtonian test fluid
+    const double sxx = -v.p + 2 * eta * v.dudx, syy = -v.p + 2 * eta * v.dvdy, sxy = eta * (v.dudy + v.dvdx);
+    const double tx = sxx * nx + sxy * ny, ty = sxy * nx + syy * ny;
+    const double ds = 2 * M_PI * rc / n;
+    F[0] += tx * ds, F[1] += ty * ds;
+    F[2] += ((x - x0) * ty - (y - y0) * tx) * ds;
+  }
+  return F;
+}
+
+}  // namespace
+
+// ω = −γ̇/2 exactly in unbounded shear; between the walls of the cell the deviation is a
+// confinement effect δ = 1 + 2ω/γ̇ ≈ c (R/H)² (measured c ≈ 2.25 at R/H = 0.025 … 0.1, independent
+// of h). The test requires δ < 3 (R/H)² and the quadratic scaling: δ(0.1)/δ(0.05) = 4 ± 0.5.
+TEST(ParticleVerification, FreeDiskInSimpleShearTurnsAtHalfTheShearRate) {
+  std::array<double, 2> dev{};
+  int k = 0;
+  for (double R : {0.05, 0.1}) {
+    std::vector<double> om;
+    for (int n : {20, 40}) {
+      const auto s = solve(shear_case(n, R));
+      const auto& P = s.particles;
+      std::printf("R/H = %.2f, h = 1/%d: omega = %.6f, 1 + 2 omega = %.5f, U = (%.1e, %.1e)\n", R, n, P.omega[0],
+                  1 + 2 * P.omega[0], P.u[0], P.v[0]);
+      EXPECT_LT(std::abs(1 + 2 * P.omega[0]), 3 * R * R);
+      // centrosymmetric set-up: the disk moves with the local fluid (at rest) to round-off
+      EXPECT_LT(std::abs(P.u[0]), 1e-10);
+      EXPECT_LT(std::abs(P.v[0]), 1e-10);
+      om.push_back(P.omega[0]);
+    }
+    EXPECT_LT(std::abs(om[1] - om[0]), 2e-3);  // h-converged to 0.2 % of γ̇/2
+    dev[k++] = 1 + 2 * om[1];
+  }
+  EXPECT_NEAR(dev[1] / dev[0], 4.0, 0.5);
+}
+
+TEST(ParticleVerification, DisksInPlugFlowMoveWithItAndDisturbNothing) {
+  auto c = base_case(2.0, 1.0, 40, 20, false);
+  const std::array<double, 2> U{1.0, 0.3};
+  c.boundaries.bottom = c.boundaries.top = c.boundaries.left = c.boundaries.right = side(BcType::velocity, U);
+  c.particles.list = {disk(0.6, 0.4, 0.1), disk(1.3, 0.55, 0.08), disk(1.6, 0.3, 0.05)};
+  const auto s = solve(c);
+  for (int i = 0; i < s.particles.size(); ++i) {
+    EXPECT_NEAR(s.particles.u[i], U[0], 1e-10);
+    EXPECT_NEAR(s.particles.v[i], U[1], 1e-10);
+    EXPECT_NEAR(s.particles.omega[i], 0.0, 1e-10);
+  }
+  double worst = 0;
+  for (std::size_t k = 0; k < s.flow.velocity.size(); ++k)
+    worst = std::max(worst, std::abs(s.flow.velocity[k] - U[k % 2]));
+  EXPECT_LT(worst, 1e-10);
+}
+
+TEST(ParticleVerification, DiskOnPoiseuilleCentreLineDoesNotTurnAndLags) {
+  auto c = base_case(2.0, 1.0, 40, 20, true);
+  c.boundaries.bottom = c.boundaries.top = side(BcType::no_slip);
+  c.body_force = {8.0, 0};  // u = 4 y (1 − y), centre speed 1
+  c.particles.list = {disk(1.0, 0.5, 0.1)};
+  const auto s = solve(c);
+  const auto& P = s.particles;
+  std::printf("Poiseuille centre line: U = %.6f (centre speed 1), V = %.1e, omega = %.1e\n", P.u[0], P.v[0],
+              P.omega[0]);
+  EXPECT_LT(std::abs(P.omega[0]), 1e-10);
+  EXPECT_LT(std::abs(P.v[0]), 1e-10);
+  EXPECT_LT(P.u[0], 1.0);
+  EXPECT_GT(P.u[0], 0.9);  // the lag is set by the curvature over the disk: O((R/H)²)
+}
+
+TEST(ParticleVerification, MirrorImageDisksMoveSymmetrically) {
+  auto c = base_case(2.0, 1.0, 40, 20, true);
+  c.boundaries.bottom = c.boundaries.top = side(BcType::no_slip);
+  c.body_force = {8.0, 0};
+  c.particles.list = {disk(0.83, 0.5 - 0.21, 0.08), disk(0.83, 0.5 + 0.21, 0.08)};
+  const auto s = solve(c);
+  const auto& P = s.particles;
+  EXPECT_NEAR(P.u[0], P.u[1], 1e-10);
+  EXPECT_NEAR(P.v[0], -P.v[1], 1e-10);
+  EXPECT_NEAR(P.omega[0], -P.omega[1], 1e-10);
+  EXPECT_LT(P.omega[0], 0);  // below the centre line du/dy > 0: ω ≈ −(du/dy)/2 < 0
+}
+
+// A disk of radius R turning at ω at the centre of a closed square box of half-width a: the
+// torque of the fluid on it is T = −4πηR²ω / (1 − (R/b)²) for a concentric circular container of
+// radius b (Landau & Lifshitz, Fluid Mechanics §18, rotating cylinders); the square lies between
+// the inscribed b = a and circumscribed b = √2 a circles, so with R/a = 0.1 the exact torque lies
+// within [−4πηR²ω/(1 − 0.01), −4πηR²ω/(1 − 0.005)]. The computed torque converges into that band.
+TEST(ParticleVerification, PrescribedRotatingDiskTorque) {
+  const double R = 0.1, a = 1.0, om = 1.0;
+  const double t_in = -4 * M_PI * R * R * om / (1 - 0.01), t_out = -4 * M_PI * R * R * om / (1 - 0.005);
+  std::vector<double> err;
+  for (int n : {20, 40, 80}) {
+    auto c = base_case(2 * a, 2 * a, n, n, false);
+    c.boundaries.bottom = c.boundaries.top = c.boundaries.left = c.boundaries.right = side(BcType::no_slip);
+    auto p = disk(a, a, R);
+    p.motion = sim::Motion::prescribed;
+    p.omega = om;
+    c.particles.list = {p};
+    const auto s = solve(c);
+    const double T = s.particles.torque[0];
+    const double mid = 0.5 * (t_in + t_out);
+    std::printf("h = %.4f (R/h = %.1f), M = %d: torque = %.6f, band [%.6f, %.6f], F = (%.1e, %.1e)\n", 2 * a / n,
+                R * n / (2 * a), s.particles.n_points[0], T, t_in, t_out, s.particles.fx[0], s.particles.fy[0]);
+    err.push_back(std::abs(T - mid) / std::abs(mid));
+    EXPECT_LT(std::abs(s.particles.fx[0]), 1e-10);
+  }
+  // measured 11.6 %, 6.9 %, 3.3 %: first order in h, as the collocated ring acts as a disk of
+  // radius R + O(h)
+  EXPECT_GT(std::log2(err[1] / err[2]), 0.7);
+  EXPECT_LT(err[2], 0.05);
+}
+
+TEST(ParticleVerification, TowedDiskFeelsDragAgainstItsMotion) {
+  auto c = base_case(2.0, 2.0, 40, 40, false);
+  c.boundaries.bottom = c.boundaries.top = c.boundaries.left = c.boundaries.right = side(BcType::no_slip);
+  auto p = disk(1.0, 1.0, 0.1);
+  p.motion = sim::Motion::prescribed;
+  p.velocity = {1.0, 0};
+  c.particles.list = {p};
+  const auto s = solve(c);
+  EXPECT_LT(s.particles.fx[0], 0);  // SPEC §1 sign check
+  EXPECT_NEAR(s.particles.fy[0], 0, 1e-10);
+  EXPECT_NEAR(s.particles.torque[0], 0, 1e-10);
+}
+
+// Force-freeness independent of the multipliers: the traction on circles outside the ring.
+TEST(ParticleVerification, FreeDiskIsForceAndTorqueFreeOnAContour) {
+  std::vector<double> worst;
+  for (int n : {20, 40}) {
+    auto c = base_case(2.0, 1.0, 2 * n, n, true);
+    c.boundaries.bottom = side(BcType::no_slip);
+    c.boundaries.top = side(BcType::velocity, {1.0, 0});
+    c.particles.list = {disk(0.93, 0.41, 0.1)};
+    const auto s = solve(c);
+    double w = 0;
+    for (double rc : {1.5, 2.0}) {
+      const auto F = contour_load(c, s, s.particles.x[0], s.particles.y[0], rc * 0.1);
+      // scale: the load on a fixed disk in this flow, 4πηRγ̇-ish ~ η γ̇ (2πR)
+      w = std::max({w, std::abs(F[0]), std::abs(F[1]), std::abs(F[2]) / 0.1});
+    }
+    std::printf("h = 1/%d: contour |F|, |T|/R <= %.2e (scale 2 pi R eta gamma = %.3f)\n", n, w, 2 * M_PI * 0.1);
+    worst.push_back(w);
+  }
+  // measured 8.3e-3, 1.7e-3 (and 2.5e-4 at h = 1/80): 1 % of the load scale at h = 1/40
+  EXPECT_LT(worst[1], 0.5 * worst[0]);
+  EXPECT_LT(worst[1], 0.01 * 2 * M_PI * 0.1);
+}
