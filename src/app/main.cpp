@@ -1,2 +1,102 @@
 // moldfill: direct simulation of mold filling by particle-laden polymer melts.
-int main() { return 0; }
+//
+//   moldfill run [CASE] [-o OUTDIR] [--set key.path=value ...] [--restart CHECKPOINT] [--threads N]
+//                [--overwrite] [--quiet]
+//   moldfill check CASE
+//   moldfill cases
+//   moldfill analyze OUTDIR [--compare OTHER_OUTDIR]
+//   moldfill figures OUTDIR [--compare OTHER_OUTDIR]
+//
+// The command line is fixed by SPEC §5. Errors are caught once here: "error: <message>", exit 1.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/run.h"
+#include "io/case_file.h"
+#include "moldfill/version.h"
+
+namespace {
+
+int run_main(int argc, char** argv) {
+  CLI::App app{"moldfill: 2D mold filling by a particle-laden polymer melt (inertia-free Stokes flow)"};
+  app.set_version_flag("--version", std::string(moldfill::version) + " (" + moldfill::git_commit + ")");
+  app.require_subcommand(1);
+
+  // run
+  auto* run = app.add_subcommand("run", "run a case (a YAML file or a built-in case name)");
+  std::string run_case_arg = "quick";
+  std::vector<std::string> sets;
+  moldfill::app::RunOptions opt;
+  std::string restart;
+  run->add_option("CASE", run_case_arg, "YAML case file or built-in case name (see `moldfill cases`)")
+      ->capture_default_str();
+  run->add_option("-o,--outdir", opt.outdir, "output directory (default: out/<case name>)");
+  run->add_option("--set", sets, "override a case key: --set key.path=value (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  run->add_option("--restart", restart, "continue from a checkpoint file")->check(CLI::ExistingPath);
+  run->add_option("--threads", opt.threads, "total thread count (>= 1)")
+      ->check(CLI::Range(1, 1 << 16))
+      ->capture_default_str();
+  run->add_flag("--overwrite", opt.overwrite, "replace an existing output directory");
+  run->add_flag("--quiet", opt.quiet, "print only errors");
+
+  // check
+  auto* check = app.add_subcommand("check", "validate a case and print it resolved");
+  std::string check_case_arg;
+  check->add_option("CASE", check_case_arg, "YAML case file or built-in case name")->required();
+
+  // cases
+  auto* cases = app.add_subcommand("cases", "list the built-in cases");
+
+  // analyze, figures
+  std::string outdir, compare;
+  auto* analyze = app.add_subcommand("analyze", "the paper's findings in numbers for a finished run");
+  auto* figures = app.add_subcommand("figures", "(re)draw the figures of a finished run");
+  for (auto* sub : {analyze, figures}) {
+    sub->add_option("OUTDIR", outdir, "output directory of a finished run")->required();
+    sub->add_option("--compare", compare, "a second run's output directory to overlay");
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (*run) {
+    const moldfill::sim::Case c = moldfill::io::load_case(run_case_arg, sets);
+    if (opt.outdir.empty()) opt.outdir = "out/" + c.name;
+    if (!restart.empty()) opt.restart = restart;
+    return moldfill::app::run_case(c, opt);
+  }
+  if (*check) {
+    std::cout << moldfill::io::dump_case(moldfill::io::load_case(check_case_arg));
+    return 0;
+  }
+  if (*cases) {
+    const auto list = moldfill::io::builtin_cases();
+    std::size_t width = 0;
+    for (const auto& b : list) width = std::max(width, b.name.size());
+    for (const auto& b : list)
+      std::cout << b.name << std::string(width + 2 - b.name.size(), ' ') << b.description << "\n";
+    return 0;
+  }
+  std::cerr << (*analyze ? "analyze" : "figures") << ": not yet available\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

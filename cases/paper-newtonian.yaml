@@ -1,0 +1,21 @@
+# description: the paper's Newtonian filling case (SPEC 3): L = 10, 400 x 40, 9 sets of 50 particles, t = 8
+name: paper-newtonian
+domain: {length: 10, height: 1, periodic_x: false}
+mesh: {nx: 400, ny: 40}
+fluid: {model: newtonian, viscosity: 1}
+air: {viscosity: 1.0e-3}
+filling: {inlet_velocity: 1, buffer_length: 1, initial_fill_length: 1, dry_walls: traction_free}
+particles:
+  radius: 0.025
+  collocation_points: 16
+  injection: {per_set: 50, interval: 1, until: 8, seed: 1, same_pattern: true, min_gap: 0.005, on_overlap: skip}
+  repulsion: {enabled: false}
+time: {dt: 0.0025, end: 8}
+solver: {linear: auto, picard_tol: 1.0e-6, picard_max_iter: 50, reuse: auto}
+output:
+  interval: 0.25
+  fields: true
+  figures: true
+  checkpoint_interval: 1
+  probes: [[5, 0.5], [5, 0.25]]
+  lines: [{from: [5, 0], to: [5, 1], n: 41}]

@@ -1,0 +1,4 @@
+# expect: mesh.nx: duplicate key
+domain: {length: 4, height: 1}
+mesh: {nx: 8, ny: 4, nx: 9}
+fluid: {model: newtonian, viscosity: 1}

@@ -1,0 +1,3 @@
+# expect: (top level): expected a mapping
+- just
+- a list

@@ -1,0 +1,123 @@
+// The command line against tests/bad_cases/*.yaml: `moldfill check FILE` must fail with the message
+// that each file's first line announces (`# expect: <substring of stderr>`); and a few commands that
+// must succeed.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs the moldfill binary with the given arguments (each single-quoted for the shell).
+Result run_moldfill(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const fs::path dir = fs::path(testing::TempDir()) / ("moldfill_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
+  const fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
+  std::string cmd = "'" + std::string(MOLDFILL_BINARY) + "'";
+  for (const auto& a : args) cmd += " '" + a + "'";
+  cmd += " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::vector<fs::path> bad_cases() {
+  std::vector<fs::path> files;
+  const fs::path dir = fs::path(MOLDFILL_SOURCE_DIR) / "tests" / "bad_cases";
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class BadCase : public testing::TestWithParam<fs::path> {};
+
+}  // namespace
+
+TEST_P(BadCase, CheckFailsWithTheExpectedMessage) {
+  const fs::path file = GetParam();
+  std::ifstream in(file);
+  std::string first;
+  std::getline(in, first);
+  const std::string tag = "# expect: ";
+  ASSERT_EQ(first.rfind(tag, 0), 0u) << file << ": the first line must be '# expect: <message substring>'";
+  const std::string expected = first.substr(tag.size());
+  ASSERT_FALSE(expected.empty());
+  const Result r = run_moldfill({"check", file.string()});
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(expected), std::string::npos) << "expected: " << expected << "\nstderr: " << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, BadCase, testing::ValuesIn(bad_cases()),
+                         [](const testing::TestParamInfo<fs::path>& info) {
+                           std::string name = info.param.stem().string();
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(BadCaseSet, HasAtLeastTwelveFiles) { EXPECT_GE(bad_cases().size(), 12u); }
+
+TEST(CaseCli, CheckValidCasesExitsZeroAndPrintsTheResolvedCase) {
+  const Result q = run_moldfill({"check", "quick"});
+  EXPECT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_NE(q.out.find("name: quick"), std::string::npos) << q.out;
+  EXPECT_TRUE(q.err.empty()) << q.err;
+  for (const auto& e : fs::directory_iterator(fs::path(MOLDFILL_SOURCE_DIR) / "cases")) {
+    if (e.path().extension() != ".yaml") continue;
+    const Result r = run_moldfill({"check", e.path().string()});
+    EXPECT_EQ(r.exit_code, 0) << e.path() << ": " << r.err;
+  }
+}
+
+TEST(CaseCli, CasesListsTheBuiltinCases) {
+  const Result r = run_moldfill({"cases"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* name : {"quick", "paper-newtonian", "paper-carreau"})
+    EXPECT_NE(r.out.find(std::string(name) + " "), std::string::npos) << name << "\n" << r.out;
+}
+
+TEST(CaseCli, CommandLineErrors) {
+  EXPECT_NE(run_moldfill({}).exit_code, 0);
+  EXPECT_NE(run_moldfill({"run", "quick", "--threads", "0"}).exit_code, 0);
+  EXPECT_NE(run_moldfill({"check"}).exit_code, 0);
+  EXPECT_NE(run_moldfill({"frobnicate"}).exit_code, 0);
+  const Result bad_set = run_moldfill({"run", "--set", "mesh.nz=3", "quick"});
+  EXPECT_NE(bad_set.exit_code, 0);
+  EXPECT_NE(bad_set.err.find("error: builtin:quick: mesh.nz: unknown key"), std::string::npos) << bad_set.err;
+  const Result missing = run_moldfill({"check", "no-such-case"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("error: 'no-such-case' is neither a built-in case"), std::string::npos)
+      << missing.err;
+  EXPECT_EQ(run_moldfill({"analyze", "out/x"}).exit_code, 2);
+  EXPECT_EQ(run_moldfill({"figures", "out/x", "--compare", "out/y"}).exit_code, 2);
+}
