@@ -207,3 +207,65 @@ TEST(ParticleVerification, FreeDiskIsForceAndTorqueFreeOnAContour) {
   EXPECT_LT(worst[1], 0.5 * worst[0]);
   EXPECT_LT(worst[1], 0.01 * 2 * M_PI * 0.1);
 }
+
+namespace {
+struct Recorder : sim::Observer {
+  std::vector<sim::StepStats> steps;
+  std::vector<particles::ParticleSet> states;
+  void on_output(const sim::State& s) override { states.push_back(s.particles); }
+  void on_step(const sim::StepStats& st) override { steps.push_back(st); }
+};
+}  // namespace
+
+// Two free disks carried towards each other by a shear flow, placed point-symmetrically about
+// the cell's centre: the gap closes below one element, the run goes on, the rank rule drops what
+// it must, and the motion stays point-symmetric (U₁ = −U₂, ω₁ = ω₂) to round-off.
+TEST(ParticleVerification, NearContactInShearKeepsRunningAndSymmetric) {
+  auto c = shear_case(20, 0.1);  // h = 0.05, R = 2h
+  c.particles.list = {disk(0.75, 0.555, 0.1), disk(1.25, 0.445, 0.1)};
+  c.time.dt = 0.05;
+  c.time.end = 6.0;
+  c.output.interval = 0.05;
+  sim::Simulation s(c);
+  Recorder rec;
+  s.run({&rec});
+  double min_gap = 1e9, worst_asym = 0;
+  long dropped = 0;
+  for (const auto& P : rec.states) {
+    const double gap = std::hypot(P.x[1] - P.x[0], P.y[1] - P.y[0]) - 0.2;
+    min_gap = std::min(min_gap, gap);
+    worst_asym = std::max({worst_asym, std::abs(P.u[0] + P.u[1]), std::abs(P.v[0] + P.v[1]),
+                           std::abs(P.omega[0] - P.omega[1])});
+    for (int i = 0; i < 2; ++i) {
+      ASSERT_TRUE(std::isfinite(P.u[i]) && std::isfinite(P.v[i]) && std::isfinite(P.omega[i]));
+      EXPECT_LT(std::abs(P.u[i]), 1.0);
+    }
+  }
+  for (const auto& st : rec.steps) dropped += st.dropped_points;
+  std::printf("near contact: min gap %.4f (h = 0.05), dropped points over the run %ld, asymmetry %.1e\n", min_gap,
+              dropped, worst_asym);
+  EXPECT_LT(min_gap, 0.05);
+  EXPECT_LT(worst_asym, 1e-9);
+  EXPECT_EQ(static_cast<int>(rec.states.size()), 121);
+}
+
+// Convergence of a free disk's velocity with h: a disk off the centre line of Poiseuille flow.
+TEST(ParticleVerification, FreeDiskVelocityConvergesWithRefinement) {
+  std::vector<std::array<double, 3>> v;
+  for (int n : {10, 20, 40}) {
+    auto c = base_case(2.0, 1.0, 2 * n, n, true);
+    c.boundaries.bottom = c.boundaries.top = side(BcType::no_slip);
+    c.body_force = {8.0, 0};
+    c.particles.list = {disk(1.0, 0.3, 0.1)};
+    c.particles.collocation_points = 16;
+    const auto s = solve(c);
+    v.push_back({s.particles.u[0], s.particles.v[0], s.particles.omega[0]});
+    std::printf("h = 1/%d: U = %.6f, V = %.2e, omega = %.6f\n", n, v.back()[0], v.back()[1], v.back()[2]);
+  }
+  const double d1 = std::abs(v[1][0] - v[0][0]), d2 = std::abs(v[2][0] - v[1][0]);
+  const double w1 = std::abs(v[1][2] - v[0][2]), w2 = std::abs(v[2][2] - v[1][2]);
+  std::printf("successive differences: U %.2e %.2e (rate %.2f), omega %.2e %.2e (rate %.2f)\n", d1, d2,
+              std::log2(d1 / d2), w1, w2, std::log2(w1 / w2));
+  EXPECT_LT(d2, d1);
+  EXPECT_LT(w2, w1);
+}
