@@ -1,6 +1,7 @@
 // The command line against tests/bad_cases/*.yaml: `moldfill check FILE` must fail with the message
 // that each file's first line announces (`# expect: <substring of stderr>`); and a few commands that
 // must succeed.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,13 +34,14 @@ std::string slurp(const fs::path& p) {
 /// Runs the moldfill binary with the given arguments (each single-quoted for the shell).
 Result run_moldfill(const std::vector<std::string>& args) {
   static int counter = 0;
-  const fs::path dir = fs::path(testing::TempDir()) / ("moldfill_cli_" + std::to_string(::getpid()));
+  // fmt::format rather than string operator+: g++ 12 -O2 gives a false -Wrestrict on the latter
+  const fs::path dir = fs::path(testing::TempDir()) / fmt::format("moldfill_cli_{}", ::getpid());
   fs::create_directories(dir);
-  const fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
-  const fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
-  std::string cmd = "'" + std::string(MOLDFILL_BINARY) + "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const fs::path out = dir / fmt::format("out{}.txt", counter);
+  const fs::path err = dir / fmt::format("err{}.txt", counter++);
+  std::string cmd = fmt::format("'{}'", MOLDFILL_BINARY);
+  for (const auto& a : args) cmd += fmt::format(" '{}'", a);
+  cmd += fmt::format(" >'{}' 2>'{}'", out.string(), err.string());
   const int status = std::system(cmd.c_str());
   Result r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
