@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "fe/Elements.h"
+#include "io/figures.h"
+#include "io/particles_output.h"
 #include "rheology/Viscosity.h"
 #include "stokes/Solution.h"
 
@@ -144,7 +146,10 @@ OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::stri
       log_csv_((fs::path(outdir_) / "log.csv").string(), split_columns(log_columns), append),
       front_csv_((fs::path(outdir_) / "front.csv").string(), split_columns(front_columns), append),
       fields_pvd_((fs::path(outdir_) / "fields.pvd").string(), append),
-      started_(std::chrono::steady_clock::now()) {
+      started_(std::chrono::steady_clock::now()),
+      append_(append),
+      particles_csv_((fs::path(outdir_) / "particles.csv").string(), split_columns(particle_columns), append),
+      particles_pvd_((fs::path(outdir_) / "particles.pvd").string(), append) {
   summary_.case_name = c.name;
   summary_.resolved_case = std::move(resolved_case);
   if (c.output.fields) fs::create_directories(fs::path(outdir_) / "fields");
@@ -166,6 +171,7 @@ void OutputWriter::on_output(const sim::State& s) {
     write_fields_vtu((fs::path(outdir_) / rel).string(), case_, grid_, s);
     fields_pvd_.add(s.t, rel);
   }
+  write_particles_and_figure_data(s);
 }
 
 void OutputWriter::on_step(const sim::StepStats& st) {
@@ -182,6 +188,52 @@ void OutputWriter::on_finish(const sim::State& s, const std::vector<sim::StepSta
   if (!summary_.wall_time)
     summary_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   write_summary((fs::path(outdir_) / "summary.json").string(), summary_);
+  particles_csv_.flush();
+  if (contours_csv_) contours_csv_->flush();
+  if (case_.output.figures) draw_figures();
+}
+
+// --- particles and figures -------------------------------------------------------------------
+
+void OutputWriter::write_particles_and_figure_data(const sim::State& s) {
+  write_particle_rows(particles_csv_, s.t, s.particles);
+  particles_csv_.flush();
+  if (case_.output.fields && (case_.particles.given || s.particles.size() > 0)) {
+    char name[48];
+    std::snprintf(name, sizeof name, "particles_%06d.vtp", s.step);
+    const std::string rel = std::string("particles/") + name;
+    fs::create_directories(fs::path(outdir_) / "particles");
+    write_particles_vtp((fs::path(outdir_) / rel).string(), case_.name, s.t, s.step, s.particles);
+    particles_pvd_.add(s.t, rel);
+  }
+  if (s.flow.velocity.size() != 2 * static_cast<std::size_t>(grid_.n_q2_nodes())) return;  // nothing solved
+  const fs::path figdir = fs::path(outdir_) / "figures";
+  fs::create_directories(figdir);
+  const NodalFields f = nodal_fields(case_, grid_, s);
+  if (!contours_csv_) {
+    const std::string path = (figdir / "front_contours.csv").string();
+    // a restart redoes the outputs from its time on
+    if (append_) drop_csv_rows_from(path, 0, s.t - 1e-9 * std::max(1.0, std::abs(s.t)));
+    contours_csv_.emplace(path, std::vector<std::string>{"t", "x0", "y0", "x1", "y1"}, append_);
+  }
+  if (!f.phi.empty())
+    for (const auto& sg : level_contour(f.phi, f.n_cols, f.n_rows, 0.5 * grid_.hx(), 0.5 * grid_.hy()))
+      contours_csv_->row({s.t, sg.x0, sg.y0, sg.x1, sg.y1});
+  contours_csv_->flush();
+  const double U = case_.filling ? case_.filling->inlet_velocity : 0.0;
+  write_field_snapshot((figdir / "last_state.bin").string(),
+                       field_snapshot(f, s.t, s.step, grid_.length(), grid_.height(), U, s.particles));
+}
+
+void OutputWriter::draw_figures() noexcept {
+  // the figures are drawn from the files just written, as `moldfill figures` does; a failure here
+  // must not fail a finished run
+  try {
+    const RunData d = load_run(outdir_, figure_run_info(case_));
+    draw_run_figures(d, (fs::path(outdir_) / "figures").string());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "warning: figures of %s not drawn: %s\n", outdir_.c_str(), e.what());
+  }
 }
 
 }  // namespace moldfill::io

@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,17 @@ class OutputWriter : public sim::Observer {
   PvdCollection fields_pvd_;
   SummaryData summary_;
   std::chrono::steady_clock::time_point started_;
+
+  // --- particles and figures (io/particles_output.h, io/figures.h) ----------------------------
+  // particles.csv at every output; particles.pvd + particles/*.vtp with output.fields when the
+  // case has particles; figures/front_contours.csv and figures/last_state.bin (the figures' data)
+  // at every output; figures/*.png at the end when output.figures is true.
+  void write_particles_and_figure_data(const sim::State& s);
+  void draw_figures() noexcept;
+  bool append_ = false;
+  CsvWriter particles_csv_;
+  PvdCollection particles_pvd_;
+  std::optional<CsvWriter> contours_csv_;  // opened at the first output (trimmed on a restart)
 };
 
 }  // namespace moldfill::io
