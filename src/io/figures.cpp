@@ -645,7 +645,7 @@ Strip strip(double xrange, double height, double max_ph) {
 
 // --- particles_by_set ------------------------------------------------------------------------
 
-constexpr double kPbsTop = 200, kPbsGap = 80, kPbsBottom = 150;
+constexpr double kPbsTop = 150, kPbsGap = 80, kPbsBottom = 160;  // the legend goes below the panels
 
 std::vector<Axes> pbs_layout(const FigureRunInfo& info, int n_panels) {
   const Strip st = strip(info.length, info.height, std::max(150.0, 2400.0 / std::max(1, n_panels)));
@@ -668,7 +668,9 @@ struct LegendItem {
   std::array<double, 3> colour;
   int kind = 0;  // 0 disc, 1 line, 2 dashed line, 3 dotted line, 4 swatch
 };
-double legend_row(cairo_t* cr, double x, double y, const std::vector<LegendItem>& items, double right) {
+/// Returns the y of the last line; with draw false only measures.
+double legend_row(cairo_t* cr, double x, double y, const std::vector<LegendItem>& items, double right,
+                  bool draw = true) {
   font(cr, kTick);
   const double x_start = x;
   for (const auto& it : items) {
@@ -676,6 +678,10 @@ double legend_row(cairo_t* cr, double x, double y, const std::vector<LegendItem>
     if (x + w > right && x > x_start) {
       x = x_start;
       y += kTick * 1.6;
+    }
+    if (!draw) {
+      x += w;
+      continue;
     }
     rgb(cr, it.colour);
     if (it.kind == 0) {
@@ -722,11 +728,6 @@ void draw_particles_by_set(const std::string& png, const FigureRunInfo& info,
                            const std::vector<ParticlePanel>& panels) {
   const int n = std::max<int>(1, panels.size());
   const auto axes = pbs_layout(info, n);
-  const int height = static_cast<int>(std::ceil(axes.back().py + axes.back().ph + kPbsBottom));
-  Canvas cv(kWidth, height);
-  cairo_t* cr = cv.cr();
-  title(cr, info.name + ": particles coloured by set, flow front \xCF\x86 = 0.5");
-
   int max_set = 0;
   for (const auto& p : panels)
     for (const auto& d : p.discs) max_set = std::max(max_set, d.set);
@@ -738,7 +739,19 @@ void draw_particles_by_set(const std::string& png, const FigureRunInfo& info,
   }
   legend.push_back({"flow front", {0, 0, 0}, 1});
   if (info.filling) legend.push_back({"buffer zone", {0.93, 0.93, 0.93}, 4});
-  legend_row(cr, kLeft, 120, legend, kWidth - kRight);
+  const double legend_y = axes.back().py + axes.back().ph + kPbsBottom;
+  double legend_end;
+  {
+    cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
+    cairo_t* m = cairo_create(scratch);
+    legend_end = legend_row(m, kLeft, legend_y, legend, kWidth - kRight, false);
+    cairo_destroy(m);
+    cairo_surface_destroy(scratch);
+  }
+  Canvas cv(kWidth, static_cast<int>(std::ceil(legend_end + 50)));
+  cairo_t* cr = cv.cr();
+  title(cr, info.name + ": particles coloured by set, flow front \xCF\x86 = 0.5");
+  legend_row(cr, kLeft, legend_y, legend, kWidth - kRight);
 
   for (int k = 0; k < static_cast<int>(panels.size()); ++k) {
     const Axes& a = axes[k];
