@@ -88,3 +88,7 @@ target_link_libraries(moldfill_tests PRIVATE moldfill_lib GTest::gtest_main)
 target_compile_definitions(moldfill_tests PRIVATE MOLDFILL_BINARY="$<TARGET_FILE:moldfill>")
 add_dependencies(moldfill_tests moldfill)
 gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# Benchmarks (make bench), never part of ctest.
+add_executable(solver_orderings bench/solver_orderings.cpp)
+target_link_libraries(solver_orderings PRIVATE moldfill_lib)

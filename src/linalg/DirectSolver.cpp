@@ -22,7 +22,7 @@ double now() {
 // the plain AMD ordering (ICNTL(7)=0, ICNTL(12)=1) 0.14 s with a similar factorization time.
 class MumpsSolver final : public DirectSolver {
  public:
-  MumpsSolver() {
+  explicit MumpsSolver(int ordering) {
     id_.comm_fortran = -987654;  // USE_COMM_WORLD of the sequential MPI stub
     id_.par = 1;
     id_.sym = 2;
@@ -33,7 +33,7 @@ class MumpsSolver final : public DirectSolver {
     icntl(2) = -1;
     icntl(3) = -1;
     icntl(4) = 0;
-    icntl(7) = 0;    // AMD
+    icntl(7) = ordering >= 0 ? ordering : 0;  // AMD by default
     icntl(12) = 1;   // usual ordering, no compression/matching
     icntl(14) = 60;  // workspace relaxation (%): delayed pivots of the zero-diagonal rows
   }
@@ -70,6 +70,7 @@ class MumpsSolver final : public DirectSolver {
     check("factorization");
     stats_.delayed_pivots = id_.infog[12];
     stats_.factor_flops = id_.rinfog[2];
+    stats_.factor_memory_mb = id_.infog[21];
     stats_.t_factorization += now() - t0;
     ++stats_.factorizations;
   }
@@ -184,9 +185,9 @@ class UmfpackSolver final : public DirectSolver {
 
 }  // namespace
 
-std::unique_ptr<DirectSolver> make_solver(Backend backend) {
+std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering) {
   if (backend == Backend::umfpack) return std::make_unique<UmfpackSolver>();
-  return std::make_unique<MumpsSolver>();
+  return std::make_unique<MumpsSolver>(mumps_ordering);
 }
 
 void set_thread_count(int n) { openblas_set_num_threads(n); }

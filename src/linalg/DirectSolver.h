@@ -18,6 +18,7 @@ struct SolverStats {
   double t_analysis = 0, t_factorization = 0, t_solve = 0;
   long delayed_pivots = 0;  // MUMPS INFOG(13), last factorization
   double factor_flops = 0;  // MUMPS RINFOG(3), last factorization
+  long factor_memory_mb = 0;  // MUMPS INFOG(22), last factorization
 };
 
 /// A symmetric system as a fixed-pattern part plus extra entries (row, col, value) in either
@@ -48,7 +49,8 @@ class DirectSolver {
 };
 
 enum class Backend { mumps, umfpack };
-std::unique_ptr<DirectSolver> make_solver(Backend backend);
+/// @param[in] mumps_ordering  MUMPS ICNTL(7) (0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 6 QAMD); −1: ours (AMD)
+std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering = -1);
 
 /// Caps every thread pool we link (OpenBLAS) at n threads.
 void set_thread_count(int n);

@@ -39,7 +39,17 @@ Simulation::Simulation(const Case& c)
   } else {
     state_.initial_volume = c.length * c.height;
   }
+  if (c.particles.injection)
+    inject_every_ = std::max(1, static_cast<int>(std::llround(c.particles.injection->interval / dt)));
+  if (c.output.checkpoint_interval && *c.output.checkpoint_interval > 0)
+    checkpoint_every_ = std::max(1, static_cast<int>(std::llround(*c.output.checkpoint_interval / dt)));
   add_initial_particles();
+}
+
+Simulation::Simulation(const Case& c, State restored) : Simulation(c) {
+  if (restored.phi.size() != state_.phi.size() || restored.wetted.size() != state_.wetted.size())
+    throw std::invalid_argument("restart: the checkpoint's fields do not match the case's mesh");
+  state_ = std::move(restored);
 }
 
 namespace {
@@ -54,7 +64,8 @@ void Simulation::add_initial_particles() {
   auto& P = state_.particles;
   for (const auto& s : pc.list) {
     const double R = s.radius.value_or(pc.radius);
-    P.add(next_id_++, 0, s.x, s.y, R, collocation_points(case_, grid_, R), s.motion, s.velocity, s.omega);
+    P.add(state_.injection.next_id++, 0, s.x, s.y, R, collocation_points(case_, grid_, R), s.motion,
+          s.velocity, s.omega);
   }
   if (pc.random) {
     const auto& r = *pc.random;
@@ -70,13 +81,12 @@ void Simulation::add_initial_particles() {
           throw std::invalid_argument("particles.random: a random particle at (" + std::to_string(xy[0]) +
                                       ", " + std::to_string(xy[1]) + ") overlaps listed particle " +
                                       std::to_string(P.id[i]));
-      P.add(next_id_++, 0, xy[0], xy[1], R, collocation_points(case_, grid_, R));
+      P.add(state_.injection.next_id++, 0, xy[0], xy[1], R, collocation_points(case_, grid_, R));
     }
   }
   if (pc.injection) {
     const auto& inj = *pc.injection;
-    injection_gen_.seed(inj.seed);
-    inject_every_ = std::max(1, static_cast<int>(std::llround(inj.interval / case_.time.dt)));
+    state_.injection.rng.seed(inj.seed);
     inject_set(1);  // the first set at t = 0
   }
 }
@@ -84,14 +94,14 @@ void Simulation::add_initial_particles() {
 void Simulation::inject_set(int set_number) {
   const auto& inj = *case_.particles.injection;
   const double R = case_.particles.radius, g = inj.min_gap;
-  if (pattern_.empty() || !inj.same_pattern) {
+  if (state_.injection.pattern.empty() || !inj.same_pattern) {
     const auto reg = particles::injection_region(case_.filling->buffer_length, case_.height, R, g);
-    pattern_ =
-        particles::place_random(inj.per_set, reg.x, reg.y, 2 * R + g, injection_gen_, "particles.injection");
+    state_.injection.pattern = particles::place_random(inj.per_set, reg.x, reg.y, 2 * R + g,
+                                                       state_.injection.rng, "particles.injection");
   }
   auto& P = state_.particles;
   const int n_before = P.size();
-  for (const auto& xy : pattern_) {
+  for (const auto& xy : state_.injection.pattern) {
     int clash = -1;
     for (int i = 0; i < n_before && clash < 0; ++i)
       if (std::hypot(P.x[i] - xy[0], P.y[i] - xy[1]) < P.radius[i] + R + g) clash = i;
@@ -102,12 +112,12 @@ void Simulation::inject_set(int set_number) {
                                  std::to_string(xy[0]) + ", " + std::to_string(xy[1]) +
                                  ") overlaps particle " + std::to_string(P.id[clash]) +
                                  " (particles.injection.on_overlap: error)");
-      ++totals_.skipped_injections;
+      ++state_.totals.skipped_injections;
       continue;
     }
-    P.add(next_id_++, set_number, xy[0], xy[1], R, collocation_points(case_, grid_, R));
+    P.add(state_.injection.next_id++, set_number, xy[0], xy[1], R, collocation_points(case_, grid_, R));
   }
-  n_sets_ = set_number;
+  state_.injection.n_sets = set_number;
 }
 
 stokes::RigidRings Simulation::build_rings() const {
@@ -169,7 +179,7 @@ void Simulation::remove_departed() {
     if (!out_x && !out_y) continue;
     if (out_x && !out_y && P.x[i] > case_.length && outlet_open) {
       P.remove(i);
-      ++totals_.particles_removed;
+      ++state_.totals.particles_removed;
       continue;
     }
     throw std::runtime_error("particle " + std::to_string(P.id[i]) +
@@ -217,18 +227,18 @@ void Simulation::solve_flow(StepStats& st) {
   st.wall_penetrations = contacts.wall_penetrations;
   st.points_outside = rr.points_outside;
   st.dropped_points = rr.dropped_points;
-  totals_.dropped_points_max = std::max(totals_.dropped_points_max, rr.dropped_points);
-  totals_.worst_overlap = std::max(totals_.worst_overlap, contacts.worst_overlap);
-  totals_.worst_penetration = std::max(totals_.worst_penetration, contacts.worst_penetration);
+  state_.totals.dropped_points_max = std::max(state_.totals.dropped_points_max, rr.dropped_points);
+  state_.totals.worst_overlap = std::max(state_.totals.worst_overlap, contacts.worst_overlap);
+  state_.totals.worst_penetration = std::max(state_.totals.worst_penetration, contacts.worst_penetration);
   st.picard_iterations = times.iterations;
   st.t_assembly += times.assembly;
   st.t_analysis += times.analysis;
   st.t_factorization += times.factorization;
   st.t_solve += times.solve;
-  totals_.picard_total += times.iterations;
-  totals_.picard_max = std::max(totals_.picard_max, times.iterations);
-  totals_.factorizations = stokes_.solver().stats().factorizations;
-  totals_.analyses = stokes_.solver().stats().analyses;
+  state_.totals.picard_total += times.iterations;
+  state_.totals.picard_max = std::max(state_.totals.picard_max, times.iterations);
+  state_.totals.factorizations = stokes_.solver().stats().factorizations;
+  state_.totals.analyses = stokes_.solver().stats().analyses;
 }
 
 void Simulation::update_front() {
@@ -249,16 +259,24 @@ void Simulation::update_front() {
   const auto [lo, hi] = concentration::phi_range(state_.phi);
   fr.phi_min = lo;
   fr.phi_max = hi;
-  totals_.phi_min = std::min(totals_.phi_min, lo);
-  totals_.phi_max = std::max(totals_.phi_max, hi);
+  state_.totals.phi_min = std::min(state_.totals.phi_min, lo);
+  state_.totals.phi_max = std::max(state_.totals.phi_max, hi);
 }
 
 void Simulation::run(const std::vector<Observer*>& observers) {
   for (auto* o : observers) o->on_start(state_);
   std::vector<StepStats> all;
   const double dt = case_.time.dt;
-  for (int n = state_.step;; ++n) {
+  const int first = state_.step;
+  for (int n = first;; ++n) {
     const double t0 = now();
+    // Checkpoint at the start of the step; every reuse of solver state across steps starts anew
+    // here, so a restarted run equals an uninterrupted one bit for bit (SPEC §2).
+    if (checkpoint_every_ > 0 && n % checkpoint_every_ == 0 && n < n_steps_) {
+      stokes_.reset_reuse();
+      if (n != first)
+        for (auto* o : observers) o->on_checkpoint(state_);
+    }
     StepStats st;
     st.step = n;
     st.t = state_.t;
@@ -282,7 +300,8 @@ void Simulation::run(const std::vector<Observer*>& observers) {
       const auto r = concentration::advance_concentration(*dg_, state_.phi, dt);
       state_.fluid_lost += r.fluid_lost;
       st.concentration_substeps = r.n_substeps;
-      totals_.max_concentration_substeps = std::max(totals_.max_concentration_substeps, r.n_substeps);
+      state_.totals.max_concentration_substeps =
+          std::max(state_.totals.max_concentration_substeps, r.n_substeps);
       st.t_concentration = now() - tc;
     }
     const double tp = now();
@@ -292,9 +311,9 @@ void Simulation::run(const std::vector<Observer*>& observers) {
     remove_departed();
     if (inject_every_ > 0 && (n + 1) % inject_every_ == 0 &&
         state_.t <= case_.particles.injection->until * (1 + 1e-9)) {  // 4
-      const long skipped = totals_.skipped_injections;
-      inject_set(n_sets_ + 1);
-      st.skipped_injections = static_cast<int>(totals_.skipped_injections - skipped);
+      const long skipped = state_.totals.skipped_injections;
+      inject_set(state_.injection.n_sets + 1);
+      st.skipped_injections = static_cast<int>(state_.totals.skipped_injections - skipped);
     }
     st.t_particles = now() - tp;
     st.seconds = now() - t0;

@@ -22,28 +22,16 @@
 
 namespace moldfill::sim {
 
-/// Run-wide totals for summary.json.
-struct RunTotals {
-  long picard_total = 0;
-  int picard_max = 0;
-  int factorizations = 0;
-  int analyses = 0;
-  int max_concentration_substeps = 1;
-  long skipped_injections = 0;
-  int particles_removed = 0;  // centres that left through the traction-free outlet
-  int dropped_points_max = 0;
-  double worst_overlap = 0, worst_penetration = 0;
-  double phi_min = 1, phi_max = 1;  // over every output time
-};
-
 class Simulation {
  public:
   explicit Simulation(const Case& c);
+  /// Continue from a checkpointed state (φ, particles with AB2 history, injection, totals, t, step).
+  Simulation(const Case& c, State restored);
 
   const Case& config() const { return case_; }
   const mesh::Grid& grid() const { return grid_; }
   const State& state() const { return state_; }
-  const RunTotals& totals() const { return totals_; }
+  const RunTotals& totals() const { return state_.totals; }
   /// Number of steps of the run (0 for a steady solve).
   int n_steps() const { return n_steps_; }
   /// Inlet flow rate Q = U h (0 without filling).
@@ -67,15 +55,12 @@ class Simulation {
   Case case_;
   mesh::Grid grid_;
   State state_;
-  RunTotals totals_;
   int n_steps_ = 0, output_every_ = 0;
   stokes::StokesSystem stokes_;
   std::unique_ptr<concentration::DgAdvection> dg_;
   concentration::BoundaryInflow inflow_;
   std::vector<int> bottom_nodes_, top_nodes_;  // Q2 wall-row nodes with x >= d (mold walls)
-  int next_id_ = 0, inject_every_ = 0, n_sets_ = 0;
-  std::mt19937_64 injection_gen_;
-  std::vector<std::array<double, 2>> pattern_;  // the injection pattern (same_pattern: drawn once)
+  int inject_every_ = 0, checkpoint_every_ = 0;
 };
 
 }  // namespace moldfill::sim

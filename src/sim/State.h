@@ -1,6 +1,8 @@
 // The state of a run: what a checkpoint holds and what observers read (const) at output times.
 #pragma once
 
+#include <array>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,28 @@ struct FrontDiagnostics {
   double front_x_center = 0;
   double front_x_wall = 0;
   double phi_min = 1, phi_max = 1;
+};
+
+/// Run-wide totals (summary.json), part of the state so that a restart continues them.
+struct RunTotals {
+  long picard_total = 0;
+  int picard_max = 0;
+  int factorizations = 0;
+  int analyses = 0;
+  int max_concentration_substeps = 1;
+  long skipped_injections = 0;
+  int particles_removed = 0;  // centres that left through the traction-free outlet
+  int dropped_points_max = 0;
+  double worst_overlap = 0, worst_penetration = 0;
+  double phi_min = 1, phi_max = 1;  // over every output time
+};
+
+/// Where the particle injection stands: the next id, the sets so far, the generator and pattern.
+struct InjectionState {
+  int next_id = 0;
+  int n_sets = 0;
+  std::mt19937_64 rng;
+  std::vector<std::array<double, 2>> pattern;  // same_pattern: drawn once
 };
 
 struct State {
@@ -34,6 +58,8 @@ struct State {
   double fluid_lost = 0;
   /// ∫φ at t = 0 (the "initial" of volume = initial + Q t − fluid_lost).
   double initial_volume = 0;
+  InjectionState injection;
+  RunTotals totals;
 };
 
 /// Timing and solver statistics of one step (one row of log.csv).
@@ -60,6 +86,8 @@ class Observer {
   virtual ~Observer() = default;
   /// Called once before the first step.
   virtual void on_start(const State&) {}
+  /// Called at checkpoint times, at the start of a step (before stage 0): the state to restart from.
+  virtual void on_checkpoint(const State&) {}
   /// Called at every output time with a consistent state (φ^n, X^n, u^n at t^n).
   virtual void on_output(const State&) {}
   /// Called after every step with its statistics.

@@ -14,10 +14,10 @@ double now() {
 constexpr int n_local = 21;  // 18 velocity (2a + c) + 3 pressure (18 + k)
 }  // namespace
 
-StokesSystem::StokesSystem(const mesh::Grid& grid, linalg::Backend backend)
+StokesSystem::StokesSystem(const mesh::Grid& grid, linalg::Backend backend, int mumps_ordering)
     : grid_(grid),
       backend_(backend),
-      solver_(linalg::make_solver(backend)),
+      solver_(linalg::make_solver(backend, mumps_ordering)),
       quad_(fe::gauss_square(n_quad_1d)) {
   const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
   const double detJ = 0.25 * grid.hx() * grid.hy();

@@ -46,7 +46,7 @@ struct SolveTimes {
 
 class StokesSystem {
  public:
-  StokesSystem(const mesh::Grid& grid, linalg::Backend backend);
+  StokesSystem(const mesh::Grid& grid, linalg::Backend backend, int mumps_ordering = -1);
 
   const mesh::Grid& grid() const { return grid_; }
   int n_velocity_dofs() const { return 2 * grid_.n_q2_nodes(); }
@@ -59,6 +59,8 @@ class StokesSystem {
                      SolveTimes& times, RigidRings* rings = nullptr);
 
   const linalg::DirectSolver& solver() const { return *solver_; }
+  /// Forget the symbolic analysis (and any other state reused across solves).
+  void reset_reuse() { analysed_ = false; }
 
  private:
   void build_pattern(bool with_nullspace);

@@ -1,0 +1,81 @@
+// Benchmark: analysis / factorization / solve of the paper-size augmented Stokes system for each
+// MUMPS ordering (and UMFPACK), fluid-only and with 450 particles. Not part of ctest.
+//   build/solver_orderings [nx ny n_particles]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "concentration/concentration.h"
+#include "particles/placement.h"
+#include "stokes/StokesSystem.h"
+
+using namespace moldfill;
+
+int main(int argc, char** argv) {
+  const int nx = argc > 1 ? std::atoi(argv[1]) : 400, ny = argc > 2 ? std::atoi(argv[2]) : 40;
+  const int n_part = argc > 3 ? std::atoi(argv[3]) : 450;
+  linalg::set_thread_count(2);
+  const mesh::Grid g(nx, ny, 10.0, 1.0);
+  stokes::Boundaries b;
+  b.left.segments = {{-1e300, 1e300, stokes::BcType::velocity, {1, 0}}};
+  b.right.segments = {{-1e300, 1e300, stokes::BcType::traction_free, {0, 0}}};
+  b.bottom.segments = {{-1e300, 1.0, stokes::BcType::velocity, {1, 0}}, {1.0, 1e300, stokes::BcType::wetting, {0, 0}}};
+  b.top = b.bottom;
+  std::vector<char> wetted(g.n_q2_nodes(), 0);
+  for (int I = 0; I < g.n_q2_cols(); ++I)
+    if (I * 0.5 * g.hx() < 9.0) wetted[g.q2_node(I, 0)] = wetted[g.q2_node(I, 2 * ny)] = 1;
+  const auto bc = stokes::make_constraints(g, b, stokes::DryWalls::traction_free, wetted);
+  const auto phi = concentration::project_initial_fill(g, 9.0);
+  const auto eta = stokes::quadrature_viscosity(g, rheology::Newtonian{1.0}, 1e-3, phi, {});
+  const double R = 0.025;
+  std::mt19937_64 gen(1);
+  const auto centres = particles::place_random(n_part, {1 + R, 9 - R}, {R + 0.005, 1 - R - 0.005}, 2 * R + 0.005, gen, "bench");
+  stokes::RigidRings rr;
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    stokes::Ring r;
+    r.first_point = static_cast<int>(rr.points.size());
+    r.n_points = 16;
+    rr.rings.push_back(r);
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * M_PI * k / 16;
+      stokes::RingPoint p;
+      p.rx = R * std::cos(a), p.ry = R * std::sin(a);
+      p.x = centres[i][0] + p.rx, p.y = centres[i][1] + p.ry;
+      p.particle = static_cast<int>(i);
+      rr.points.push_back(p);
+    }
+  }
+  stokes::drop_redundant_points(g, bc, rr);
+  std::printf("grid %d x %d, %d particles (%d points dropped)\n", nx, ny, n_part, rr.dropped_points);
+  std::printf("%-10s %10s %10s %10s %10s %10s %12s %8s\n", "ordering", "assembly", "analysis", "factor", "solve",
+              "GFlop", "delayed", "MB");
+  struct Variant {
+    const char* name;
+    linalg::Backend b;
+    int ord;
+  };
+  for (const Variant v : {Variant{"AMD", linalg::Backend::mumps, 0}, Variant{"AMF", linalg::Backend::mumps, 2},
+                          Variant{"SCOTCH", linalg::Backend::mumps, 3}, Variant{"PORD", linalg::Backend::mumps, 4},
+                          Variant{"QAMD", linalg::Backend::mumps, 6}, Variant{"UMFPACK", linalg::Backend::umfpack, -1}}) {
+    for (bool with_p : {false, true}) {
+      if (with_p && n_part == 0) continue;
+      stokes::StokesSystem sys(g, v.b, v.ord);
+      stokes::SolveTimes t;
+      auto rings = rr;
+      try {
+        sys.solve(eta, {}, bc, t, with_p ? &rings : nullptr);
+        stokes::SolveTimes t2;  // second solve: analysis reused when the pattern is fixed
+        rings = rr;
+        sys.solve(eta, {}, bc, t2, with_p ? &rings : nullptr);
+        const auto& st = sys.solver().stats();
+        std::printf("%-10s %10.3f %10.3f %10.3f %10.3f %10.2f %12ld %8ld  %s\n", v.name, t2.assembly, t.analysis,
+                    t2.factorization, t2.solve, st.factor_flops / 1e9, st.delayed_pivots, st.factor_memory_mb,
+                    with_p ? "particles" : "fluid only");
+      } catch (const std::exception& e) {
+        std::printf("%-10s failed: %s\n", v.name, e.what());
+      }
+      std::fflush(stdout);
+    }
+  }
+}
