@@ -17,6 +17,7 @@
 
 #include "app/run.h"
 #include "io/case_file.h"
+#include "io/figures.h"
 #include "moldfill/version.h"
 
 namespace {
@@ -38,7 +39,8 @@ int run_main(int argc, char** argv) {
   run->add_option("--set", sets, "override a case key: --set key.path=value (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  run->add_option("--restart", restart, "continue from a checkpoint file")->check(CLI::ExistingPath);
+  run->add_option("--restart", restart,
+                  "continue from a checkpoint file (or a run directory, or DIR/latest: its newest checkpoint)");
   run->add_option("--threads", opt.threads, "total thread count (>= 1)")
       ->check(CLI::Range(1, 1 << 16))
       ->capture_default_str();
@@ -70,7 +72,7 @@ int run_main(int argc, char** argv) {
 
   if (*run) {
     const moldfill::sim::Case c = moldfill::io::load_case(run_case_arg, sets);
-    if (opt.outdir.empty()) opt.outdir = "out/" + c.name;
+    if (opt.outdir.empty() && restart.empty()) opt.outdir = "out/" + c.name;  // a restart: the checkpoint's
     if (!restart.empty()) opt.restart = restart;
     return moldfill::app::run_case(c, opt);
   }
@@ -86,7 +88,10 @@ int run_main(int argc, char** argv) {
       std::cout << b.name << std::string(width + 2 - b.name.size(), ' ') << b.description << "\n";
     return 0;
   }
-  std::cerr << (*analyze ? "analyze" : "figures") << ": not yet available\n";
+  if (*figures)
+    return moldfill::io::figures_command(outdir,
+                                         compare.empty() ? std::nullopt : std::optional<std::string>(compare));
+  std::cerr << "analyze: not yet available\n";
   return 2;
 }
 

@@ -33,7 +33,7 @@ class MumpsSolver final : public DirectSolver {
     icntl(2) = -1;
     icntl(3) = -1;
     icntl(4) = 0;
-    icntl(7) = ordering >= 0 ? ordering : 0;  // AMD by default
+    icntl(7) = ordering >= 0 ? ordering : 6;  // QAMD by default: AMD quality, 3-5x faster analysis here
     icntl(12) = 1;   // usual ordering, no compression/matching
     icntl(14) = 60;  // workspace relaxation (%): delayed pivots of the zero-diagonal rows
   }
