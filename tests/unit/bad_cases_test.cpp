@@ -121,5 +121,8 @@ TEST(CaseCli, CommandLineErrors) {
   EXPECT_NE(missing.err.find("error: 'no-such-case' is neither a built-in case"), std::string::npos)
       << missing.err;
   EXPECT_EQ(run_moldfill({"analyze", "out/x"}).exit_code, 2);
-  EXPECT_EQ(run_moldfill({"figures", "out/x", "--compare", "out/y"}).exit_code, 2);
+  // figures on a directory without a run: a clear error, exit 1
+  const Result no_run = run_moldfill({"figures", "no/such/run", "--compare", "out/y"});
+  EXPECT_EQ(no_run.exit_code, 1);
+  EXPECT_NE(no_run.err.find("no/such/run"), std::string::npos) << no_run.err;
 }

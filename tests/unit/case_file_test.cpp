@@ -402,8 +402,9 @@ TEST(CaseFile, BuiltinCases) {
     EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
   const Case q = moldfill::io::load_case("quick", {"mesh.nx=40"});
   EXPECT_EQ(q.nx, 40);
-  EXPECT_TRUE(q.periodic_x);
-  EXPECT_EQ(q.time.end, 0);
+  EXPECT_TRUE(q.filling.has_value());
+  EXPECT_TRUE(q.particles.injection.has_value());
+  EXPECT_GT(q.time.end, 0);
   EXPECT_FALSE(q.output.probes.empty());
   EXPECT_EQ(q.output.lines.size(), 1u);
   EXPECT_THROW(moldfill::io::load_case("no-such-case"), std::invalid_argument);
