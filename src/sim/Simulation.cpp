@@ -213,13 +213,21 @@ void Simulation::solve_flow(StepStats& st) {
   f.uniform = case_.body_force;
   stokes::SolveTimes times;
   auto rr = build_rings();
+  // counted as increments, so that a restarted run continues the checkpoint's totals
+  const int factorizations0 = stokes_.solver().stats().factorizations,
+            analyses0 = stokes_.solver().stats().analyses;
   state_.flow = stokes::solve_flow(stokes_, case_.fluid, case_.air_viscosity, state_.phi, f, bc, state_.flow,
                                    {case_.solver.picard_tol, case_.solver.picard_max_iter}, times, &rr);
   auto& P = state_.particles;
   for (int i = 0; i < P.size(); ++i) {
     const auto& r = rr.rings[i];
     if (r.free) P.u[i] = r.velocity[0], P.v[i] = r.velocity[1], P.omega[i] = r.velocity[2];
-    P.fx[i] = r.load[0], P.fy[i] = r.load[1], P.torque[i] = r.load[2];
+    // a free ring's load is zero by construction (Σλ = 0 is one of its rows): report that exactly,
+    // not the round-off of the multipliers (with repulsion it is minus the external load)
+    const bool exact_zero = r.free && r.external == std::array<double, 3>{0, 0, 0};
+    P.fx[i] = exact_zero ? 0.0 : r.load[0];
+    P.fy[i] = exact_zero ? 0.0 : r.load[1];
+    P.torque[i] = exact_zero ? 0.0 : r.load[2];
   }
   const auto contacts = particles::detect_contacts(P, grid_);
   st.n_particles = P.size();
@@ -237,8 +245,8 @@ void Simulation::solve_flow(StepStats& st) {
   st.t_solve += times.solve;
   state_.totals.picard_total += times.iterations;
   state_.totals.picard_max = std::max(state_.totals.picard_max, times.iterations);
-  state_.totals.factorizations = stokes_.solver().stats().factorizations;
-  state_.totals.analyses = stokes_.solver().stats().analyses;
+  state_.totals.factorizations += stokes_.solver().stats().factorizations - factorizations0;
+  state_.totals.analyses += stokes_.solver().stats().analyses - analyses0;
 }
 
 void Simulation::update_front() {
@@ -270,6 +278,11 @@ void Simulation::run(const std::vector<Observer*>& observers) {
   const int first = state_.step;
   for (int n = first;; ++n) {
     const double t0 = now();
+    if (n != first && stop_request_ && stop_request_()) {  // stop: a checkpoint of this step's start
+      for (auto* o : observers) o->on_checkpoint(state_);
+      stopped_ = true;
+      return;
+    }
     // Checkpoint at the start of the step; every reuse of solver state across steps starts anew
     // here, so a restarted run equals an uninterrupted one bit for bit (SPEC §2).
     if (checkpoint_every_ > 0 && n % checkpoint_every_ == 0 && n < n_steps_) {
