@@ -19,6 +19,7 @@
 #include "io/case_file.h"
 #include "io/figures.h"
 #include "moldfill/version.h"
+#include "sim/Simulation.h"
 
 namespace {
 
@@ -39,8 +40,7 @@ int run_main(int argc, char** argv) {
   run->add_option("--set", sets, "override a case key: --set key.path=value (repeatable)")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
-  run->add_option("--restart", restart,
-                  "continue from a checkpoint file (or a run directory, or DIR/latest: its newest checkpoint)");
+  run->add_option("--restart", restart, "continue from a checkpoint (a file, a run directory or DIR/latest)");
   run->add_option("--threads", opt.threads, "total thread count (>= 1)")
       ->check(CLI::Range(1, 1 << 16))
       ->capture_default_str();
@@ -77,7 +77,10 @@ int run_main(int argc, char** argv) {
     return moldfill::app::run_case(c, opt);
   }
   if (*check) {
-    std::cout << moldfill::io::dump_case(moldfill::io::load_case(check_case_arg));
+    const moldfill::sim::Case c = moldfill::io::load_case(check_case_arg);
+    moldfill::sim::Simulation probe(
+        c);  // draws the particle placements: a set that cannot be drawn is an error
+    std::cout << moldfill::io::dump_case(c);
     return 0;
   }
   if (*cases) {
@@ -89,8 +92,8 @@ int run_main(int argc, char** argv) {
     return 0;
   }
   if (*figures)
-    return moldfill::io::figures_command(outdir,
-                                         compare.empty() ? std::nullopt : std::optional<std::string>(compare));
+    return moldfill::io::figures_command(
+        outdir, compare.empty() ? std::nullopt : std::optional<std::string>(compare));
   std::cerr << "analyze: not yet available\n";
   return 2;
 }

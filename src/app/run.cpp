@@ -1,19 +1,27 @@
-// `moldfill run`: builds the simulation of a resolved case, wires the output writer and the
-// progress line as observers, and fills the summary with the run's totals.
+// `moldfill run`: builds the simulation of a resolved case, wires the output writer, the
+// checkpoint writer and the progress line as observers, and fills the summary with the run's
+// totals. A restart (--restart) checks the checkpoint against the case, cuts the tables back to
+// the checkpoint's time and continues in the checkpoint's run directory. SIGINT/SIGTERM stop the
+// run between steps with a checkpoint (exit 130/143).
 #include "app/run.h"
 
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <map>
+#include <memory>
 
 #include "io/case_file.h"
+#include "io/checkpoint.h"
 #include "io/output_writer.h"
+#include "io/vtk.h"
 #include "linalg/DirectSolver.h"
 #include "sim/Simulation.h"
 
@@ -102,6 +110,16 @@ class SummaryFiller final : public sim::Observer {
     d.extra["max_concentration_substeps"] = tot.max_concentration_substeps;
     d.extra["symbolic_analyses"] = tot.analyses;
     d.extra["threads"] = threads_;
+    d.extra["particles_removed_at_outlet"] = tot.particles_removed;
+    d.extra["worst_overlap_depth"] = tot.worst_overlap;
+    d.extra["worst_wall_penetration_depth"] = tot.worst_penetration;
+    d.extra["dropped_points_max_per_step"] = tot.dropped_points_max;
+    d.skipped_injections = tot.skipped_injections;  // the sets at t = 0 included
+    if (sim_.config().filling && !st.particles.x.empty()) {
+      double area = 0;
+      for (double r : st.particles.radius) area += M_PI * r * r;
+      d.area_fraction = area / st.front.fluid_volume;
+    }
   }
   int threads_ = 1;
 
@@ -110,29 +128,184 @@ class SummaryFiller final : public sim::Observer {
   io::OutputWriter& writer_;
 };
 
+// --- restart --------------------------------------------------------------------------------
+
+/// key.path -> scalar text of a YAML tree (sequence elements as key[i]).
+void flatten(const YAML::Node& n, const std::string& key, std::map<std::string, std::string>& out) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      if (n.size() == 0) out[key] = "{}";
+      for (const auto& kv : n) {
+        const std::string k = kv.first.as<std::string>();
+        flatten(kv.second, key.empty() ? k : key + "." + k, out);
+      }
+      break;
+    case YAML::NodeType::Sequence:
+      if (n.size() == 0) out[key] = "[]";
+      for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], key + "[" + std::to_string(i) + "]", out);
+      break;
+    case YAML::NodeType::Scalar:
+      out[key] = n.Scalar();
+      break;
+    default:
+      out[key] = "null";
+  }
+}
+
+/// Keys that may change on a restart: the end time and the output settings.
+bool may_change_on_restart(const std::string& key) {
+  return key == "time.end" || key == "output" || key.starts_with("output.") || key.starts_with("output[");
+}
+
+/// Refuses a checkpoint of another case, naming the first key that differs.
+void check_same_case(const std::string& checkpoint, const std::string& saved_yaml,
+                     const std::string& now_yaml) {
+  std::map<std::string, std::string> before, after;
+  flatten(YAML::Load(saved_yaml), "", before);
+  flatten(YAML::Load(now_yaml), "", after);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : before) keys.push_back(k);
+  for (const auto& [k, v] : after)
+    if (!before.count(k)) keys.push_back(k);
+  std::string diffs;
+  int n = 0;
+  for (const auto& k : keys) {
+    const auto b = before.find(k), a = after.find(k);
+    const std::string vb = b == before.end() ? "absent" : b->second;
+    const std::string va = a == after.end() ? "absent" : a->second;
+    if (vb == va || may_change_on_restart(k)) continue;
+    if (n++ < 5)
+      diffs +=
+          std::string(diffs.empty() ? "" : "; ") + k + " is " + vb + " in the checkpoint, " + va + " now";
+  }
+  if (n > 0)
+    throw std::invalid_argument("--restart: checkpoint '" + checkpoint + "' is of a different case: " +
+                                diffs + (n > 5 ? " (and " + std::to_string(n - 5) + " more)" : "") +
+                                ". Only time.end and output.* may change on a restart");
+}
+
+/// The run directory of a checkpoint: the parent of its checkpoints/ folder.
+std::filesystem::path run_directory_of(const std::string& checkpoint) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::absolute(checkpoint).parent_path();
+  if (dir.filename() == "checkpoints") dir = dir.parent_path();
+  return dir;
+}
+
+std::string shell_quoted(const std::string& s) {
+  if (!s.empty() &&
+      s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-=+:,") ==
+          std::string::npos)
+    return s;
+  std::string r = "'";
+  for (char ch : s) r += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return r + "'";
+}
+
+// --- signals ------------------------------------------------------------------------------------
+
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int sig) { stop_signal.store(sig); }
+
+/// SIGINT and SIGTERM set stop_signal while a run is in progress (a second one kills at once:
+/// SA_RESETHAND); the previous handlers come back at the end.
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ = {};
+  struct sigaction old_term_ = {};
+};
+
 }  // namespace
 
 int run_case(const sim::Case& c, const RunOptions& options) {
-  if (options.restart) throw std::invalid_argument("--restart: checkpoints are not available yet");
+  namespace fs = std::filesystem;
   linalg::set_thread_count(options.threads);
-  const std::string outdir = options.outdir.empty() ? "out/" + c.name : options.outdir;
-  io::prepare_output_dir(outdir, options.overwrite);
   const std::string resolved = io::dump_case(c);
-  {
-    std::ofstream f(std::filesystem::path(outdir) / "case.yaml");
-    f << resolved;
+  std::string outdir;
+  std::unique_ptr<sim::Simulation> sim;
+  if (options.restart) {
+    // continue a run in its own directory: check the checkpoint against this case, cut the tables
+    // back to its time (the rows from t_checkpoint on are redone), append
+    const std::string path = io::resolve_checkpoint_path(*options.restart);
+    io::CheckpointData ck = io::read_checkpoint(path);
+    check_same_case(path, ck.case_yaml, resolved);
+    const double t = ck.state.t;
+    if (c.time.end < t * (1 - 1e-9))
+      throw std::invalid_argument("--restart: time.end = " + std::to_string(c.time.end) +
+                                  " is before the checkpoint's time t = " + std::to_string(t) + " ('" + path +
+                                  "'); extend it with --set time.end=...");
+    const fs::path dir = run_directory_of(path);
+    std::error_code ec;
+    if (!options.outdir.empty() && !fs::equivalent(options.outdir, dir, ec))
+      throw std::invalid_argument("--restart continues a run in its own directory '" + dir.string() +
+                                  "', not in '" + options.outdir + "' (omit -o or give -o " + dir.string() +
+                                  ")");
+    outdir = options.outdir.empty() ? dir.string() : options.outdir;
+    if (ck.threads != options.threads && !options.quiet)
+      std::fprintf(stderr,
+                   "warning: checkpoint '%s' was written with --threads %d, this run has --threads %d: the "
+                   "continuation may differ from an uninterrupted run in the last bits\n",
+                   path.c_str(), ck.threads, options.threads);
+    const double cut = t - 1e-9 * std::max(1.0, std::abs(t));
+    for (const char* table : {"particles.csv", "front.csv", "probes.csv"})
+      io::drop_csv_rows_from((fs::path(outdir) / table).string(), 0, cut);
+    io::drop_csv_rows_from((fs::path(outdir) / "log.csv").string(), 1, cut);  // step,t,...
+    sim = std::make_unique<sim::Simulation>(c, std::move(ck.state));
+  } else {
+    outdir = options.outdir.empty() ? "out/" + c.name : options.outdir;
+    io::prepare_output_dir(outdir, options.overwrite);
+    sim = std::make_unique<sim::Simulation>(c);
   }
-  sim::Simulation sim(c);
-  io::OutputWriter writer(c, sim.grid(), outdir, to_json(YAML::Load(resolved)));
-  SummaryFiller filler(sim, writer);
+  const std::string case_file = (fs::path(outdir) / "case.yaml").string();
+  io::write_file_atomically(case_file, resolved);
+  io::OutputWriter writer(c, sim->grid(), outdir, to_json(YAML::Load(resolved)), options.restart.has_value());
+  io::CheckpointWriter checkpoints(outdir, resolved, options.threads);
+  SummaryFiller filler(*sim, writer);
   filler.threads_ = options.threads;
-  Progress progress(sim.n_steps(), !options.quiet && isatty(STDERR_FILENO));
+  const bool progress_line = !options.quiet && isatty(STDERR_FILENO);
+  Progress progress(sim->n_steps(), progress_line);
   const auto t0 = std::chrono::steady_clock::now();
-  sim.run({&progress, &filler, &writer});
+  {
+    StopSignals signals;
+    sim->set_stop_request([] { return stop_signal.load() != 0; });
+    sim->run({&progress, &checkpoints, &filler, &writer});
+  }
+  if (sim->stopped()) {
+    const int sig = stop_signal.load();
+    const auto& st = sim->state();
+    // the CSV files are flushed at every step and output; the writer closes them on return
+    std::fprintf(stderr,
+                 "%s%s: stopped by %s at step %d of %d (t = %.10g), before that step's solve\n"
+                 "checkpoint: %s\ncontinue with:\n  moldfill run %s -o %s --restart %s --threads %d\n",
+                 progress_line ? "\n" : "", c.name.c_str(), sig == SIGTERM ? "SIGTERM" : "SIGINT", st.step,
+                 sim->n_steps(), st.t, checkpoints.last_path().c_str(), shell_quoted(case_file).c_str(),
+                 shell_quoted(outdir).c_str(), shell_quoted(checkpoints.last_path()).c_str(),
+                 options.threads);
+    return 128 + sig;
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!options.quiet)
-    std::printf("%s: %d steps to t = %g in %.2f s; outputs in %s\n", c.name.c_str(), sim.n_steps(),
-                sim.state().t, wall, outdir.c_str());
+    std::printf("%s: %d steps to t = %g in %.2f s; outputs in %s\n", c.name.c_str(), sim->n_steps(),
+                sim->state().t, wall, outdir.c_str());
   return 0;
 }
 

@@ -1,5 +1,6 @@
 #include "io/csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -85,12 +86,17 @@ void drop_csv_rows_from(const std::string& path, int column, double threshold) {
   if (!in) return;
   std::string kept, line;
   bool header = true;
+  std::size_t n_fields = 0;
   while (std::getline(in, line)) {
     if (header) {
       kept += line + '\n';
       header = false;
+      n_fields = 1 + std::count(line.begin(), line.end(), ',');
       continue;
     }
+    // a row torn by a killed run: the last line without its newline, or a wrong field count
+    if (in.eof() || 1 + static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) != n_fields)
+      continue;
     std::size_t start = 0;
     for (int k = 0; k < column && start != std::string::npos; ++k) {
       start = line.find(',', start);

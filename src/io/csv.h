@@ -62,6 +62,8 @@ class CsvWriter {
 
 /// For a restart: removes the data rows of the CSV file at path whose value in column `column`
 /// (0-based) is >= threshold, keeping the header and the rows before. No-op if the file is absent.
+/// Rows torn by a killed run (a last line without its newline, a field count other than the
+/// header's) are dropped too.
 void drop_csv_rows_from(const std::string& path, int column, double threshold);
 
 }  // namespace moldfill::io

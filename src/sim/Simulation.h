@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <random>
 #include <vector>
@@ -41,6 +42,12 @@ class Simulation {
   /// iteration that does not converge.
   void run(const std::vector<Observer*>& observers);
 
+  // --- stop request (SIGINT/SIGTERM, app/run.cpp) ------------------------------------------
+  /// Polled between steps. When it returns true, run() calls on_checkpoint with the state at the
+  /// start of the next step and returns without on_finish; stopped() is then true.
+  void set_stop_request(std::function<bool()> f) { stop_request_ = std::move(f); }
+  bool stopped() const { return stopped_; }
+
  private:
   void update_wetting();
   void solve_flow(StepStats& st);
@@ -61,6 +68,8 @@ class Simulation {
   concentration::BoundaryInflow inflow_;
   std::vector<int> bottom_nodes_, top_nodes_;  // Q2 wall-row nodes with x >= d (mold walls)
   int inject_every_ = 0, checkpoint_every_ = 0;
+  std::function<bool()> stop_request_;
+  bool stopped_ = false;
 };
 
 }  // namespace moldfill::sim

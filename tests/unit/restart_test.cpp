@@ -1,0 +1,342 @@
+// Restart (SPEC §2, §5; issue 7): a run continued from a checkpoint writes, byte for byte, the
+// uninterrupted run's particles.csv, front.csv, probes.csv and log.csv (its seconds column aside)
+// and ends in the same state bit for bit; SIGINT/SIGTERM stop a run with a restartable
+// checkpoint (exit 130/143); a run killed between a checkpoint's write and rename keeps the
+// previous checkpoint and whole CSV files. Tiny cases (40 × 8, under a second a run in Release).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/case_file.h"
+#include "io/checkpoint.h"
+#include "sim/Simulation.h"
+
+extern char** environ;
+
+namespace moldfill {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Injections at t = 0, 0.2, 0.4, 0.6, checkpoints at 0.2 and 0.4: a restart at 0.2 has two
+// injections after it.
+const char* tiny_case = R"(name: tiny
+domain: {length: 4, height: 1}
+mesh: {nx: 40, ny: 8}
+fluid: {model: newtonian, viscosity: 1}
+filling: {inlet_velocity: 1, buffer_length: 1}
+particles:
+  radius: 0.05
+  injection: {per_set: 5, interval: 0.2, until: 0.6, seed: 3, min_gap: 0.01}
+time: {dt: 0.01, end: 0.6}
+output: {interval: 0.1, fields: true, figures: false, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
+         lines: [{from: [3, 0], to: [3, 1], n: 5}]}
+)";
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("moldfill_restart_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// Starts the binary with args (and extra NAME=VALUE environment entries), stdout and stderr to log.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log,
+            const std::vector<std::string>& env = {}) {
+  std::vector<std::string> all = {MOLDFILL_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_store(env);
+  for (char** e = environ; *e; ++e) env_store.emplace_back(*e);
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, MOLDFILL_BINARY, &fa, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+/// The exit code, or −signal when the process was killed by a signal.
+int wait_for(pid_t pid) {
+  int status = 0;
+  if (pid < 0 || waitpid(pid, &status, 0) != pid) return -1000;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+int run_binary(const std::vector<std::string>& args, const fs::path& log,
+               const std::vector<std::string>& env = {}) {
+  return wait_for(spawn(args, log, env));
+}
+
+/// log.csv without its seconds column (the third).
+std::string log_without_seconds(const fs::path& p) {
+  std::istringstream in(read_text(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    out += line.substr(0, b) + line.substr(c) + "\n";
+  }
+  return out;
+}
+
+/// SPEC §5: the files a restart reproduces byte for byte.
+void expect_same_run_files(const fs::path& reference, const fs::path& other) {
+  for (const char* f : {"particles.csv", "front.csv", "probes.csv"}) {
+    const std::string a = read_text(reference / f), b = read_text(other / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == b) << f << " differs between " << reference << " and " << other;
+  }
+  EXPECT_EQ(log_without_seconds(reference / "log.csv"), log_without_seconds(other / "log.csv"));
+  for (const char* f : {"fields.pvd", "particles.pvd"})
+    EXPECT_EQ(read_text(reference / f), read_text(other / f)) << f;
+}
+
+/// Every line ends with a newline and has the header's number of fields.
+void expect_whole_csv(const fs::path& p) {
+  const std::string text = read_text(p);
+  ASSERT_FALSE(text.empty()) << p;
+  EXPECT_EQ(text.back(), '\n') << p << " ends in a torn line";
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const auto n = std::count(line.begin(), line.end(), ',');
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), n) << p << " line " << row << ": " << line;
+  }
+}
+
+class RestartTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = temp_dir("suite");
+    case_file_ = root_ / "tiny.yaml";
+    std::ofstream(case_file_) << tiny_case;
+    reference_ = root_ / "reference";
+    ASSERT_EQ(run_binary({"run", case_file_.string(), "-o", reference_.string(), "--quiet"},
+                         root_ / "reference.log"),
+              0)
+        << read_text(root_ / "reference.log");
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  /// A copy of the reference run's directory (as a run would have left it at any later time).
+  static fs::path copy_of_reference(const std::string& name) {
+    const fs::path d = root_ / name;
+    fs::remove_all(d);
+    fs::copy(reference_, d, fs::copy_options::recursive);
+    return d;
+  }
+
+  static inline fs::path root_, case_file_, reference_;
+};
+
+TEST_F(RestartTest, ReproducesTheUninterruptedRunByteForByte) {
+  const fs::path dir = copy_of_reference("restarted");
+  // a row torn by a killed run at the end of a table is dropped on restart
+  std::ofstream(dir / "particles.csv", std::ios::app) << "0.55,3,1,1.2";
+  ASSERT_TRUE(fs::exists(dir / "checkpoints" / "checkpoint_000020.h5"));
+  const fs::path log = root_ / "restarted.log";
+  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart",
+                        (dir / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet"},
+                       log),
+            0)
+      << read_text(log);
+  expect_same_run_files(reference_, dir);
+  // the state at t = 0.4 after a restart at 0.2 (an injection in between) is the same bit for bit
+  EXPECT_TRUE(read_text(reference_ / "checkpoints" / "checkpoint_000040.h5") ==
+              read_text(dir / "checkpoints" / "checkpoint_000040.h5"));
+  // a second restart, from the newest checkpoint named by the directory
+  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart", (dir / "checkpoints" / "latest").string(),
+                        "--quiet"},
+                       log),
+            0)
+      << read_text(log);
+  expect_same_run_files(reference_, dir);
+}
+
+TEST_F(RestartTest, FinalStateIsBitIdentical) {
+  // in process: the uninterrupted run's final state against one continued from t = 0.2
+  const sim::Case c = io::parse_case(tiny_case, "tiny");
+  const fs::path dir = root_ / "in_process";
+  fs::remove_all(dir);
+  io::CheckpointWriter ckw(dir.string(), io::dump_case(c), 2);
+  sim::Simulation whole(c);
+  whole.run({&ckw});
+  const std::string from = (dir / "checkpoints" / "checkpoint_000020.h5").string();
+  io::CheckpointData d = io::read_checkpoint(from);
+  EXPECT_EQ(d.state.step, 20);
+  sim::Simulation continued(c, std::move(d.state));
+  continued.run({});
+  ASSERT_FALSE(whole.stopped() || continued.stopped());
+  EXPECT_EQ(continued.state().particles.size(), whole.state().particles.size());
+  EXPECT_EQ(continued.state().injection.n_sets, 4);
+  // every member of the State, compared through its checkpoint bytes
+  io::write_checkpoint((dir / "whole.h5").string(), whole.state(), "", 2);
+  io::write_checkpoint((dir / "continued.h5").string(), continued.state(), "", 2);
+  EXPECT_TRUE(read_text(dir / "whole.h5") == read_text(dir / "continued.h5"))
+      << "the final states differ (t = " << whole.state().t << ")";
+}
+
+TEST_F(RestartTest, ContinuesAFinishedRunWithALaterEnd) {
+  const fs::path dir = root_ / "shorter";
+  fs::remove_all(dir);
+  const fs::path log = root_ / "shorter.log";
+  ASSERT_EQ(
+      run_binary({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=0.4", "--quiet"}, log),
+      0)
+      << read_text(log);
+  // a different case is refused, naming the key; so is an end time before the checkpoint
+  EXPECT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "mesh.nx=41"}, log),
+            1);
+  EXPECT_NE(read_text(log).find("mesh.nx is 40 in the checkpoint, 41 now"), std::string::npos)
+      << read_text(log);
+  EXPECT_EQ(
+      run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "time.dt=0.005"}, log), 1);
+  EXPECT_NE(read_text(log).find("time.dt"), std::string::npos) << read_text(log);
+  EXPECT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set",
+                        "particles.injection.seed=4"},
+                       log),
+            1);
+  EXPECT_NE(read_text(log).find("particles.injection.seed"), std::string::npos) << read_text(log);
+  EXPECT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "time.end=0.1"}, log),
+            1);
+  EXPECT_NE(read_text(log).find("before the checkpoint's time"), std::string::npos) << read_text(log);
+  EXPECT_EQ(
+      run_binary({"run", case_file_.string(), "--restart", dir.string(), "-o", reference_.string()}, log), 1);
+  EXPECT_NE(read_text(log).find("in its own directory"), std::string::npos) << read_text(log);
+  // a new run into a directory holding one is refused without --overwrite
+  EXPECT_EQ(run_binary({"run", case_file_.string(), "-o", dir.string()}, log), 1);
+  EXPECT_NE(read_text(log).find("--overwrite"), std::string::npos) << read_text(log);
+  // a later end time is allowed: the finished run continues
+  ASSERT_EQ(
+      run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "time.end=0.6", "--quiet"},
+                 log),
+      0)
+      << read_text(log);
+  expect_same_run_files(reference_, dir);
+}
+
+/// Waits for a file to appear; false after timeout_s.
+bool wait_for_file(const fs::path& p, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(p)) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s)
+      return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+TEST_F(RestartTest, SigintLeavesARestartableCheckpoint) {
+  const fs::path dir = root_ / "interrupted", log = root_ / "interrupted.log";
+  fs::remove_all(dir);
+  // a long run (end 50), interrupted once its first checkpoint is on disk
+  const pid_t pid =
+      spawn({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=50", "--quiet"}, log);
+  ASSERT_GT(pid, 0);
+  if (!wait_for_file(dir / "checkpoints" / "checkpoint_000020.h5", 300)) {
+    kill(pid, SIGKILL);
+    wait_for(pid);
+    FAIL() << "no checkpoint appeared: " << read_text(log);
+  }
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  ASSERT_EQ(wait_for(pid), 130) << read_text(log);
+  const std::string out = read_text(log);
+  EXPECT_NE(out.find("stopped by SIGINT"), std::string::npos) << out;
+  const auto at = out.find("continue with:\n  ");
+  ASSERT_NE(at, std::string::npos) << out;
+  std::string command = out.substr(at + 17);
+  command = command.substr(0, command.find('\n'));
+  EXPECT_NE(command.find("--restart"), std::string::npos) << command;
+  // the checkpoint of the stop: the newest, loadable
+  const std::string newest = io::resolve_checkpoint_path(dir.string());
+  const io::CheckpointData d = io::read_checkpoint(newest);
+  EXPECT_GE(d.state.step, 20);
+  EXPECT_NE(command.find(newest), std::string::npos) << command << " vs " << newest;
+  for (const char* f : {"particles.csv", "front.csv", "probes.csv", "log.csv"}) expect_whole_csv(dir / f);
+  // the printed command continues the run; to a reference end time past the stop, and equal to
+  // an uninterrupted run to that end
+  const double t_end = std::ceil((d.state.t + 0.25) * 10) / 10;
+  char end_arg[64];
+  std::snprintf(end_arg, sizeof end_arg, "time.end=%.1f", t_end);
+  const std::string bin = MOLDFILL_BINARY;
+  ASSERT_EQ(command.rfind("moldfill ", 0), 0u) << command;
+  const std::string shell = "'" + bin + "'" + command.substr(8) + " --set " + end_arg + " --quiet > '" +
+                            (root_ / "continued.log").string() + "' 2>&1";
+  ASSERT_EQ(std::system(shell.c_str()), 0) << shell << "\n" << read_text(root_ / "continued.log");
+  const fs::path ref = root_ / "reference_to_end";
+  fs::remove_all(ref);
+  ASSERT_EQ(run_binary({"run", case_file_.string(), "-o", ref.string(), "--set", end_arg, "--quiet"}, log), 0)
+      << read_text(log);
+  expect_same_run_files(ref, dir);
+}
+
+TEST_F(RestartTest, SigtermExits143WithACheckpoint) {
+  const fs::path dir = root_ / "terminated", log = root_ / "terminated.log";
+  fs::remove_all(dir);
+  const pid_t pid =
+      spawn({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=50", "--quiet"}, log);
+  ASSERT_GT(pid, 0);
+  if (!wait_for_file(dir / "checkpoints" / "checkpoint_000020.h5", 300)) {
+    kill(pid, SIGKILL);
+    wait_for(pid);
+    FAIL() << "no checkpoint appeared: " << read_text(log);
+  }
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  ASSERT_EQ(wait_for(pid), 143) << read_text(log);
+  EXPECT_NE(read_text(log).find("stopped by SIGTERM"), std::string::npos) << read_text(log);
+  EXPECT_GE(io::read_checkpoint(io::resolve_checkpoint_path(dir.string())).state.step, 20);
+}
+
+TEST_F(RestartTest, AbortBetweenWriteAndRenameKeepsThePreviousCheckpoint) {
+  const fs::path dir = root_ / "aborted", log = root_ / "aborted.log";
+  fs::remove_all(dir);
+  // killed while writing the second checkpoint (t = 0.4), after the write, before the rename
+  EXPECT_EQ(run_binary({"run", case_file_.string(), "-o", dir.string(), "--quiet"}, log,
+                       {"MOLDFILL_TEST_ABORT_AFTER_WRITE=checkpoint:2"}),
+            -SIGABRT)
+      << read_text(log);
+  const fs::path ck = dir / "checkpoints";
+  EXPECT_TRUE(fs::exists(ck / "checkpoint_000040.h5.tmp"));
+  EXPECT_FALSE(fs::exists(ck / "checkpoint_000040.h5"));
+  const std::string newest = io::resolve_checkpoint_path(dir.string());
+  EXPECT_EQ(fs::path(newest).filename(), "checkpoint_000020.h5");
+  EXPECT_EQ(io::read_checkpoint(newest).state.step, 20);
+  for (const char* f : {"particles.csv", "front.csv", "probes.csv", "log.csv"}) expect_whole_csv(dir / f);
+  // and the run continues from it to the uninterrupted run's files
+  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--quiet"}, log), 0)
+      << read_text(log);
+  expect_same_run_files(reference_, dir);
+  EXPECT_TRUE(fs::exists(ck / "checkpoint_000040.h5"));
+}
+
+}  // namespace
+}  // namespace moldfill
