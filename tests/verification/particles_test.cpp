@@ -83,8 +83,8 @@ TEST(ParticleVerification, FreeDiskInSimpleShearTurnsAtHalfTheShearRate) {
     for (int n : {20, 40}) {
       const auto s = solve(shear_case(n, R));
       const auto& P = s.particles;
-      std::printf("R/H = %.2f, h = 1/%d: omega = %.6f, 1 + 2 omega = %.5f, U = (%.1e, %.1e)\n", R, n, P.omega[0],
-                  1 + 2 * P.omega[0], P.u[0], P.v[0]);
+      std::printf("R/H = %.2f, h = 1/%d: omega = %.6f, 1 + 2 omega = %.5f, U = (%.1e, %.1e)\n", R, n,
+                  P.omega[0], 1 + 2 * P.omega[0], P.u[0], P.v[0]);
       EXPECT_LT(std::abs(1 + 2 * P.omega[0]), 3 * R * R);
       // centrosymmetric set-up: the disk moves with the local fluid (at rest) to round-off
       EXPECT_LT(std::abs(P.u[0]), 1e-10);
@@ -161,8 +161,9 @@ TEST(ParticleVerification, PrescribedRotatingDiskTorque) {
     const auto s = solve(c);
     const double T = s.particles.torque[0];
     const double mid = 0.5 * (t_in + t_out);
-    std::printf("h = %.4f (R/h = %.1f), M = %d: torque = %.6f, band [%.6f, %.6f], F = (%.1e, %.1e)\n", 2 * a / n,
-                R * n / (2 * a), s.particles.n_points[0], T, t_in, t_out, s.particles.fx[0], s.particles.fy[0]);
+    std::printf("h = %.4f (R/h = %.1f), M = %d: torque = %.6f, band [%.6f, %.6f], F = (%.1e, %.1e)\n",
+                2 * a / n, R * n / (2 * a), s.particles.n_points[0], T, t_in, t_out, s.particles.fx[0],
+                s.particles.fy[0]);
     err.push_back(std::abs(T - mid) / std::abs(mid));
     EXPECT_LT(std::abs(s.particles.fx[0]), 1e-10);
   }
@@ -200,7 +201,8 @@ TEST(ParticleVerification, FreeDiskIsForceAndTorqueFreeOnAContour) {
       // scale: the load on a fixed disk in this flow, 4πηRγ̇-ish ~ η γ̇ (2πR)
       w = std::max({w, std::abs(F[0]), std::abs(F[1]), std::abs(F[2]) / 0.1});
     }
-    std::printf("h = 1/%d: contour |F|, |T|/R <= %.2e (scale 2 pi R eta gamma = %.3f)\n", n, w, 2 * M_PI * 0.1);
+    std::printf("h = 1/%d: contour |F|, |T|/R <= %.2e (scale 2 pi R eta gamma = %.3f)\n", n, w,
+                2 * M_PI * 0.1);
     worst.push_back(w);
   }
   // measured 8.3e-3, 1.7e-3 (and 2.5e-4 at h = 1/80): 1 % of the load scale at h = 1/40
@@ -242,8 +244,8 @@ TEST(ParticleVerification, NearContactInShearKeepsRunningAndSymmetric) {
     }
   }
   for (const auto& st : rec.steps) dropped += st.dropped_points;
-  std::printf("near contact: min gap %.4f (h = 0.05), dropped points over the run %ld, asymmetry %.1e\n", min_gap,
-              dropped, worst_asym);
+  std::printf("near contact: min gap %.4f (h = 0.05), dropped points over the run %ld, asymmetry %.1e\n",
+              min_gap, dropped, worst_asym);
   EXPECT_LT(min_gap, 0.05);
   EXPECT_LT(worst_asym, 1e-9);
   EXPECT_EQ(static_cast<int>(rec.states.size()), 121);
@@ -268,4 +270,32 @@ TEST(ParticleVerification, FreeDiskVelocityConvergesWithRefinement) {
               std::log2(d1 / d2), w1, w2, std::log2(w1 / w2));
   EXPECT_LT(d2, d1);
   EXPECT_LT(w2, w1);
+}
+
+// With a shear-thinning fluid (inside the Picard loop): in a plug flow γ̇ = 0 everywhere, so the
+// disks must still move with the plug and leave it undisturbed to round-off.
+TEST(ParticleVerification, ShearThinningPlugFlowWithDisks) {
+  auto c = base_case(2.0, 1.0, 40, 20, false);
+  c.fluid = rheology::CarreauYasuda{1.0, 0.2, 1.6, 0.2, 1.25};
+  c.solver.picard_tol = 1e-10;
+  const std::array<double, 2> U{0.7, -0.2};
+  c.boundaries.bottom = c.boundaries.top = c.boundaries.left = c.boundaries.right = side(BcType::velocity, U);
+  c.particles.list = {disk(0.6, 0.4, 0.1), disk(1.4, 0.6, 0.08)};
+  const auto s = solve(c);
+  for (int i = 0; i < s.particles.size(); ++i) {
+    EXPECT_NEAR(s.particles.u[i], U[0], 1e-10);
+    EXPECT_NEAR(s.particles.v[i], U[1], 1e-10);
+    EXPECT_NEAR(s.particles.omega[i], 0.0, 1e-10);
+  }
+}
+
+// A Carreau-Yasuda Couette cell: the disk still turns with the local vorticity (ω ≈ −γ̇/2 up to the
+// confinement correction) and the Picard loop converges with the rings in the system.
+TEST(ParticleVerification, ShearThinningCouetteDiskTurns) {
+  auto c = shear_case(20, 0.05);
+  c.fluid = rheology::CarreauYasuda{1.0, 0.2, 1.6, 0.2, 1.25};
+  const auto s = solve(c);
+  std::printf("Carreau-Yasuda shear: omega = %.5f\n", s.particles.omega[0]);
+  EXPECT_NEAR(s.particles.omega[0], -0.5, 0.5 * 0.03);
+  EXPECT_LT(std::abs(s.particles.u[0]), 1e-10);
 }
