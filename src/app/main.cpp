@@ -17,6 +17,7 @@
 
 #include "app/run.h"
 #include "io/case_file.h"
+#include "io/case_warnings.h"
 #include "io/figures.h"
 #include "moldfill/version.h"
 #include "sim/Simulation.h"
@@ -74,12 +75,14 @@ int run_main(int argc, char** argv) {
     const moldfill::sim::Case c = moldfill::io::load_case(run_case_arg, sets);
     if (opt.outdir.empty() && restart.empty()) opt.outdir = "out/" + c.name;  // a restart: the checkpoint's
     if (!restart.empty()) opt.restart = restart;
+    for (const auto& w : moldfill::io::case_warnings(c)) std::cerr << "warning: " << w << "\n";
     return moldfill::app::run_case(c, opt);
   }
   if (*check) {
     const moldfill::sim::Case c = moldfill::io::load_case(check_case_arg);
-    moldfill::sim::Simulation probe(
-        c);  // draws the particle placements: a set that cannot be drawn is an error
+    // constructing the simulation draws the particle placements: a set that cannot be drawn is an error
+    const moldfill::sim::Simulation probe(c);
+    for (const auto& w : moldfill::io::case_warnings(c)) std::cerr << "warning: " << w << "\n";
     std::cout << moldfill::io::dump_case(c);
     return 0;
   }

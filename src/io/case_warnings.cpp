@@ -1,0 +1,53 @@
+#include "io/case_warnings.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace moldfill::io {
+
+std::vector<std::string> case_warnings(const sim::Case& c) {
+  std::vector<std::string> w;
+  const double hx = c.length / c.nx, hy = c.height / c.ny, he = std::min(hx, hy);
+  const auto& p = c.particles;
+  std::vector<double> radii;
+  if (p.injection || p.random) radii.push_back(p.radius);
+  for (const auto& s : p.list) radii.push_back(s.radius.value_or(p.radius));
+  for (double R : radii) {
+    if (R < he) {
+      w.push_back(
+          fmt::format("particles.radius: {} is under one element ({}): the ring is not resolved", R, he));
+      break;
+    }
+  }
+  for (double R : radii) {
+    const double crossed = 2 * std::numbers::pi * R / he;  // elements along the ring, about
+    if (p.collocation_points && *p.collocation_points < crossed) {
+      w.push_back(
+          fmt::format("particles.collocation_points: {} is fewer than the about {:.0f} elements a ring of "
+                      "radius {} crosses: fluid can leak through the ring",
+                      *p.collocation_points, std::ceil(crossed), R));
+      break;
+    }
+  }
+  auto gap_warning = [&](const char* key, double gap) {
+    if (gap < he)
+      w.push_back(fmt::format(
+          "{}: {} is under one element ({}): particles start closer than the mesh resolves", key, gap, he));
+  };
+  if (p.injection) gap_warning("particles.injection.min_gap", p.injection->min_gap);
+  if (p.random) gap_warning("particles.random.min_gap", p.random->min_gap);
+  if (c.filling && c.time.end > 0) {
+    const double cfl = c.filling->inlet_velocity * c.time.dt / hx;
+    if (cfl > 0.4)
+      w.push_back(
+          fmt::format("time.dt: {} gives a CFL number U dt / h = {:.2f} > 0.4 for the inlet speed: the front "
+                      "needs substeps and the particles move far per step",
+                      c.time.dt, cfl));
+  }
+  return w;
+}
+
+}  // namespace moldfill::io
