@@ -1,6 +1,7 @@
 // Checkpoints in HDF5 (layout in checkpoint.h). Deterministic bytes: objects without timestamps,
 // the file format pinned to the 1.8 feature set (superblock v2, object header v2, both
-// checksummed), contiguous datasets written whole, objects created in a fixed order.
+// checksummed), contiguous datasets written whole, objects created in a fixed order. The file is
+// built in memory (core driver) and written by us, so disk errors are ours to report.
 #include "io/checkpoint.h"
 
 #include <fcntl.h>
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -351,28 +353,90 @@ void require_size(const Reader& r, const std::vector<T>& v, std::size_t n, const
 
 }  // namespace
 
+// Jenkins lookup3, HDF5's metadata checksum: internal (H5private.h) but exported by libhdf5.
+extern "C" std::uint32_t H5_checksum_metadata(const void* data, std::size_t len, std::uint32_t initval);
+
+namespace {
+
+/// H5Fget_file_image (1.10.8) clears the "open for writing" status flags in its copy of a v2
+/// superblock but keeps the checksum computed with them set: recompute it, over the 44 bytes
+/// before it as HDF5 does. The image then equals, byte for byte, the file HDF5 writes at close.
+void fix_superblock_checksum(std::string& image) {
+  const auto* b = reinterpret_cast<const unsigned char*>(image.data());
+  if (image.size() < 48 || std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) != 0 || b[8] != 2 || b[9] != 8 ||
+      b[10] != 8)
+    throw std::runtime_error("unexpected superblock in the HDF5 file image");
+  const std::uint32_t c = H5_checksum_metadata(image.data(), 44, 0);
+  for (int k = 0; k < 4; ++k) image[44 + k] = static_cast<char>((c >> (8 * k)) & 0xff);
+}
+
+/// The checkpoint as the bytes of an HDF5 file built in memory (core driver, no backing store):
+/// HDF5 never meets the disk, so a full or failing disk is met by write_bytes below (HDF5 1.10
+/// crashes at exit after a file whose close failed on a write error).
+std::string checkpoint_image(const sim::State& s, const std::string& case_yaml, int threads) {
+  static std::atomic<int> n_images{0};
+  Writer w;
+  Hid fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  w.check(H5Pset_obj_track_times(fcpl, 0), "file creation property list");  // the root group
+  Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  w.check(H5Pset_fapl_core(fapl, 1 << 20, 0), "in-memory file driver");
+  w.check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "file format bounds");
+  const std::string name = "moldfill-checkpoint-image-" + std::to_string(++n_images);
+  Hid file(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose);
+  if (!file.valid()) w.fail("creating the HDF5 file in memory");
+  write_state(w, file, s, case_yaml, threads);
+  w.check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flushing");
+  const ssize_t n = H5Fget_file_image(file, nullptr, 0);
+  if (n <= 0) w.fail("taking the file image");
+  std::string image(static_cast<std::size_t>(n), '\0');
+  if (H5Fget_file_image(file, image.data(), image.size()) != n) w.fail("taking the file image");
+  fix_superblock_checksum(image);
+  return image;
+}
+
+/// Writes bytes to path and fsyncs it; throws with errno's message (ENOSPC, EDQUOT, EFBIG, ...).
+void write_bytes(const std::string& path, const std::string& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(std::string("cannot create it: ") + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t k = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) {
+      const int err = k < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw std::runtime_error(std::string("write failed: ") + std::strerror(err));
+    }
+    done += static_cast<std::size_t>(k);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw std::runtime_error(std::string("fsync failed: ") + std::strerror(err));
+  }
+  if (::close(fd) != 0) throw std::runtime_error(std::string("close failed: ") + std::strerror(errno));
+}
+
+}  // namespace
+
 void write_checkpoint(const std::string& path, const sim::State& s, const std::string& resolved_case_yaml,
                       int threads) {
   silence_hdf5();
   const std::string tmp = path + ".tmp";
+  std::string image;
   try {
-    Writer w;
-    {
-      Hid fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
-      w.check(H5Pset_obj_track_times(fcpl, 0), "file creation property list");  // the root group
-      Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-      w.check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "file format bounds");
-      Hid file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose);
-      if (!file.valid()) w.fail("creating the file");
-      write_state(w, file, s, resolved_case_yaml, threads);
-      w.check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flushing");
-    }
-    fsync_path(tmp, false);
+    image = checkpoint_image(s, resolved_case_yaml, threads);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot build checkpoint '" + path + "' (step " + std::to_string(s.step) +
+                             "): " + e.what());
+  }
+  try {
+    write_bytes(tmp, image);
   } catch (const std::exception& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write checkpoint '" + path + "': " + e.what() +
-                             " (disk full or no permission?)");
+    throw std::runtime_error("cannot write checkpoint '" + tmp + "' (step " + std::to_string(s.step) +
+                             ", t = " + std::to_string(s.t) + "): " + e.what());
   }
   test_abort_hook();
   std::error_code ec;

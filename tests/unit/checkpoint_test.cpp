@@ -289,6 +289,20 @@ TEST(CheckpointTest, ChecksumNamesTheDataset) {
   fs::remove_all(dir);
 }
 
+TEST(CheckpointTest, WriteFailureIsReportedAndLeavesNothing) {
+  const auto dir = temp_dir("nowrite");
+  const std::string path = (dir / "missing_dir" / "c.h5").string();
+  try {
+    write_checkpoint(path, sample_state(4, 2, 1), case_yaml, 2);
+    ADD_FAILURE() << "write_checkpoint into a missing directory succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ".tmp"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  fs::remove_all(dir);
+}
+
 TEST(CheckpointTest, OtherFormatVersionIsRefused) {
   const auto dir = temp_dir("version");
   const std::string path = (dir / "v.h5").string();

@@ -338,5 +338,20 @@ TEST_F(RestartTest, AbortBetweenWriteAndRenameKeepsThePreviousCheckpoint) {
   EXPECT_TRUE(fs::exists(ck / "checkpoint_000040.h5"));
 }
 
+TEST_F(RestartTest, FullDiskStopsTheRunWithAMessage) {
+  // RLIMIT_FSIZE (SIGXFSZ ignored) makes writes past 62 KiB fail with EFBIG, as a full disk would
+  // fail them with ENOSPC: the first checkpoint (64 KB) cannot be written
+  const fs::path dir = root_ / "full", log = root_ / "full.log";
+  fs::remove_all(dir);
+  const std::string cmd = "trap '' XFSZ; ulimit -f 62; '" + std::string(MOLDFILL_BINARY) + "' run '" +
+                          case_file_.string() + "' -o '" + dir.string() +
+                          "' --set output.fields=false --quiet > '" + log.string() + "' 2>&1";
+  const int status = std::system(("bash -c \"" + cmd + "\"").c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << read_text(log);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << read_text(log);
+  EXPECT_NE(read_text(log).find("error: "), std::string::npos) << read_text(log);
+  for (const auto& f : fs::directory_iterator(dir / "checkpoints")) ADD_FAILURE() << "left " << f.path();
+}
+
 }  // namespace
 }  // namespace moldfill
