@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(MOLDFILL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MOLDFILL_FUZZ "Build the libFuzzer target of the case parser (clang only)" OFF)
+if(MOLDFILL_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(MOLDFILL_SANITIZE)
@@ -94,3 +99,9 @@ gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 # Benchmarks (make bench), never part of ctest.
 add_executable(solver_orderings bench/solver_orderings.cpp)
 target_link_libraries(solver_orderings PRIVATE moldfill_lib)
+
+if(MOLDFILL_FUZZ)
+  add_executable(case_fuzzer fuzz/case_fuzzer.cpp)
+  target_link_libraries(case_fuzzer PRIVATE moldfill_lib)
+  target_link_options(case_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()

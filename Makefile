@@ -1,13 +1,13 @@
 # moldfill — the two set-up commands are `make run` and `make test` (see README.md).
 DEB_PACKAGES := cmake ninja-build g++ pkg-config git libmumps-seq-dev libopenblas-dev libeigen3-dev \
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libcairo2-dev libhdf5-dev \
-  libsuitesparse-dev libgtest-dev libbenchmark-dev
+  libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= 2
 CASE ?=
 
-.PHONY: deps build run test test-asan bench clean
+.PHONY: deps build run test test-asan bench fuzz clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -35,6 +35,21 @@ $(ASAN_BUILD)/build.ninja: | deps
 test-asan: deps $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+$(FUZZ_BUILD)/build.ninja: | deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOLDFILL_FUZZ=ON
+
+# libFuzzer on the case parser for FUZZ_SECONDS, seeded with the built-in cases; crashes land in
+# $(FUZZ_BUILD)/crashes/ and fail the target.
+fuzz: deps $(FUZZ_BUILD)/build.ninja
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target case_fuzzer
+	mkdir -p $(FUZZ_BUILD)/corpus $(FUZZ_BUILD)/crashes
+	cp cases/*.yaml $(FUZZ_BUILD)/corpus/
+	$(FUZZ_BUILD)/case_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+	  -artifact_prefix=$(FUZZ_BUILD)/crashes/ $(FUZZ_BUILD)/corpus > $(FUZZ_BUILD)/fuzz.log 2>&1; \
+	  status=$$?; tail -n 3 $(FUZZ_BUILD)/fuzz.log; exit $$status
 
 bench: build
 	bash bench/run.sh $(BUILD)

@@ -23,7 +23,9 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
     const auto loc = grid.locate(pt.x, pt.y);
     by_element[grid.element(loc.i, loc.j)].push_back(k);
   }
-  for (auto& [e, pts] : by_element) {
+  for (auto& entry : by_element) {  // (no structured binding: clang 14 cannot capture one in a lambda)
+    const int e = entry.first;
+    const std::vector<int>& pts = entry.second;
     const auto nodes = grid.element_q2_nodes(e);
     // crowding key per point: distance to the nearest point of another ring in this element,
     // else to the nearer wall
