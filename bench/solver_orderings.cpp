@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <string>
 
 #include "concentration/concentration.h"
 #include "particles/placement.h"
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
   stokes::Boundaries b;
   b.left.segments = {{-1e300, 1e300, stokes::BcType::velocity, {1, 0}}};
   b.right.segments = {{-1e300, 1e300, stokes::BcType::traction_free, {0, 0}}};
-  b.bottom.segments = {{-1e300, 1.0, stokes::BcType::velocity, {1, 0}}, {1.0, 1e300, stokes::BcType::wetting, {0, 0}}};
+  b.bottom.segments = {{-1e300, 1.0, stokes::BcType::velocity, {1, 0}},
+                       {1.0, 1e300, stokes::BcType::wetting, {0, 0}}};
   b.top = b.bottom;
   std::vector<char> wetted(g.n_q2_nodes(), 0);
   for (int I = 0; I < g.n_q2_cols(); ++I)
@@ -30,7 +32,8 @@ int main(int argc, char** argv) {
   const auto eta = stokes::quadrature_viscosity(g, rheology::Newtonian{1.0}, 1e-3, phi, {});
   const double R = 0.025;
   std::mt19937_64 gen(1);
-  const auto centres = particles::place_random(n_part, {1 + R, 9 - R}, {R + 0.005, 1 - R - 0.005}, 2 * R + 0.005, gen, "bench");
+  const auto centres = particles::place_random(n_part, {1 + R, 9 - R}, {R + 0.005, 1 - R - 0.005},
+                                               2 * R + 0.005, gen, "bench");
   stokes::RigidRings rr;
   for (std::size_t i = 0; i < centres.size(); ++i) {
     stokes::Ring r;
@@ -48,17 +51,21 @@ int main(int argc, char** argv) {
   }
   stokes::drop_redundant_points(g, bc, rr);
   std::printf("grid %d x %d, %d particles (%d points dropped)\n", nx, ny, n_part, rr.dropped_points);
-  std::printf("%-10s %10s %10s %10s %10s %10s %12s %8s\n", "ordering", "assembly", "analysis", "factor", "solve",
-              "GFlop", "delayed", "MB");
+  std::printf("%-10s %10s %10s %10s %10s %10s %12s %8s\n", "ordering", "assembly", "analysis", "factor",
+              "solve", "GFlop", "delayed", "MB");
   struct Variant {
     const char* name;
     linalg::Backend b;
     int ord;
   };
-  for (const Variant v : {Variant{"AMD", linalg::Backend::mumps, 0}, Variant{"AMF", linalg::Backend::mumps, 2},
-                          Variant{"SCOTCH", linalg::Backend::mumps, 3}, Variant{"PORD", linalg::Backend::mumps, 4},
-                          Variant{"QAMD", linalg::Backend::mumps, 6}, Variant{"UMFPACK", linalg::Backend::umfpack, -1}}) {
+  for (const Variant v :
+       {Variant{"AMD", linalg::Backend::mumps, 0}, Variant{"AMF", linalg::Backend::mumps, 2},
+        Variant{"SCOTCH", linalg::Backend::mumps, 3}, Variant{"PORD", linalg::Backend::mumps, 4},
+        Variant{"QAMD", linalg::Backend::mumps, 6}, Variant{"ND", linalg::Backend::mumps, -1},
+        Variant{"UMFPACK", linalg::Backend::umfpack, -1}}) {
+    if (argc > 4 && std::string(argv[4]) != v.name) continue;
     for (bool with_p : {false, true}) {
+      if (argc > 5 && with_p != (std::atoi(argv[5]) != 0)) continue;
       if (with_p && n_part == 0) continue;
       stokes::StokesSystem sys(g, v.b, v.ord);
       stokes::SolveTimes t;
@@ -69,9 +76,9 @@ int main(int argc, char** argv) {
         rings = rr;
         sys.solve(eta, {}, bc, t2, with_p ? &rings : nullptr);
         const auto& st = sys.solver().stats();
-        std::printf("%-10s %10.3f %10.3f %10.3f %10.3f %10.2f %12ld %8ld  %s\n", v.name, t2.assembly, t.analysis,
-                    t2.factorization, t2.solve, st.factor_flops / 1e9, st.delayed_pivots, st.factor_memory_mb,
-                    with_p ? "particles" : "fluid only");
+        std::printf("%-10s %10.3f %10.3f %10.3f %10.3f %10.2f %12ld %8ld  %s\n", v.name, t2.assembly,
+                    t.analysis, t2.factorization, t2.solve, st.factor_flops / 1e9, st.delayed_pivots,
+                    st.factor_memory_mb, with_p ? "particles" : "fluid only");
       } catch (const std::exception& e) {
         std::printf("%-10s failed: %s\n", v.name, e.what());
       }

@@ -5,6 +5,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
 
 extern "C" void openblas_set_num_threads(int);
@@ -33,9 +34,25 @@ class MumpsSolver final : public DirectSolver {
     icntl(2) = -1;
     icntl(3) = -1;
     icntl(4) = 0;
-    icntl(7) = ordering >= 0 ? ordering : 6;  // QAMD by default: AMD quality, 3-5x faster analysis here
-    icntl(12) = 1;   // usual ordering, no compression/matching
-    icntl(14) = 60;  // workspace relaxation (%): delayed pivots of the zero-diagonal rows
+    ordering_ = ordering >= 0 ? ordering : 6;
+    icntl(7) = ordering_;  // QAMD by default: AMD quality, 3-5x faster analysis here
+    icntl(12) = 1;         // usual ordering, no compression/matching
+    icntl(14) = 60;        // workspace relaxation (%): delayed pivots of the zero-diagonal rows
+    if (const char* env = std::getenv(
+            "MOLDFILL_MUMPS")) {  // developer knob for bench/: "i8=8,c1=0.001" sets ICNTL(8), CNTL(1)
+      std::string s = env;
+      std::size_t pos = 0;
+      while (pos < s.size()) {
+        auto end = s.find(',', pos);
+        if (end == std::string::npos) end = s.size();
+        const std::string kv = s.substr(pos, end - pos);
+        const auto eq = kv.find('=');
+        const int k = std::stoi(kv.substr(1, eq - 1));
+        if (kv[0] == 'i') icntl(k) = std::stoi(kv.substr(eq + 1));
+        if (kv[0] == 'c') id_.cntl[k - 1] = std::stod(kv.substr(eq + 1));
+        pos = end + 1;
+      }
+    }
   }
   ~MumpsSolver() override {
     id_.job = -2;
@@ -43,9 +60,21 @@ class MumpsSolver final : public DirectSolver {
   }
   std::string name() const override { return "mumps"; }
 
+  void set_pivot_order(std::vector<int> order) override { order_ = std::move(order); }
   void analyze(const SystemView& A) override {
     const double t0 = now();
     load_pattern(A);
+    if (!order_.empty()) {
+      if (static_cast<int>(order_.size()) != A.n)
+        throw std::logic_error("mumps: pivot order of the wrong size");
+      perm_.assign(A.n, 0);
+      for (int k = 0; k < A.n; ++k) perm_[order_[k]] = k + 1;  // PERM_IN(i): position of variable i
+      id_.perm_in = perm_.data();
+      icntl(7) = 1;
+    } else {
+      id_.perm_in = nullptr;
+      icntl(7) = ordering_;
+    }
     id_.job = 1;
     dmumps_c(&id_);
     check("analysis");
@@ -126,7 +155,9 @@ class MumpsSolver final : public DirectSolver {
     }
   }
   DMUMPS_STRUC_C id_{};
-  std::vector<MUMPS_INT> irn_, jcn_;
+  int ordering_ = 6;
+  std::vector<int> order_;
+  std::vector<MUMPS_INT> irn_, jcn_, perm_;
   std::vector<double> a_;
 };
 

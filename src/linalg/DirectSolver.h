@@ -16,8 +16,8 @@ namespace moldfill::linalg {
 struct SolverStats {
   int analyses = 0, factorizations = 0, solves = 0;
   double t_analysis = 0, t_factorization = 0, t_solve = 0;
-  long delayed_pivots = 0;  // MUMPS INFOG(13), last factorization
-  double factor_flops = 0;  // MUMPS RINFOG(3), last factorization
+  long delayed_pivots = 0;    // MUMPS INFOG(13), last factorization
+  double factor_flops = 0;    // MUMPS RINFOG(3), last factorization
   long factor_memory_mb = 0;  // MUMPS INFOG(22), last factorization
 };
 
@@ -42,6 +42,9 @@ class DirectSolver {
   /// Solve A x = b with the last factorization; b is overwritten by x.
   virtual void solve(std::span<double> b) = 0;
   virtual std::string name() const = 0;
+  /// A pivot order for the next analyses (order[k]: the dof eliminated k-th, a permutation of
+  /// 0..n−1); empty: the backend's own ordering. Ignored by backends that order themselves.
+  virtual void set_pivot_order(std::vector<int> order) { (void)order; }
   const SolverStats& stats() const { return stats_; }
 
  protected:

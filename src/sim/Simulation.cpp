@@ -43,6 +43,7 @@ Simulation::Simulation(const Case& c)
     inject_every_ = std::max(1, static_cast<int>(std::llround(c.particles.injection->interval / dt)));
   if (c.output.checkpoint_interval && *c.output.checkpoint_interval > 0)
     checkpoint_every_ = std::max(1, static_cast<int>(std::llround(*c.output.checkpoint_interval / dt)));
+  stokes_.set_reuse(c.solver.reuse);
   add_initial_particles();
 }
 
@@ -217,7 +218,8 @@ void Simulation::solve_flow(StepStats& st) {
   const int factorizations0 = stokes_.solver().stats().factorizations,
             analyses0 = stokes_.solver().stats().analyses;
   state_.flow = stokes::solve_flow(stokes_, case_.fluid, case_.air_viscosity, state_.phi, f, bc, state_.flow,
-                                   {case_.solver.picard_tol, case_.solver.picard_max_iter}, times, &rr);
+                                   {case_.solver.picard_tol, case_.solver.picard_max_iter, case_.solver.reuse},
+                                   times, &rr);
   auto& P = state_.particles;
   for (int i = 0; i < P.size(); ++i) {
     const auto& r = rr.rings[i];

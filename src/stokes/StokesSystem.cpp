@@ -1,5 +1,7 @@
 #include "stokes/StokesSystem.h"
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -18,6 +20,7 @@ StokesSystem::StokesSystem(const mesh::Grid& grid, linalg::Backend backend, int 
     : grid_(grid),
       backend_(backend),
       solver_(linalg::make_solver(backend, mumps_ordering)),
+      mumps_ordering_(mumps_ordering),
       quad_(fe::gauss_square(n_quad_1d)) {
   const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
   const double detJ = 0.25 * grid.hx() * grid.hy();
@@ -167,11 +170,13 @@ void StokesSystem::assemble_rings(const VelocityConstraints& bc, const RigidRing
   rhs_.resize(n_total_);
   std::fill(rhs_.begin() + n_dofs_, rhs_.end(), 0.0);
   auto add = [&](int i, int j, double v) { xi_.push_back(i), xj_.push_back(j), xv_.push_back(v); };
+  point_element_.assign(rr.points.size(), -1);
   for (std::size_t k = 0; k < rr.points.size(); ++k) {
     const int l = point_dof_[k];
     if (l < 0) continue;
     const auto& pt = rr.points[k];
     const auto loc = grid_.locate(pt.x, pt.y);
+    point_element_[k] = grid_.element(loc.i, loc.j);
     const auto nodes = grid_.element_q2_nodes(grid_.element(loc.i, loc.j));
     const auto N = fe::Q2::values(loc.xi, loc.eta);
     for (int a = 0; a < 9; ++a)
@@ -205,8 +210,107 @@ void StokesSystem::assemble_rings(const VelocityConstraints& bc, const RigidRing
       }
 }
 
-FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce& f,
-                                 const VelocityConstraints& bc, SolveTimes& times, RigidRings* rings) {
+// Geometric nested dissection of the regular grid, with the saddle-point structure in mind.
+// A subdomain of elements is cut in two across its longer side by a line of Q2 nodes (the
+// separator), recursively down to single elements. Pivot order: each element's interior (its
+// centre node, then the pressure moments ψ_x, ψ_y, which couple to the centre node: an invertible
+// 4 × 4 block), then up the tree each separator's velocity dofs followed by the zero-diagonal dofs
+// that couple to them: the mean pressure ψ_1 and the multipliers λ_k of the elements next to it,
+// and the (U, V, ω) of the rings whose points straddle it. Every zero-diagonal pivot thus comes
+// after velocity dofs it couples to, so MUMPS meets few zero pivots (few delayed pivots), and the
+// fronts are the few large, dense ones of nested dissection (good BLAS-3 rates).
+std::vector<int> StokesSystem::nested_dissection(const RigidRings* rr) const {
+  const int n_u = n_velocity_dofs();
+  std::vector<int> order;
+  order.reserve(n_total_);
+  // points by element, rings by their element bounding box
+  const int n_el = grid_.n_elements();
+  std::vector<int> pt_start(n_el + 1, 0), pt_list;
+  struct Box {
+    int i0, i1, j0, j1, ring;
+  };
+  std::vector<Box> boxes;
+  if (rr) {
+    for (int e : point_element_)
+      if (e >= 0) ++pt_start[e + 1];
+    for (int e = 0; e < n_el; ++e) pt_start[e + 1] += pt_start[e];
+    pt_list.resize(pt_start[n_el]);
+    std::vector<int> fill(pt_start.begin(), pt_start.end() - 1);
+    for (std::size_t k = 0; k < point_element_.size(); ++k)
+      if (point_element_[k] >= 0) pt_list[fill[point_element_[k]]++] = static_cast<int>(k);
+    for (std::size_t i = 0; i < rr->rings.size(); ++i) {
+      if (ring_dof_[i] < 0) continue;
+      Box b{grid_.nx(), -1, grid_.ny(), -1, static_cast<int>(i)};
+      const Ring& r = rr->rings[i];
+      for (int k = r.first_point; k < r.first_point + r.n_points; ++k) {
+        const int e = point_element_[k];
+        if (e < 0) continue;
+        b.i0 = std::min(b.i0, grid_.element_i(e)), b.i1 = std::max(b.i1, grid_.element_i(e));
+        b.j0 = std::min(b.j0, grid_.element_j(e)), b.j1 = std::max(b.j1, grid_.element_j(e));
+      }
+      if (b.i1 < 0) b = {0, grid_.nx() - 1, 0, grid_.ny() - 1, b.ring};
+      boxes.push_back(b);
+    }
+  }
+  auto emit_nodes = [&](int I0, int I1, int J0, int J1) {
+    for (int J = J0; J <= J1; ++J)
+      for (int I = I0; I <= I1; ++I) {
+        const int n = grid_.q2_node(I, J);
+        order.push_back(2 * n), order.push_back(2 * n + 1);
+      }
+  };
+  auto emit_zero_diagonal = [&](int e) {
+    order.push_back(n_u + 3 * e);
+    for (int q = pt_start[e]; q < pt_start[e + 1]; ++q)
+      order.push_back(point_dof_[pt_list[q]]), order.push_back(point_dof_[pt_list[q]] + 1);
+  };
+  // elements [i0, i1) × [j0, j1), owning the nodes [I0, I1] × [J0, J1]; rings: boxes inside it
+  auto rec = [&](auto&& self, int i0, int i1, int j0, int j1, int I0, int I1, int J0, int J1,
+                 std::vector<Box> inside) -> void {
+    if (i1 - i0 == 1 && j1 - j0 == 1) {
+      emit_nodes(I0, I1, J0, J1);
+      const int e = grid_.element(i0, j0);
+      order.push_back(n_u + 3 * e + 1), order.push_back(n_u + 3 * e + 2);
+      return;
+    }
+    const bool cut_x = (i1 - i0) * grid_.hx() >= (j1 - j0) * grid_.hy() && i1 - i0 > 1 ? true : j1 - j0 == 1;
+    const int k = cut_x ? (i0 + i1) / 2 : (j0 + j1) / 2;
+    std::vector<Box> lo, hi, here;
+    for (const Box& b : inside) {
+      const int a0 = cut_x ? b.i0 : b.j0, a1 = cut_x ? b.i1 : b.j1;
+      (a1 < k ? lo : a0 >= k ? hi : here).push_back(b);
+    }
+    if (cut_x) {
+      self(self, i0, k, j0, j1, I0, 2 * k - 1, J0, J1, std::move(lo));
+      self(self, k, i1, j0, j1, 2 * k + 1, I1, J0, J1, std::move(hi));
+      emit_nodes(2 * k, 2 * k, J0, J1);
+    } else {
+      self(self, i0, i1, j0, k, I0, I1, J0, 2 * k - 1, std::move(lo));
+      self(self, i0, i1, k, j1, I0, I1, 2 * k + 1, J1, std::move(hi));
+      emit_nodes(I0, I1, 2 * k, 2 * k);
+    }
+    // zero-diagonal dofs of child leaves (single elements) next to this separator
+    if (cut_x) {
+      if (k - i0 == 1 && j1 - j0 == 1) emit_zero_diagonal(grid_.element(i0, j0));
+      if (i1 - k == 1 && j1 - j0 == 1) emit_zero_diagonal(grid_.element(k, j0));
+    } else {
+      if (j1 - j0 >= 1 && k - j0 == 1 && i1 - i0 == 1) emit_zero_diagonal(grid_.element(i0, j0));
+      if (j1 - k == 1 && i1 - i0 == 1) emit_zero_diagonal(grid_.element(i0, k));
+    }
+    for (const Box& b : here)
+      for (int c = 0; c < 3; ++c) order.push_back(ring_dof_[b.ring] + c);
+  };
+  rec(rec, 0, grid_.nx(), 0, grid_.ny(), 0, grid_.n_q2_cols() - 1, 0, grid_.n_q2_rows() - 1, boxes);
+  if (grid_.nx() == 1 && grid_.ny() == 1) emit_zero_diagonal(0);
+  if (mu_dof_ >= 0) order.push_back(mu_dof_);
+  if (static_cast<int>(order.size()) != n_total_)
+    throw std::logic_error("nested_dissection: " + std::to_string(order.size()) + " pivots for " +
+                           std::to_string(n_total_) + " dofs");
+  return order;
+}
+
+bool StokesSystem::prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
+                           SolveTimes& times, RigidRings* rings) {
   const double t0 = now();
   if (!pattern_built_ || pattern_nullspace_ != bc.pressure_nullspace) build_pattern(bc.pressure_nullspace);
   assemble(eta_q, f, bc);
@@ -227,13 +331,21 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce&
     n_total_ = n_dofs_;
     rhs_.resize(n_dofs_);
   }
+  times.assembly += now() - t0;
+  return with_rings;
+}
+
+FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce& f,
+                                 const VelocityConstraints& bc, SolveTimes& times, RigidRings* rings) {
+  const bool with_rings = prepare(eta_q, f, bc, times, rings);
   const linalg::SystemView sys{&A_, n_total_, xi_, xj_, xv_};
-  const double t1 = now();
-  times.assembly += t1 - t0;
   const auto& st = solver_->stats();
   const double ta = st.t_analysis, tf = st.t_factorization, ts = st.t_solve;
-  // The fluid-only pattern is analysed once; particle rows change the pattern every step.
-  if (!analysed_ || with_rings || analysed_with_rings_) {
+  // The fluid-only pattern is analysed once (with reuse); particle rows change the pattern every
+  // step (see bench/README.md for the fixed-window superset pattern we did not adopt).
+  if (!reuse_ || !analysed_ || with_rings || analysed_with_rings_) {
+    if (backend_ == linalg::Backend::mumps && mumps_ordering_ < 0)
+      solver_->set_pivot_order(nested_dissection(with_rings ? rings : nullptr));
     solver_->analyze(sys);
     analysed_ = true;
     analysed_with_rings_ = with_rings;
@@ -245,18 +357,46 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce&
     if (with_rings) msg += " (with " + std::to_string(rings->rings.size()) + " particles: a near contact?)";
     throw std::runtime_error(msg);
   }
-  std::vector<double> x = rhs_;
-  solver_->solve(x);
+  x_ = rhs_;
+  solver_->solve(x_);
   times.analysis += st.t_analysis - ta;
   times.factorization += st.t_factorization - tf;
   times.solve += st.t_solve - ts;
-  for (double v : x)
+  for (double v : x_)
     if (!std::isfinite(v)) throw std::runtime_error("Stokes solve produced a NaN or Inf");
+  return extract(x_, with_rings ? rings : nullptr);
+}
+
+std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_q, const BodyForce& f,
+                                                    const VelocityConstraints& bc, SolveTimes& times,
+                                                    RigidRings* rings, std::span<const double> x) {
+  const int n_before = n_total_;
+  prepare(eta_q, f, bc, times, rings);
+  if (n_total_ != n_before || static_cast<int>(x.size()) != n_total_)
+    throw std::logic_error("frozen_correction: the system changed size since the factorization");
+  const double t0 = now();
+  std::vector<double> r(n_total_);
+  A_.multiply(x.first(n_dofs_), std::span<double>(r).first(n_dofs_));
+  for (std::size_t k = 0; k < xi_.size(); ++k) {
+    r[xi_[k]] += xv_[k] * x[xj_[k]];
+    if (xi_[k] != xj_[k]) r[xj_[k]] += xv_[k] * x[xi_[k]];
+  }
+  for (int i = 0; i < n_total_; ++i) r[i] = rhs_[i] - r[i];
+  times.assembly += now() - t0;
+  const double ts = solver_->stats().t_solve;
+  solver_->solve(r);
+  times.solve += solver_->stats().t_solve - ts;
+  for (double v : r)
+    if (!std::isfinite(v)) throw std::runtime_error("Stokes solve produced a NaN or Inf");
+  return r;
+}
+
+FlowSolution StokesSystem::extract(std::span<const double> x, RigidRings* rings) const {
   FlowSolution s;
   const int n_u = n_velocity_dofs(), n_p = n_pressure_dofs();
   s.velocity.assign(x.begin(), x.begin() + n_u);
   s.pressure.assign(x.begin() + n_u, x.begin() + n_u + n_p);
-  if (with_rings) {
+  if (rings && !rings->empty()) {
     for (auto& r : rings->rings) r.load = {0, 0, 0};
     for (std::size_t k = 0; k < rings->points.size(); ++k) {
       if (point_dof_[k] < 0) continue;
@@ -304,30 +444,108 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology:
   return eta;
 }
 
+namespace {
+double velocity_change2(const std::vector<double>& a, const std::vector<double>& b) {
+  double d2 = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const double prev = b.empty() ? 0.0 : b[k];
+    d2 += (a[k] - prev) * (a[k] - prev);
+  }
+  return d2;
+}
+double norm2(std::span<const double> a) {
+  double n2 = 0;
+  for (double v : a) n2 += v * v;
+  return n2;
+}
+}  // namespace
+
 FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid, double eta_air,
                         std::span<const double> phi, const BodyForce& f, const VelocityConstraints& bc,
                         const FlowSolution& initial, const PicardOptions& options, SolveTimes& times,
                         RigidRings* rings) {
   if (rings) drop_redundant_points(system.grid(), bc, *rings);
   const bool newtonian = rheology::is_newtonian(fluid);
+  const double tol2 = options.tol * options.tol;
+  auto fail = [&] {
+    return std::runtime_error(
+        "Picard iteration did not converge in " + std::to_string(options.max_iter) +
+        " iterations (solver.picard_max_iter) to solver.picard_tol = " + std::to_string(options.tol));
+  };
   FlowSolution u = initial;
-  for (int it = 1; it <= options.max_iter; ++it) {
-    const auto eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
-    FlowSolution next = system.solve(eta, f, bc, times, rings);
-    times.iterations = it;
-    if (newtonian) return next;
-    double d2 = 0, n2 = 0;
-    for (std::size_t k = 0; k < next.velocity.size(); ++k) {
-      const double prev = u.velocity.empty() ? 0.0 : u.velocity[k];
-      d2 += (next.velocity[k] - prev) * (next.velocity[k] - prev);
-      n2 += next.velocity[k] * next.velocity[k];
+  if (newtonian || !options.reuse) {  // plain Picard: a factorization per iteration
+    for (int it = 1; it <= options.max_iter; ++it) {
+      const auto eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
+      FlowSolution next = system.solve(eta, f, bc, times, rings);
+      times.iterations = it;
+      if (newtonian) return next;
+      const double d2 = velocity_change2(next.velocity, u.velocity);
+      u = std::move(next);
+      if (d2 <= tol2 * norm2(u.velocity)) return u;
     }
-    u = std::move(next);
-    if (d2 <= options.tol * options.tol * n2) return u;
+    throw fail();
   }
-  throw std::runtime_error(
-      "Picard iteration did not converge in " + std::to_string(options.max_iter) +
-      " iterations (solver.picard_max_iter) to solver.picard_tol = " + std::to_string(options.tol));
+  // Reuse within the step: the factorization M of the first Picard matrix preconditions the
+  // rest. Fixed point x = g(x) = x + M⁻¹(b − A(η(x)) x) (the Picard fixed point), accelerated by
+  // Anderson mixing over the last few iterates; one solve with M per iteration instead of a
+  // factorization. Stops, as plain Picard does, when the update M⁻¹r of the velocity is below
+  // picard_tol relative; refactorizes at the current iterate if the mixing stalls. Measured on
+  // bench-450-carreau: see bench/README.md. Nothing here outlives the step.
+  constexpr int depth = 5, stall = 12;
+  const int n_u = system.n_velocity_dofs();
+  int it = 1;
+  auto eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
+  FlowSolution next = system.solve(eta, f, bc, times, rings);
+  times.iterations = it;
+  {
+    const double d2 = velocity_change2(next.velocity, u.velocity);
+    u = std::move(next);
+    if (d2 <= tol2 * norm2(u.velocity)) return u;
+  }
+  std::vector<double> x = system.last_solution();
+  std::vector<std::vector<double>> dF, dG;
+  std::vector<double> f_prev, g_prev;
+  int since_factor = 0;
+  while (++it <= options.max_iter) {
+    times.iterations = it;
+    eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
+    if (since_factor >= stall) {  // the mixing stalls: a fresh factorization at this iterate
+      u = system.solve(eta, f, bc, times, rings);
+      x = system.last_solution();
+      dF.clear(), dG.clear(), f_prev.clear(), g_prev.clear();
+      since_factor = 0;
+      continue;
+    }
+    ++since_factor;
+    std::vector<double> fk = system.frozen_correction(eta, f, bc, times, rings, x);
+    std::vector<double> gk(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) gk[i] = x[i] + fk[i];
+    const double d2 = norm2(std::span<const double>(fk).first(n_u));
+    if (d2 <= tol2 * norm2(std::span<const double>(gk).first(n_u))) {
+      u = system.extract(gk, rings);
+      return u;
+    }
+    if (!f_prev.empty()) {
+      std::vector<double> df(x.size()), dg(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) df[i] = fk[i] - f_prev[i], dg[i] = gk[i] - g_prev[i];
+      dF.push_back(std::move(df)), dG.push_back(std::move(dg));
+      if (static_cast<int>(dF.size()) > depth) dF.erase(dF.begin()), dG.erase(dG.begin());
+    }
+    f_prev = fk, g_prev = gk;
+    x = gk;
+    if (!dF.empty()) {  // γ = argmin ‖f_k − ΔF γ‖, x = g_k − ΔG γ
+      const auto m = static_cast<Eigen::Index>(dF.size());
+      Eigen::MatrixXd F(static_cast<Eigen::Index>(fk.size()), m);
+      for (Eigen::Index c = 0; c < m; ++c)
+        F.col(c) = Eigen::Map<const Eigen::VectorXd>(dF[c].data(), F.rows());
+      const Eigen::VectorXd gamma =
+          F.colPivHouseholderQr().solve(Eigen::Map<const Eigen::VectorXd>(fk.data(), F.rows()));
+      for (Eigen::Index c = 0; c < m; ++c)
+        for (std::size_t i = 0; i < x.size(); ++i) x[i] -= gamma(c) * dG[c][i];
+    }
+    u = system.extract(x, rings);
+  }
+  throw fail();
 }
 
 }  // namespace moldfill::stokes

@@ -58,25 +58,44 @@ class StokesSystem {
   FlowSolution solve(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
                      SolveTimes& times, RigidRings* rings = nullptr);
 
+  /// With the factorization of the last solve() kept (same particles, same pattern): assemble
+  /// with eta_q and return M⁻¹(b − A x), M the last factorization, A and b the new system.
+  std::vector<double> frozen_correction(std::span<const double> eta_q, const BodyForce& f,
+                                        const VelocityConstraints& bc, SolveTimes& times, RigidRings* rings,
+                                        std::span<const double> x);
+  /// The whole solution vector of the last solve().
+  const std::vector<double>& last_solution() const { return x_; }
+  /// Velocity and pressure of a solution vector x; the rings' velocities and loads into *rings.
+  FlowSolution extract(std::span<const double> x, RigidRings* rings) const;
+
   const linalg::DirectSolver& solver() const { return *solver_; }
   /// Forget the symbolic analysis (and any other state reused across solves).
   void reset_reuse() { analysed_ = false; }
+  /// false: the plain pipeline, a symbolic analysis at every solve (solver.reuse: none).
+  void set_reuse(bool reuse) { reuse_ = reuse; }
 
  private:
+  bool prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
+               SolveTimes& times, RigidRings* rings);
   void build_pattern(bool with_nullspace);
   void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
   void assemble_rings(const VelocityConstraints& bc, const RigidRings& rr);
+  std::vector<int> nested_dissection(const RigidRings* rr) const;
 
   const mesh::Grid& grid_;
   linalg::Backend backend_;
   std::unique_ptr<linalg::DirectSolver> solver_;
   linalg::SymmetricMatrix A_;
   std::vector<double> rhs_;
+  bool reuse_ = true;
+  std::vector<double> x_;
   bool pattern_nullspace_ = false, pattern_built_ = false, analysed_ = false, analysed_with_rings_ = false;
   // Particle rows of this step: extra entries and their dofs (after the fluid and μ).
   std::vector<int> xi_, xj_;
   std::vector<double> xv_;
   std::vector<int> point_dof_, ring_dof_;  // λ_k at point_dof_[k] (−1 inactive), (U,V,ω) at ring_dof_[i]
+  std::vector<int> point_element_;         // element of point k (−1 inactive)
+  int mumps_ordering_ = -1;
   int n_total_ = 0;
   int n_dofs_ = 0, mu_dof_ = -1;
   // Per element: position in A_.values() of local pair (l1, l2), 21 × 21, or -1 (lower triangle).
@@ -100,6 +119,7 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology:
 struct PicardOptions {
   double tol = 1e-6;
   int max_iter = 50;
+  bool reuse = true;  ///< false: a factorization per iteration (the plain pipeline)
 };
 
 /// Solve the flow for the given fluid and φ, iterating on η*(γ̇) from `initial` for a

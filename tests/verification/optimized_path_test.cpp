@@ -1,0 +1,87 @@
+// The optimized solver path (solver.reuse: auto) against the plain pipeline (solver.reuse: none:
+// analysis, factorization and solve from scratch at every Picard iteration of every step) on a
+// small filling with 30 particles: the particle velocities must agree at every step, to 1e-8
+// relative for a Newtonian fluid and to the nonlinear tolerance for Carreau–Yasuda (both paths
+// converged to 1e-10).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "io/case_file.h"
+#include "sim/Simulation.h"
+
+using namespace moldfill;
+
+namespace {
+
+/// Records (U, V, ω) of every particle after every step.
+class Recorder final : public sim::Observer {
+ public:
+  explicit Recorder(const sim::Simulation& s) : sim_(s) {}
+  void on_step(const sim::StepStats&) override {
+    const auto& P = sim_.state().particles;
+    std::vector<double> v;
+    for (int i = 0; i < P.size(); ++i) v.insert(v.end(), {P.u[i], P.v[i], P.omega[i]});
+    steps.push_back(std::move(v));
+  }
+  std::vector<std::vector<double>> steps;
+
+ private:
+  const sim::Simulation& sim_;
+};
+
+std::vector<std::vector<double>> run(const std::string& fluid, const std::string& reuse,
+                                     long* factorizations) {
+  // 20 steps Newtonian; 10 for Carreau, whose plain pipeline factorizes ~15 times a step
+  const std::string end = fluid == "carreau" ? "0.025" : "0.05";
+  std::vector<std::string> set = {"name=optimized-path",
+                                  "domain.length=5",
+                                  "mesh.nx=80",
+                                  "mesh.ny=16",
+                                  "filling.initial_fill_length=4",
+                                  "particles.radius=0.07",
+                                  "particles.collocation_points=10",
+                                  "particles.random.count=30",
+                                  "particles.random.region=[1, 4]",
+                                  "particles.random.min_gap=0.065",
+                                  "time.end=" + end,
+                                  "output.interval=" + end,
+                                  "solver.picard_tol=1e-10",
+                                  "solver.reuse=" + reuse};
+  if (fluid == "carreau")
+    set.push_back("fluid={model: carreau-yasuda, eta0: 1, eta_inf: 0.2, lambda: 1.6, n: 0.2, a: 1.25}");
+  const sim::Case c = io::parse_case(io::builtin_case_text("bench-450"), "bench-450", set);
+  sim::Simulation s(c);
+  Recorder rec(s);
+  s.run({&rec});
+  if (factorizations) *factorizations = s.totals().factorizations;
+  return rec.steps;
+}
+
+void compare(const std::string& fluid, double tol) {
+  long f_opt = 0, f_plain = 0;
+  const auto opt = run(fluid, "auto", &f_opt);
+  const auto plain = run(fluid, "none", &f_plain);
+  ASSERT_EQ(opt.size(), plain.size());
+  ASSERT_GE(opt.size(), fluid == "carreau" ? 10u : 20u);
+  for (std::size_t n = 0; n < opt.size(); ++n) {
+    ASSERT_EQ(opt[n].size(), plain[n].size());
+    ASSERT_GE(opt[n].size(), 3u * 30);
+    double scale = 0, err = 0;
+    for (std::size_t k = 0; k < opt[n].size(); ++k) {
+      scale = std::max(scale, std::abs(plain[n][k]));
+      err = std::max(err, std::abs(opt[n][k] - plain[n][k]));
+    }
+    EXPECT_LE(err, tol * scale) << fluid << ", step " << n;
+  }
+  if (fluid == "carreau") EXPECT_LT(f_opt, f_plain) << "the optimized path should factorize less often";
+}
+
+}  // namespace
+
+TEST(OptimizedPath, NewtonianParticleVelocitiesMatchPlainPipeline) { compare("newtonian", 1e-8); }
+
+TEST(OptimizedPath, CarreauParticleVelocitiesMatchPlainPipeline) { compare("carreau", 1e-8); }
