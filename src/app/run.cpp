@@ -70,8 +70,11 @@ class Progress final : public sim::Observer {
     ++count_;
     const double per = sum_ / count_;
     const double eta = per * std::max(0, n_steps_ - st.step);
-    std::fprintf(stderr, "\rstep %d/%d  t = %.4f  particles %d  picard %d  %.3f s/step  ETA %s   ", st.step,
-                 n_steps_, st.t, st.n_particles, st.picard_iterations, per, format_time(eta).c_str());
+    std::fprintf(
+        stderr,
+        "\rstep %d/%d  t = %.4f  particles %d  overlaps %d  dropped %d  picard %d  %.3f s/step  ETA %s   ",
+        st.step, n_steps_, st.t, st.n_particles, st.overlaps, st.dropped_points, st.picard_iterations, per,
+        format_time(eta).c_str());
     std::fflush(stderr);
   }
   void on_finish(const sim::State&, const std::vector<sim::StepStats>&) override {
