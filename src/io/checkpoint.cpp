@@ -16,9 +16,9 @@
 #include <cstring>
 #include <filesystem>
 #include <locale>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <type_traits>
 
 #include "moldfill/version.h"
@@ -574,12 +574,16 @@ std::vector<CheckpointFile> list_checkpoints(const std::string& dir) {
   std::vector<CheckpointFile> r;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return r;
-  static const std::regex name(R"(checkpoint_(\d+)\.h5)");
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    std::smatch m;
+    // checkpoint_<digits>.h5 (not std::regex: GCC 12 warns falsely inside it)
     const std::string file = entry.path().filename().string();
-    if (entry.is_regular_file() && std::regex_match(file, m, name))
-      r.push_back({std::stoi(m[1].str()), entry.path().string()});
+    constexpr std::string_view prefix = "checkpoint_", suffix = ".h5";
+    if (!entry.is_regular_file() || file.size() <= prefix.size() + suffix.size() ||
+        !file.starts_with(prefix) || !file.ends_with(suffix))
+      continue;
+    const std::string digits = file.substr(prefix.size(), file.size() - prefix.size() - suffix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    r.push_back({std::stoi(digits), entry.path().string()});
   }
   std::sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.step < b.step; });
   return r;

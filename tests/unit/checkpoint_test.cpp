@@ -13,6 +13,10 @@
 #include <random>
 #include <thread>
 
+// HDF5 1.10 leaks a few internal buffers on some error paths of a corrupted file (the
+// CorruptedFile test meets them); LeakSanitizer reads this hook (ASan builds only).
+extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial\n"; }
+
 namespace moldfill::io {
 namespace {
 
