@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -533,13 +534,16 @@ FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid,
     }
     f_prev = fk, g_prev = gk;
     x = gk;
-    if (!dF.empty()) {  // γ = argmin ‖f_k − ΔF γ‖, x = g_k − ΔG γ
+    if (!dF.empty()) {  // γ = argmin ‖f_k − ΔF γ‖ (normal equations: no n × m copy), x = g_k − ΔG γ
       const auto m = static_cast<Eigen::Index>(dF.size());
-      Eigen::MatrixXd F(static_cast<Eigen::Index>(fk.size()), m);
-      for (Eigen::Index c = 0; c < m; ++c)
-        F.col(c) = Eigen::Map<const Eigen::VectorXd>(dF[c].data(), F.rows());
-      const Eigen::VectorXd gamma =
-          F.colPivHouseholderQr().solve(Eigen::Map<const Eigen::VectorXd>(fk.data(), F.rows()));
+      Eigen::MatrixXd G(m, m);
+      Eigen::VectorXd h(m);
+      for (Eigen::Index a = 0; a < m; ++a) {
+        h(a) = std::inner_product(dF[a].begin(), dF[a].end(), fk.begin(), 0.0);
+        for (Eigen::Index b = 0; b <= a; ++b)
+          G(a, b) = G(b, a) = std::inner_product(dF[a].begin(), dF[a].end(), dF[b].begin(), 0.0);
+      }
+      const Eigen::VectorXd gamma = G.colPivHouseholderQr().solve(h);
       for (Eigen::Index c = 0; c < m; ++c)
         for (std::size_t i = 0; i < x.size(); ++i) x[i] -= gamma(c) * dG[c][i];
     }

@@ -77,7 +77,9 @@ void compare(const std::string& fluid, double tol) {
     }
     EXPECT_LE(err, tol * scale) << fluid << ", step " << n;
   }
-  if (fluid == "carreau") EXPECT_LT(f_opt, f_plain) << "the optimized path should factorize less often";
+  if (fluid == "carreau") {
+    EXPECT_LT(f_opt, f_plain) << "the optimized path should factorize less often";
+  }
 }
 
 }  // namespace
