@@ -1,5 +1,7 @@
 #include "sim/Simulation.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -217,9 +219,9 @@ void Simulation::solve_flow(StepStats& st) {
   // counted as increments, so that a restarted run continues the checkpoint's totals
   const int factorizations0 = stokes_.solver().stats().factorizations,
             analyses0 = stokes_.solver().stats().analyses;
-  state_.flow = stokes::solve_flow(stokes_, case_.fluid, case_.air_viscosity, state_.phi, f, bc, state_.flow,
-                                   {case_.solver.picard_tol, case_.solver.picard_max_iter, case_.solver.reuse},
-                                   times, &rr);
+  state_.flow = stokes::solve_flow(
+      stokes_, case_.fluid, case_.air_viscosity, state_.phi, f, bc, state_.flow,
+      {case_.solver.picard_tol, case_.solver.picard_max_iter, case_.solver.reuse}, times, &rr);
   auto& P = state_.particles;
   for (int i = 0; i < P.size(); ++i) {
     const auto& r = rr.rings[i];
@@ -274,6 +276,17 @@ void Simulation::update_front() {
 }
 
 void Simulation::run(const std::vector<Observer*>& observers) {
+  // A failure inside a step (a singular or non-finite solve, a Picard loop that does not converge,
+  // a particle through a wall, a full disk) stops the run naming the step, the time and the cause;
+  // the checkpoints written so far stay.
+  try {
+    run_steps(observers);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("step {} (t = {:g}): {}", state_.step, state_.t, e.what()));
+  }
+}
+
+void Simulation::run_steps(const std::vector<Observer*>& observers) {
   for (auto* o : observers) o->on_start(state_);
   std::vector<StepStats> all;
   const double dt = case_.time.dt;

@@ -49,6 +49,7 @@ class Simulation {
   bool stopped() const { return stopped_; }
 
  private:
+  void run_steps(const std::vector<Observer*>& observers);
   void update_wetting();
   void solve_flow(StepStats& st);
   void update_front();

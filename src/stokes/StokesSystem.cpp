@@ -1,5 +1,7 @@
 #include "stokes/StokesSystem.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
@@ -471,7 +473,7 @@ FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid,
   auto fail = [&] {
     return std::runtime_error(
         "Picard iteration did not converge in " + std::to_string(options.max_iter) +
-        " iterations (solver.picard_max_iter) to solver.picard_tol = " + std::to_string(options.tol));
+        " iterations (solver.picard_max_iter) to solver.picard_tol = " + fmt::format("{:g}", options.tol));
   };
   FlowSolution u = initial;
   if (newtonian || !options.reuse) {  // plain Picard: a factorization per iteration

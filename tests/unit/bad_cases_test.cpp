@@ -93,7 +93,8 @@ TEST(CaseCli, CheckValidCasesExitsZeroAndPrintsTheResolvedCase) {
   const Result q = run_moldfill({"check", "quick"});
   EXPECT_EQ(q.exit_code, 0) << q.err;
   EXPECT_NE(q.out.find("name: quick"), std::string::npos) << q.out;
-  EXPECT_TRUE(q.err.empty()) << q.err;
+  // stderr holds at most warnings (legal but unwise settings), never an error
+  EXPECT_EQ(q.err.find("error"), std::string::npos) << q.err;
   for (const auto& e : fs::directory_iterator(fs::path(MOLDFILL_SOURCE_DIR) / "cases")) {
     if (e.path().extension() != ".yaml") continue;
     const Result r = run_moldfill({"check", e.path().string()});

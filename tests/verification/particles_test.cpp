@@ -299,3 +299,21 @@ TEST(ParticleVerification, ShearThinningCouetteDiskTurns) {
   EXPECT_NEAR(s.particles.omega[0], -0.5, 0.5 * 0.03);
   EXPECT_LT(std::abs(s.particles.u[0]), 1e-10);
 }
+
+// The optional repulsion: two free disks closer than its range in fluid at rest move apart,
+// symmetrically, and the hydrodynamic load balances the repulsion.
+TEST(ParticleVerification, RepulsionPushesNearDisksApart) {
+  auto c = base_case(2.0, 1.0, 40, 20, false);
+  c.boundaries.bottom = c.boundaries.top = c.boundaries.left = c.boundaries.right = side(BcType::no_slip);
+  c.particles.list = {disk(0.89, 0.5, 0.1), disk(1.11, 0.5, 0.1)};  // gap 0.02
+  c.particles.repulsion = {true, 0.05, 2.0};
+  const auto s = solve(c);
+  const auto& P = s.particles;
+  EXPECT_LT(P.u[0], 0);
+  EXPECT_GT(P.u[1], 0);
+  EXPECT_NEAR(P.u[0], -P.u[1], 1e-10);
+  EXPECT_NEAR(P.v[0], 0, 1e-10);
+  const double f = 2.0 * std::pow(1 - 0.02 / 0.05, 2);  // the law: strength (1 − gap/range)²
+  EXPECT_NEAR(P.fx[1], -f, 1e-8 * f);                   // load + repulsion = 0
+  EXPECT_NEAR(P.fx[0], f, 1e-8 * f);
+}
