@@ -10,7 +10,7 @@ filling: {inlet_velocity: 1, buffer_length: 1, initial_fill_length: 1, dry_walls
 particles:
   radius: 0.05
   collocation_points: 12
-  injection: {per_set: 12, interval: 1, until: 3, seed: 1, same_pattern: true, min_gap: 0.01, on_overlap: skip}
+  injection: {per_set: 12, interval: 1, until: 3, seed: 1, same_pattern: true, min_gap: 0.05, on_overlap: skip}
 time: {dt: 0.01, end: 4.5}
 output:
   interval: 0.25
