@@ -17,7 +17,8 @@ TEST(Particles, DefaultCollocationPointsAboutOnePerElementCrossed) {
 TEST(Particles, CollocationAnglesAreFixedAndSymmetric) {
   const int m = 16;
   for (int k = 0; k < m; ++k) {
-    const auto a = particles::collocation_offset(0.5, m, k), b = particles::collocation_offset(0.5, m, (m - k) % m);
+    const auto a = particles::collocation_offset(0.5, m, k),
+               b = particles::collocation_offset(0.5, m, (m - k) % m);
     EXPECT_NEAR(a[0], b[0], 1e-15);  // mirror about the x axis maps the set onto itself
     EXPECT_NEAR(a[1], -b[1], 1e-15);
     EXPECT_NEAR(std::hypot(a[0], a[1]), 0.5, 1e-15);
@@ -114,7 +115,8 @@ TEST(Particles, RankRuleDropsCoincidentPointsAndPointsOnAFixedWall) {
   EXPECT_EQ(rr.dropped_points, 2);
   // a point on a no-slip wall carries no free dof: dropped
   stokes::VelocityConstraints wall = free_bc;
-  for (int I = 0; I < g.n_q2_cols(); ++I) wall.fixed[2 * g.q2_node(I, 0)] = wall.fixed[2 * g.q2_node(I, 0) + 1] = 1;
+  for (int I = 0; I < g.n_q2_cols(); ++I)
+    wall.fixed[2 * g.q2_node(I, 0)] = wall.fixed[2 * g.q2_node(I, 0) + 1] = 1;
   rr = two_points(0.6, 1e-6, 0.3, 0.6);
   stokes::drop_redundant_points(g, wall, rr);
   EXPECT_EQ(rr.dropped_points, 1);
