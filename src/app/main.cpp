@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/analysis.h"
 #include "app/run.h"
 #include "io/case_file.h"
 #include "io/case_warnings.h"
@@ -64,6 +65,19 @@ int run_main(int argc, char** argv) {
     sub->add_option("OUTDIR", outdir, "output directory of a finished run")->required();
     sub->add_option("--compare", compare, "a second run's output directory to overlay");
   }
+  moldfill::analysis::Options aopt;
+  double at = 0;
+  auto* at_opt = analyze->add_option("--at", at, "analysis time (an output time; default: the last one)");
+  analyze
+      ->add_option("--profile-x", aopt.profile_x,
+                   "x of the gap-wise concentration profiles (default 2 4 6 8)")
+      ->delimiter(',');
+  analyze->add_option("--profile-window", aopt.profile_window, "x-width of each profile's window")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  analyze->add_option("--slice-width", aopt.slice_width, "cross-section width of the newer-in-the-core test")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -97,8 +111,9 @@ int run_main(int argc, char** argv) {
   if (*figures)
     return moldfill::io::figures_command(
         outdir, compare.empty() ? std::nullopt : std::optional<std::string>(compare));
-  std::cerr << "analyze: not yet available\n";
-  return 2;
+  if (*at_opt) aopt.at = at;
+  return moldfill::analysis::analyze_command(
+      outdir, compare.empty() ? std::nullopt : std::optional<std::string>(compare), aopt);
 }
 
 }  // namespace

@@ -1,0 +1,153 @@
+// The paper's findings in numbers (SPEC §3, `moldfill analyze OUTDIR [--compare OTHER]`), computed
+// from the files of a finished filling run (io::load_run: particles.csv, front.csv,
+// figures/last_state.bin, summary.json) so that users get the same numbers for their own runs.
+//
+// Definitions (D = 2R the particle diameter, H the gap height, d the buffer length):
+//   near the front     a first-set particle with x ≥ front_x_center(t) − H (one gap height behind
+//                      the centre-line front, front.csv) at the output time t.
+//   near a wall        the particle's centre within one diameter of the wall: min(y, H − y) ≤ D.
+//   wall order         Spearman's rank correlation of x against the set number over the particles
+//                      near each wall past the buffer zone (x ≥ d, where the walls are the mold's)
+//                      at the analysis time (−1: every older set further from the
+//                      gate, the paper's chronological order), and each set's band along each wall
+//                      (x from the 10th to the 90th percentile, its width, min and max).
+//   newer in the core  Spearman's correlation of |y − H/2| against the set number in cross-sections
+//                      of width `slice_width` (negative: newer sets nearer the centre line); the
+//                      particle-count-weighted mean over the sections with ≥ 5 particles.
+//   profiles           the gap-wise area fraction of particles with centres in x ± window/2, from
+//                      the exact area of each disc in each of `profile_bins` strips across the gap.
+//   wall arrival       the first output time at which a particle is near a wall; particles near a
+//                      wall from their first output on are flagged started_near_wall.
+//   shear rate         the nodal γ̇ of the last state (figures/last_state.bin) over the fluid
+//                      (φ ≥ 0.5) outside the particles (distance to every centre > R) and past the
+//                      buffer zone (x ≥ d): mean, percentiles and a histogram of log10 γ̇.
+//   maxima around particles   for each particle at least 3R from the walls, the buffer zone and
+//                      the air, whose ring at 3R has a mean γ̇ below the fluid median (a low-shear
+//                      region): the local maxima of γ̇ on the ring r = 1.5R (72 points, bilinear in
+//                      the lattice, low-passed to Fourier modes 0–4), as angles from the flow direction +x;
+//                      their distance to the nearest of ±45°, ±135° (uniform angles: mean 22.5°, 1/3 within
+//                      15°).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/figures.h"
+
+namespace moldfill::analysis {
+
+struct Options {
+  std::optional<double> at;                  ///< analysis time (default: the last output time)
+  std::vector<double> front_times{3, 4, 7};  ///< times of the first-set-near-front counts
+  std::vector<double> profile_x;             ///< default: 2, 4, 6, 8 where the fluid is at `at`
+  double profile_window = 0.5;
+  int profile_bins = 10;
+  double slice_width = 1.0;
+};
+
+/// Spearman's rank correlation (average ranks for ties); NaN with fewer than 3 pairs or when one
+/// variable is constant.
+double spearman(const std::vector<double>& a, const std::vector<double>& b);
+
+/// The q-quantile (0 ≤ q ≤ 1) of v by linear interpolation between order statistics; NaN if empty.
+double quantile(std::vector<double> v, double q);
+
+/// Area of the disc of radius r centred at yc between the lines y = a and y = b (a ≤ b).
+double disc_area_between(double yc, double r, double a, double b);
+
+struct NearFront {
+  double t = 0, front_x_center = 0;
+  int n_first_set = 0, n_near = 0;
+  double fraction = 0;
+};
+/// At every output time of the run that has both a front row and particle rows.
+std::vector<NearFront> first_set_near_front(const io::RunData& d);
+
+struct WallBand {
+  int set = 0;
+  std::string wall;  ///< "bottom" or "top"
+  int n = 0;
+  double x_min = 0, x_p10 = 0, x_median = 0, x_p90 = 0, x_max = 0;
+  double width() const { return x_p90 - x_p10; }
+};
+struct WallOrder {
+  double t = 0;
+  int n_bottom = 0, n_top = 0;
+  double rank_corr_bottom = 0, rank_corr_top = 0, rank_corr_both = 0;
+  std::vector<WallBand> bands;  ///< by wall, then set
+  /// Fraction of pairs of near-wall particles (same wall, different sets) whose x order is against
+  /// the set order (0: perfectly chronological; 0.5: no order).
+  double discordant_pairs = 0;
+};
+WallOrder wall_order(const io::RunData& d, double t);
+
+struct CoreSlice {
+  double x0 = 0, x1 = 0;
+  int n = 0;
+  double rank_corr = 0;  ///< NaN with fewer than 5 particles or one set only
+};
+struct CoreOrder {
+  double t = 0;
+  std::vector<CoreSlice> slices;
+  double mean_rank_corr = 0;  ///< count-weighted over slices with a correlation
+  int n_slices_used = 0, n_slices_negative = 0;
+};
+CoreOrder newer_in_core(const io::RunData& d, double t, double slice_width);
+
+struct Profile {
+  double x = 0, window = 0;
+  int n_particles = 0;
+  std::vector<double> y, area_fraction;  ///< strip centres and fractions
+};
+Profile concentration_profile(const io::RunData& d, double t, double x, double window, int bins);
+
+struct Arrival {
+  int id = 0, set = 0;
+  double t_first = 0;  ///< first output time of the particle
+  double t = 0, x = 0, y = 0;
+  std::string wall;
+  bool started_near_wall = false;
+};
+/// Every particle that comes near a wall, in the order of arrival (t, then id).
+std::vector<Arrival> wall_arrivals(const io::RunData& d);
+
+struct ShearStats {
+  double t = 0;
+  int n_points = 0;
+  double mean = 0, p10 = 0, p50 = 0, p90 = 0, p99 = 0, max = 0;
+  std::vector<double> log10_edges, fraction;  ///< histogram of log10 γ̇ (fractions of n_points)
+};
+ShearStats shear_stats(const io::FieldSnapshot& s, const io::FigureRunInfo& info);
+
+struct RingMaxima {
+  int n_particles_used = 0, n_maxima = 0;
+  double ring_radius = 0;
+  double mean_distance_to_diagonal = 0;  ///< degrees, uniform: 22.5
+  double fraction_within_15 = 0;         ///< uniform: 1/3
+  std::vector<double> angles;            ///< degrees in [0, 360)
+};
+/// @param median  the fluid's median γ̇ (ShearStats::p50): the low-shear threshold
+RingMaxima shear_maxima_around_particles(const io::FieldSnapshot& s, const io::FigureRunInfo& info,
+                                         double median);
+
+/// Bilinear interpolation of a lattice field of s at (x, y) (clamped to the domain).
+double lattice_value(const io::FieldSnapshot& s, const std::vector<double>& f, double x, double y);
+
+/// Everything above for one run, as analysis.json holds it.
+nlohmann::json analyze(const io::RunData& d, const Options& opt);
+
+/// `moldfill analyze OUTDIR [--compare OTHER]`: writes OUTDIR/analysis.json,
+/// OUTDIR/wall_arrivals.csv and OUTDIR/figures/analysis_*.png (with compare: OTHER's numbers beside
+/// OUTDIR's in analysis.json "compare" and overlaid in the figures). Prints the files and headline
+/// numbers; returns 0.
+/// @throws std::invalid_argument when OUTDIR (or OTHER) holds no finished run or no particles.
+int analyze_command(const std::string& outdir, const std::optional<std::string>& compare, const Options& opt);
+
+/// The figures (figures/analysis_*.png); runs[0] is OUTDIR's, runs[1] (if any) OTHER's.
+std::vector<std::string> draw_analysis_figures(const std::string& figdir,
+                                               const std::vector<io::RunData>& runs,
+                                               const std::vector<nlohmann::json>& results);
+
+}  // namespace moldfill::analysis

@@ -1,0 +1,345 @@
+// The figures of `moldfill analyze` (figures/analysis_*.png), drawn with the plot primitives of
+// io/plot.h from the numbers of analysis.json, so the pictures and the numbers cannot disagree.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <memory>
+
+#include "analysis/analysis.h"
+#include "io/plot.h"
+
+namespace moldfill::analysis {
+
+namespace {
+
+using namespace io::plot;
+using nlohmann::json;
+
+constexpr std::array<double, 3> kRunColour[] = {{0.86, 0.08, 0.08}, {0.10, 0.45, 0.90}};
+
+/// Panels stacked vertically, each drawn by its callback inside its axes (clipped), then framed.
+struct PanelSpec {
+  std::string title, xlabel, ylabel;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  std::function<void(cairo_t*, const Axes&)> draw;
+  std::vector<LegendItem> legend;
+};
+
+void draw_panels(const std::string& png, const std::string& heading, const std::vector<PanelSpec>& panels,
+                 double ph = 520) {
+  constexpr double top = 110, gap = 330;
+  const double h = top + panels.size() * (ph + gap) + 20;
+  Canvas cv(kWidth, static_cast<int>(h));
+  cairo_t* cr = cv.cr();
+  title(cr, heading);
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    const auto& p = panels[k];
+    Axes a;
+    a.px = kLeft + 60;
+    a.pw = kWidth - a.px - kRight;
+    a.py = top + 70 + k * (ph + gap);
+    a.ph = ph;
+    a.x0 = p.x0, a.x1 = p.x1, a.y0 = p.y0, a.y1 = p.y1;
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    font(cr, kLabel, false);
+    text(cr, a.px, a.py - 30, p.title, 0, 1);
+    clip_to(cr, a);
+    if (p.draw) p.draw(cr, a);
+    cairo_restore(cr);
+    draw_axes(cr, a, p.xlabel, p.ylabel, true, 10, 5, true);
+    if (!p.legend.empty()) legend_row(cr, a.px, a.py + a.ph + 175, p.legend, kWidth - 10);
+  }
+  cv.save(png);
+}
+
+void polyline(cairo_t* cr, const Axes& a, const std::vector<std::array<double, 2>>& pts,
+              const std::array<double, 3>& c, double width, bool dashed = false) {
+  if (pts.size() < 2) return;
+  rgb(cr, c);
+  cairo_set_line_width(cr, width);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  if (dashed) {
+    const double dash[] = {16, 9};
+    cairo_set_dash(cr, dash, 2, 0);
+  }
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    (k ? cairo_line_to : cairo_move_to)(cr, a.X(pts[k][0]), a.Y(pts[k][1]));
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+}
+
+void dot(cairo_t* cr, const Axes& a, double x, double y, double r, const std::array<double, 3>& c) {
+  rgb(cr, c);
+  cairo_arc(cr, a.X(x), a.Y(y), r, 0, 2 * M_PI);
+  cairo_fill(cr);
+}
+
+void vline(cairo_t* cr, const Axes& a, double x, double grey = 0.6) {
+  cairo_set_source_rgb(cr, grey, grey, grey);
+  cairo_set_line_width(cr, 2);
+  const double dash[] = {8, 8};
+  cairo_set_dash(cr, dash, 2, 0);
+  cairo_move_to(cr, a.X(x), a.py);
+  cairo_line_to(cr, a.X(x), a.py + a.ph);
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+}
+
+std::string short_num(const json& v) {
+  return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : "n/a";
+}
+
+int max_set(const io::RunData& d) {
+  int m = 1;
+  for (const auto& p : d.particles) m = std::max(m, p.set);
+  return m;
+}
+
+}  // namespace
+
+std::vector<std::string> draw_analysis_figures(const std::string& figdir,
+                                               const std::vector<io::RunData>& runs,
+                                               const std::vector<json>& results) {
+  fs::create_directories(figdir);
+  const fs::path dir(figdir);
+  std::vector<std::string> written;
+  const std::size_t n = std::min(runs.size(), results.size());
+  std::string names;
+  for (std::size_t r = 0; r < n; ++r) names += (r ? " vs " : "") + runs[r].info.name;
+
+  // 1. first-set particles near the front against t
+  {
+    double t_max = 0;
+    std::vector<LegendItem> legend;
+    for (std::size_t r = 0; r < n; ++r) {
+      for (const auto& e : results[r]["first_set_near_front"]["series_t_near_total"])
+        t_max = std::max(t_max, e[0].get<double>());
+      legend.push_back({runs[r].info.label, kRunColour[r], 1});
+    }
+    PanelSpec p{"fraction of the first set within one gap height H behind the centre-line front",
+                "t",
+                "fraction",
+                0,
+                std::max(1.0, t_max),
+                0,
+                1.05,
+                nullptr,
+                legend};
+    p.draw = [&](cairo_t* cr, const Axes& a) {
+      for (const double t : {3.0, 4.0, 7.0}) vline(cr, a, t);
+      for (std::size_t r = 0; r < n; ++r) {
+        std::vector<std::array<double, 2>> pts;
+        for (const auto& e : results[r]["first_set_near_front"]["series_t_near_total"])
+          if (e[2].get<int>() > 0)
+            pts.push_back({e[0].get<double>(), e[1].get<double>() / e[2].get<double>()});
+        polyline(cr, a, pts, kRunColour[r], 5);
+        for (const auto& q : pts) dot(cr, a, q[0], q[1], 7, kRunColour[r]);
+      }
+    };
+    const std::string f = (dir / "analysis_near_front.png").string();
+    draw_panels(f, names + ": first set at the front (dashed: t = 3, 4, 7)", {p});
+    written.push_back(f);
+  }
+
+  // 2. wall order: near-wall particles, x against set, with the 10-90 % bands
+  {
+    std::vector<PanelSpec> panels;
+    for (std::size_t r = 0; r < n; ++r) {
+      const int ns = max_set(runs[r]);
+      const json& w = results[r]["wall_order"];
+      const double t = w["t"].get<double>();
+      for (const char* wall : {"bottom", "top"}) {
+        PanelSpec p;
+        p.title =
+            fmt::format("{} at t = {:g}, {} wall: rank correlation of x with set {}, mean band width {}",
+                        runs[r].info.name, t, wall, short_num(w["rank_correlation"][wall]),
+                        short_num(w["mean_band_width"][wall]));
+        p.xlabel = "x (along the wall)";
+        p.ylabel = "set";
+        p.x0 = 0, p.x1 = runs[r].info.length, p.y0 = 0.3, p.y1 = ns + 0.7;
+        const io::RunData* d = &runs[r];
+        const std::string wall_s = wall;
+        p.draw = [d, w, t, wall_s](cairo_t* cr, const Axes& a) {
+          const double h = d->info.height, dia = 2 * d->info.particle_radius;
+          for (const auto& q : d->particles) {
+            if (std::abs(q.t - t) > 1e-9 * std::max(1.0, t)) continue;
+            const double dist = std::min(q.y, h - q.y);
+            const bool bottom = q.y <= h - q.y;
+            if (dist > dia || bottom != (wall_s == "bottom") || q.x < d->info.buffer_length) continue;
+            // spread the dots of one set by their wall distance so that neighbours stay visible
+            dot(cr, a, q.x, q.set - 0.3 + 0.6 * dist / dia, 7, io::set_colour(q.set));
+          }
+          for (const auto& b : w["bands"]) {
+            if (b["wall"].get<std::string>() != wall_s) continue;
+            const double s = b["set"].get<double>();
+            cairo_set_source_rgb(cr, 0, 0, 0);
+            cairo_set_line_width(cr, 4);
+            cairo_move_to(cr, a.X(b["x_p10"].get<double>()), a.Y(s + 0.42));
+            cairo_line_to(cr, a.X(b["x_p90"].get<double>()), a.Y(s + 0.42));
+            cairo_stroke(cr);
+          }
+        };
+        panels.push_back(p);
+      }
+    }
+    const std::string f = (dir / "analysis_wall_order.png").string();
+    draw_panels(f, names + ": particles near the walls (black: 10-90 % band of each set)", panels, 420);
+    written.push_back(f);
+  }
+
+  // 3. gap-wise concentration profiles
+  {
+    std::vector<PanelSpec> panels;
+    const json& prof0 = results[0]["concentration_profiles"]["profiles"];
+    for (std::size_t k = 0; k < prof0.size(); ++k) {
+      double fmax = 0.05;
+      for (std::size_t r = 0; r < n; ++r) {
+        const json& pr = results[r]["concentration_profiles"]["profiles"];
+        if (k < pr.size())
+          for (const auto& v : pr[k]["area_fraction"]) fmax = std::max(fmax, v.get<double>());
+      }
+      PanelSpec p;
+      p.title = fmt::format("x = {:g} \xC2\xB1 {:g} at t = {:g}", prof0[k]["x"].get<double>(),
+                            0.5 * prof0[k]["window"].get<double>(),
+                            results[0]["concentration_profiles"]["t"].get<double>());
+      p.xlabel = "y (across the gap)";
+      p.ylabel = "area fraction";
+      p.x0 = 0, p.x1 = runs[0].info.height, p.y0 = 0, p.y1 = 1.1 * fmax;
+      for (std::size_t r = 0; r < n; ++r) p.legend.push_back({runs[r].info.name, kRunColour[r], 1});
+      p.draw = [&results, n, k](cairo_t* cr, const Axes& a) {
+        for (std::size_t r = 0; r < n; ++r) {
+          const json& pr = results[r]["concentration_profiles"]["profiles"];
+          if (k >= pr.size()) continue;
+          const auto& y = pr[k]["y"];
+          const auto& f = pr[k]["area_fraction"];
+          const double dy = y.size() > 1 ? y[1].get<double>() - y[0].get<double>() : 1;
+          std::vector<std::array<double, 2>> pts;
+          for (std::size_t i = 0; i < y.size(); ++i) {
+            pts.push_back({y[i].get<double>() - 0.5 * dy, f[i].get<double>()});
+            pts.push_back({y[i].get<double>() + 0.5 * dy, f[i].get<double>()});
+          }
+          polyline(cr, a, pts, kRunColour[r], 5);
+        }
+      };
+      panels.push_back(p);
+    }
+    if (!panels.empty()) {
+      const std::string f = (dir / "analysis_profiles.png").string();
+      draw_panels(f, names + ": gap-wise particle area fraction", panels, 360);
+      written.push_back(f);
+    }
+  }
+
+  // 4. wall arrivals: where and when each particle first comes within one diameter of a wall
+  {
+    std::vector<PanelSpec> panels;
+    for (std::size_t r = 0; r < n; ++r) {
+      const auto arr = std::make_shared<std::vector<Arrival>>(wall_arrivals(runs[r]));
+      double t_max = 1;
+      for (const auto& p : runs[r].particles) t_max = std::max(t_max, p.t);
+      PanelSpec p;
+      p.title = runs[r].info.name + ": first arrival within one diameter of a wall (hollow: started there)";
+      p.xlabel = "t";
+      p.ylabel = "x";
+      p.x0 = 0, p.x1 = t_max, p.y0 = 0, p.y1 = runs[r].info.length;
+      p.draw = [arr](cairo_t* cr, const Axes& a) {
+        for (const auto& e : *arr) {
+          if (e.started_near_wall) {
+            rgb(cr, io::set_colour(e.set));
+            cairo_set_line_width(cr, 2);
+            cairo_arc(cr, a.X(e.t), a.Y(e.x), 7, 0, 2 * M_PI);
+            cairo_stroke(cr);
+          } else {
+            dot(cr, a, e.t, e.x, 8, io::set_colour(e.set));
+          }
+        }
+      };
+      panels.push_back(p);
+    }
+    const std::string f = (dir / "analysis_wall_arrivals.png").string();
+    draw_panels(f, names + ": wall arrivals coloured by set", panels, 600);
+    written.push_back(f);
+  }
+
+  // 5. shear rate: distribution and the angles of the maxima around particles
+  if (std::any_of(results.begin(), results.begin() + static_cast<long>(n),
+                  [](const json& j) { return j.contains("shear_rate"); })) {
+    double fmax = 0.01, amax = 0.01;
+    std::vector<LegendItem> legend;
+    for (std::size_t r = 0; r < n; ++r) {
+      if (!results[r].contains("shear_rate")) continue;
+      for (const auto& v : results[r]["shear_rate"]["histogram"]["fraction"])
+        fmax = std::max(fmax, v.get<double>());
+      const auto& m = results[r]["shear_rate"]["maxima_around_particles"];
+      const double nm = std::max(1, m["n_maxima"].get<int>());
+      for (const auto& v : m["angle_histogram_10deg"]) amax = std::max(amax, v.get<double>() / nm);
+      legend.push_back({fmt::format("{} (mean {:.3g}, median {:.3g})", runs[r].info.name,
+                                    results[r]["shear_rate"]["mean"].get<double>(),
+                                    results[r]["shear_rate"]["p50"].get<double>()),
+                        kRunColour[r], 1});
+    }
+    PanelSpec h{"distribution of the shear rate over the fluid past the buffer zone, outside the particles",
+                "log10 shear rate",
+                "fraction",
+                -3,
+                2,
+                0,
+                1.1 * fmax,
+                nullptr,
+                legend};
+    h.draw = [&results, n](cairo_t* cr, const Axes& a) {
+      for (std::size_t r = 0; r < n; ++r) {
+        if (!results[r].contains("shear_rate")) continue;
+        const auto& e = results[r]["shear_rate"]["histogram"]["log10_edges"];
+        const auto& f = results[r]["shear_rate"]["histogram"]["fraction"];
+        std::vector<std::array<double, 2>> pts;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          pts.push_back({e[i].get<double>(), f[i].get<double>()});
+          pts.push_back({e[i + 1].get<double>(), f[i].get<double>()});
+        }
+        polyline(cr, a, pts, kRunColour[r], 5);
+      }
+    };
+    std::vector<LegendItem> alegend;
+    for (std::size_t r = 0; r < n; ++r) {
+      if (!results[r].contains("shear_rate")) continue;
+      const auto& m = results[r]["shear_rate"]["maxima_around_particles"];
+      alegend.push_back(
+          {fmt::format("{}: {} maxima around {} particles, mean distance to diagonal {} deg",
+                       runs[r].info.name, m["n_maxima"].get<int>(), m["n_particles_used"].get<int>(),
+                       short_num(m["mean_distance_to_diagonal_deg"])),
+           kRunColour[r], 1});
+    }
+    PanelSpec g{"angles of the local shear-rate maxima on the ring r = 1.5 R (dashed: 45, 135, 225, 315 deg)",
+                "angle from the flow direction (deg)",
+                "fraction",
+                0,
+                360,
+                0,
+                1.1 * amax,
+                nullptr,
+                alegend};
+    g.draw = [&results, n](cairo_t* cr, const Axes& a) {
+      for (const double t : {45.0, 135.0, 225.0, 315.0}) vline(cr, a, t, 0.4);
+      for (std::size_t r = 0; r < n; ++r) {
+        if (!results[r].contains("shear_rate")) continue;
+        const auto& m = results[r]["shear_rate"]["maxima_around_particles"];
+        const double nm = std::max(1, m["n_maxima"].get<int>());
+        const auto& hist = m["angle_histogram_10deg"];
+        std::vector<std::array<double, 2>> pts;
+        for (std::size_t i = 0; i < hist.size(); ++i) {
+          pts.push_back({10.0 * i, hist[i].get<double>() / nm});
+          pts.push_back({10.0 * (i + 1), hist[i].get<double>() / nm});
+        }
+        polyline(cr, a, pts, kRunColour[r], 5);
+      }
+    };
+    const std::string f = (dir / "analysis_shear.png").string();
+    draw_panels(f, names + ": shear rate at the last output time", {h, g});
+    written.push_back(f);
+  }
+  return written;
+}
+
+}  // namespace moldfill::analysis
