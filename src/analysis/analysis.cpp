@@ -333,7 +333,7 @@ ShearStats shear_stats(const io::FieldSnapshot& s, const io::FigureRunInfo& info
 }
 
 RingMaxima shear_maxima_around_particles(const io::FieldSnapshot& s, const io::FigureRunInfo& info,
-                                         double median) {
+                                         double median, bool low_shear) {
   RingMaxima rm;
   if (s.particles.empty()) return rm;
   constexpr int n = 72, kRingModes = 4;
@@ -352,7 +352,7 @@ RingMaxima shear_maxima_around_particles(const io::FieldSnapshot& s, const io::F
       in_fluid = in_fluid && lattice_value(s, s.phi, x, y) >= 0.5;
       bg += lattice_value(s, s.shear_rate, x, y) / n;
     }
-    if (!in_fluid || !(bg < median)) continue;
+    if (!in_fluid || (bg < median) != low_shear) continue;
     std::array<double, n> g{};
     for (int k = 0; k < n; ++k) {
       const double a = 2 * M_PI * k / n;
@@ -549,27 +549,31 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
   // shear rate
   if (d.last && d.last->n_cols >= 2 && d.last->n_rows >= 2) {
     const ShearStats st = shear_stats(*d.last, d.info);
-    const RingMaxima rm = shear_maxima_around_particles(*d.last, d.info, st.p50);
-    std::vector<double> hist(36, 0.0);
-    for (const double a : rm.angles) hist[static_cast<std::size_t>(std::min(35.0, a / 10.0))] += 1;
-    j["shear_rate"] = {
-        {"t", st.t},
-        {"n_points", st.n_points},
-        {"mean", st.mean},
-        {"p10", st.p10},
-        {"p50", st.p50},
-        {"p90", st.p90},
-        {"p99", st.p99},
-        {"max", st.max},
-        {"histogram", {{"log10_edges", st.log10_edges}, {"fraction", st.fraction}}},
-        {"maxima_around_particles",
-         {{"n_particles_used", rm.n_particles_used},
+    auto maxima_json = [&](bool low) {
+      const RingMaxima rm = shear_maxima_around_particles(*d.last, d.info, st.p50, low);
+      std::vector<double> hist(36, 0.0);
+      for (const double a : rm.angles) hist[static_cast<std::size_t>(std::min(35.0, a / 10.0))] += 1;
+      return json{
+          {"selection", low ? "3R-ring mean below the fluid median" : "3R-ring mean at or above the median"},
+          {"n_particles_used", rm.n_particles_used},
           {"n_maxima", rm.n_maxima},
           {"ring_radius", rm.ring_radius},
           {"mean_distance_to_diagonal_deg", rm.n_maxima ? json(rm.mean_distance_to_diagonal) : json()},
           {"fraction_within_15deg_of_diagonal", rm.n_maxima ? json(rm.fraction_within_15) : json()},
           {"uniform_expectation", {{"mean_distance_deg", 22.5}, {"fraction_within_15deg", 1.0 / 3.0}}},
-          {"angle_histogram_10deg", hist}}}};
+          {"angle_histogram_10deg", hist}};
+    };
+    j["shear_rate"] = {{"t", st.t},
+                       {"n_points", st.n_points},
+                       {"mean", st.mean},
+                       {"p10", st.p10},
+                       {"p50", st.p50},
+                       {"p90", st.p90},
+                       {"p99", st.p99},
+                       {"max", st.max},
+                       {"histogram", {{"log10_edges", st.log10_edges}, {"fraction", st.fraction}}},
+                       {"maxima_around_particles", maxima_json(true)},
+                       {"maxima_around_particles_high_shear", maxima_json(false)}};
   }
   return j;
 }
@@ -627,12 +631,15 @@ void print_headline(const nlohmann::json& j) {
   if (j.contains("shear_rate")) {
     const auto& s = j["shear_rate"];
     const auto& m = s["maxima_around_particles"];
+    const auto& mh = s["maxima_around_particles_high_shear"];
+    std::printf("  shear rate at t = %g: mean %s, median %s, p99 %s\n", s["t"].get<double>(),
+                fmt_num(s["mean"]).c_str(), fmt_num(s["p50"]).c_str(), fmt_num(s["p99"]).c_str());
     std::printf(
-        "  shear rate at t = %g: mean %s, median %s, p99 %s; maxima around %d particles: %d, mean "
-        "distance to +-45/+-135 deg %s deg (uniform 22.5)\n",
-        s["t"].get<double>(), fmt_num(s["mean"]).c_str(), fmt_num(s["p50"]).c_str(),
-        fmt_num(s["p99"]).c_str(), m["n_particles_used"].get<int>(), m["n_maxima"].get<int>(),
-        fmt_num(m["mean_distance_to_diagonal_deg"]).c_str());
+        "  gamma-dot maxima on r = 1.5R, mean distance to +-45/+-135 deg (uniform 22.5): low-shear "
+        "regions %s deg (%d maxima, %d particles), high-shear regions %s deg (%d maxima, %d particles)\n",
+        fmt_num(m["mean_distance_to_diagonal_deg"]).c_str(), m["n_maxima"].get<int>(),
+        m["n_particles_used"].get<int>(), fmt_num(mh["mean_distance_to_diagonal_deg"]).c_str(),
+        mh["n_maxima"].get<int>(), mh["n_particles_used"].get<int>());
   }
 }
 

@@ -27,6 +27,7 @@
 //                      the lattice, low-passed to Fourier modes 0–4), as angles from the flow direction +x;
 //                      their distance to the nearest of ±45°, ±135° (uniform angles: mean 22.5°, 1/3 within
 //                      15°).
+//                      The same for the particles in sheared regions (ring mean ≥ the median).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -128,9 +129,12 @@ struct RingMaxima {
   double fraction_within_15 = 0;         ///< uniform: 1/3
   std::vector<double> angles;            ///< degrees in [0, 360)
 };
-/// @param median  the fluid's median γ̇ (ShearStats::p50): the low-shear threshold
+/// @param median     the fluid's median γ̇ (ShearStats::p50): the low-shear threshold
+/// @param low_shear  particles whose 3R ring mean is below the median (true, the issue's
+///                   "low-shear regions") or at or above it (false: sheared particles, as in the
+///                   paper's "like the suspended particle subject to the simple shear flow")
 RingMaxima shear_maxima_around_particles(const io::FieldSnapshot& s, const io::FigureRunInfo& info,
-                                         double median);
+                                         double median, bool low_shear = true);
 
 /// Bilinear interpolation of a lattice field of s at (x, y) (clamped to the domain).
 double lattice_value(const io::FieldSnapshot& s, const std::vector<double>& f, double x, double y);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -254,4 +255,37 @@ TEST(Analysis, CommandWritesJsonCsvAndFigures) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--at 3.5"), std::string::npos) << e.what();
   }
+}
+
+TEST(Analysis, FreeParticleInSimpleShearHasItsMaximaAtTheDiagonals) {
+  // The paper's reading of Figs. 7-8 ("like the suspended particle subject to the simple shear
+  // flow"): a freely rotating disc (R = 0.1, 32 points) in the Couette flow of a periodic channel
+  // (walls at ∓0.5), solved by the program; the four γ̇ maxima on r = 1.5R lie on ±45°, ±135°.
+  TempDir tmp;
+  {
+    std::ofstream c(tmp.path() / "shear.yaml");
+    c << "name: shear-one-particle\n"
+         "domain: {length: 2, height: 1, periodic_x: true}\n"
+         "mesh: {nx: 80, ny: 40}\n"
+         "fluid: {model: newtonian, viscosity: 1}\n"
+         "boundaries:\n"
+         "  bottom: {type: velocity, value: [-0.5, 0]}\n"
+         "  top: {type: velocity, value: [0.5, 0]}\n"
+         "particles: {radius: 0.1, collocation_points: 32, list: [{x: 1, y: 0.5}]}\n"
+         "time: {dt: 0.01, end: 0.01}\n"
+         "output: {interval: 0.01, figures: false, fields: false}\n";
+  }
+  const std::string out = (tmp.path() / "out").string();
+  const std::string cmd = std::string(MOLDFILL_BINARY) + " run " + (tmp.path() / "shear.yaml").string() +
+                          " -o " + out + " --threads 1 --quiet";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const io::RunData d = io::load_run(out);
+  ASSERT_TRUE(d.last.has_value());
+  const auto st = analysis::shear_stats(*d.last, d.info);
+  EXPECT_NEAR(st.p50, 1.0, 0.05);  // the undisturbed shear rate U/H = 1 over most of the channel
+  const auto m = analysis::shear_maxima_around_particles(*d.last, d.info, st.p50, false);
+  ASSERT_EQ(m.n_particles_used, 1);
+  ASSERT_EQ(m.n_maxima, 4);
+  EXPECT_LE(m.mean_distance_to_diagonal, 5.0);  // the 72-point ring resolves 5°
+  EXPECT_DOUBLE_EQ(m.fraction_within_15, 1.0);
 }
