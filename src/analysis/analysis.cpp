@@ -413,12 +413,10 @@ double resolve_time(const std::vector<double>& times, std::optional<double> at) 
 nlohmann::json analyze(const RunData& d, const Options& opt) {
   using nlohmann::json;
   const auto times = particle_times(d);
-  const double t = resolve_time(times, opt.at);
   json j;
   j["case_name"] = d.info.name;
   j["label"] = d.info.label;
-  j["analysis_time"] = t;
-  j["last_output_time"] = times.back();
+  j["has_particles"] = !times.empty();
   j["particle_radius"] = d.info.particle_radius;
   j["definitions"] = {
       {"near_front", "first-set particle with x >= front_x_center(t) - H"},
@@ -436,115 +434,121 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
        "local maxima of the shear rate on the ring r = 1.5R around particles in low-shear "
        "regions (mean on r = 3R below the fluid median), degrees from +x"}};
 
-  // first set near the front
-  const auto nf = first_set_near_front(d);
-  json nfj = json::array();
-  for (const double ft : opt.front_times) {
-    json e = {{"t", ft}};
-    const auto it =
-        std::find_if(nf.begin(), nf.end(), [&](const NearFront& n) { return same_time(n.t, ft); });
-    if (it == nf.end()) {
-      e["reached"] = false;
-    } else {
-      e["reached"] = true;
-      e["front_x_center"] = it->front_x_center;
-      e["n_first_set"] = it->n_first_set;
-      e["n_near_front"] = it->n_near;
-      e["fraction"] = it->fraction;
+  if (!times.empty()) {  // the particle findings (a run without particles has only its shear rate)
+    const double t = resolve_time(times, opt.at);
+    j["analysis_time"] = t;
+    j["last_output_time"] = times.back();
+    // first set near the front
+    const auto nf = first_set_near_front(d);
+    json nfj = json::array();
+    for (const double ft : opt.front_times) {
+      json e = {{"t", ft}};
+      const auto it =
+          std::find_if(nf.begin(), nf.end(), [&](const NearFront& n) { return same_time(n.t, ft); });
+      if (it == nf.end()) {
+        e["reached"] = false;
+      } else {
+        e["reached"] = true;
+        e["front_x_center"] = it->front_x_center;
+        e["n_first_set"] = it->n_first_set;
+        e["n_near_front"] = it->n_near;
+        e["fraction"] = it->fraction;
+      }
+      nfj.push_back(e);
     }
-    nfj.push_back(e);
-  }
-  json series = json::array();
-  for (const auto& n : nf) series.push_back({n.t, n.n_near, n.n_first_set});
-  j["first_set_near_front"] = {{"at", nfj}, {"series_t_near_total", series}};
+    json series = json::array();
+    for (const auto& n : nf) series.push_back({n.t, n.n_near, n.n_first_set});
+    j["first_set_near_front"] = {{"at", nfj}, {"series_t_near_total", series}};
 
-  // wall order
-  const WallOrder w = wall_order(d, t);
-  json bands = json::array();
-  std::map<std::string, std::vector<double>> widths;
-  for (const auto& b : w.bands) {
-    bands.push_back({{"set", b.set},
-                     {"wall", b.wall},
-                     {"n", b.n},
-                     {"x_min", b.x_min},
-                     {"x_p10", b.x_p10},
-                     {"x_median", b.x_median},
-                     {"x_p90", b.x_p90},
-                     {"x_max", b.x_max},
-                     {"width", b.width()}});
-    if (b.n >= 3) widths[b.wall].push_back(b.width());
-  }
-  auto mean = [](const std::vector<double>& v) {
-    return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-  };
-  j["wall_order"] = {{"t", t},
-                     {"n_near_wall", {{"bottom", w.n_bottom}, {"top", w.n_top}}},
-                     {"rank_correlation",
-                      {{"bottom", num_or_null(w.rank_corr_bottom)},
-                       {"top", num_or_null(w.rank_corr_top)},
-                       {"both", num_or_null(w.rank_corr_both)}}},
-                     {"discordant_pair_fraction", num_or_null(w.discordant_pairs)},
-                     {"mean_band_width",
-                      {{"bottom", num_or_null(mean(widths["bottom"]))},
-                       {"top", num_or_null(mean(widths["top"]))},
-                       {"note", "sets with at least 3 near-wall particles"}}},
-                     {"bands", bands}};
+    // wall order
+    const WallOrder w = wall_order(d, t);
+    json bands = json::array();
+    std::map<std::string, std::vector<double>> widths;
+    for (const auto& b : w.bands) {
+      bands.push_back({{"set", b.set},
+                       {"wall", b.wall},
+                       {"n", b.n},
+                       {"x_min", b.x_min},
+                       {"x_p10", b.x_p10},
+                       {"x_median", b.x_median},
+                       {"x_p90", b.x_p90},
+                       {"x_max", b.x_max},
+                       {"width", b.width()}});
+      if (b.n >= 3) widths[b.wall].push_back(b.width());
+    }
+    auto mean = [](const std::vector<double>& v) {
+      return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+    };
+    j["wall_order"] = {{"t", t},
+                       {"n_near_wall", {{"bottom", w.n_bottom}, {"top", w.n_top}}},
+                       {"rank_correlation",
+                        {{"bottom", num_or_null(w.rank_corr_bottom)},
+                         {"top", num_or_null(w.rank_corr_top)},
+                         {"both", num_or_null(w.rank_corr_both)}}},
+                       {"discordant_pair_fraction", num_or_null(w.discordant_pairs)},
+                       {"mean_band_width",
+                        {{"bottom", num_or_null(mean(widths["bottom"]))},
+                         {"top", num_or_null(mean(widths["top"]))},
+                         {"note", "sets with at least 3 near-wall particles"}}},
+                       {"bands", bands}};
 
-  // newer in the core
-  const CoreOrder c = newer_in_core(d, t, opt.slice_width);
-  json slices = json::array();
-  for (const auto& s : c.slices)
-    slices.push_back(
-        {{"x0", s.x0}, {"x1", s.x1}, {"n", s.n}, {"rank_correlation", num_or_null(s.rank_corr)}});
-  j["newer_in_core"] = {{"t", t},
-                        {"slice_width", opt.slice_width},
-                        {"mean_rank_correlation", num_or_null(c.mean_rank_corr)},
-                        {"n_slices_used", c.n_slices_used},
-                        {"n_slices_negative", c.n_slices_negative},
-                        {"slices", slices}};
+    // newer in the core
+    const CoreOrder c = newer_in_core(d, t, opt.slice_width);
+    json slices = json::array();
+    for (const auto& s : c.slices)
+      slices.push_back(
+          {{"x0", s.x0}, {"x1", s.x1}, {"n", s.n}, {"rank_correlation", num_or_null(s.rank_corr)}});
+    j["newer_in_core"] = {{"t", t},
+                          {"slice_width", opt.slice_width},
+                          {"mean_rank_correlation", num_or_null(c.mean_rank_corr)},
+                          {"n_slices_used", c.n_slices_used},
+                          {"n_slices_negative", c.n_slices_negative},
+                          {"slices", slices}};
 
-  // concentration profiles
-  std::vector<double> xs = opt.profile_x;
-  if (xs.empty()) {
-    double front = d.info.length;
-    for (const auto& f : d.front)
-      if (same_time(f.t, t)) front = f.front_x_wall;
-    for (const double x : {2.0, 4.0, 6.0, 8.0})
-      if (x + 0.5 * opt.profile_window <= front) xs.push_back(x);
-  }
-  json profiles = json::array();
-  for (const double x : xs) {
-    const Profile p = concentration_profile(d, t, x, opt.profile_window, opt.profile_bins);
-    profiles.push_back({{"x", p.x},
-                        {"window", p.window},
-                        {"n_particles", p.n_particles},
-                        {"y", p.y},
-                        {"area_fraction", p.area_fraction}});
-  }
-  j["concentration_profiles"] = {{"t", t}, {"profiles", profiles}};
+    // concentration profiles
+    std::vector<double> xs = opt.profile_x;
+    if (xs.empty()) {
+      double front = d.info.length;
+      for (const auto& f : d.front)
+        if (same_time(f.t, t)) front = f.front_x_wall;
+      for (const double x : {2.0, 4.0, 6.0, 8.0})
+        if (x + 0.5 * opt.profile_window <= front) xs.push_back(x);
+    }
+    json profiles = json::array();
+    for (const double x : xs) {
+      const Profile p = concentration_profile(d, t, x, opt.profile_window, opt.profile_bins);
+      profiles.push_back({{"x", p.x},
+                          {"window", p.window},
+                          {"n_particles", p.n_particles},
+                          {"y", p.y},
+                          {"area_fraction", p.area_fraction}});
+    }
+    j["concentration_profiles"] = {{"t", t}, {"profiles", profiles}};
 
-  // wall arrivals
-  const auto arr = wall_arrivals(d);
-  std::map<int, std::vector<const Arrival*>> by_set;
-  std::map<int, std::set<int>> ids_of_set;
-  for (const auto& p : d.particles) ids_of_set[p.set].insert(p.id);
-  for (const auto& a : arr)
-    if (!a.started_near_wall) by_set[a.set].push_back(&a);
-  json per_set = json::array();
-  for (const auto& [set, ids] : ids_of_set) {
-    std::vector<double> ta, xa;
-    for (const auto* a : by_set[set]) ta.push_back(a->t - a->t_first), xa.push_back(a->x);
-    int started = 0;
-    for (const auto& a : arr) started += a.set == set && a.started_near_wall;
-    per_set.push_back({{"set", set},
-                       {"n_particles", ids.size()},
-                       {"n_arrived", ta.size()},
-                       {"n_started_near_wall", started},
-                       {"median_time_after_injection", num_or_null(quantile(ta, 0.5))},
-                       {"first_time_after_injection", num_or_null(quantile(ta, 0.0))},
-                       {"median_x", num_or_null(quantile(xa, 0.5))}});
+    // wall arrivals
+    const auto arr = wall_arrivals(d);
+    std::map<int, std::vector<const Arrival*>> by_set;
+    std::map<int, std::set<int>> ids_of_set;
+    for (const auto& p : d.particles) ids_of_set[p.set].insert(p.id);
+    for (const auto& a : arr)
+      if (!a.started_near_wall) by_set[a.set].push_back(&a);
+    json per_set = json::array();
+    for (const auto& [set, ids] : ids_of_set) {
+      std::vector<double> ta, xa;
+      for (const auto* a : by_set[set]) ta.push_back(a->t - a->t_first), xa.push_back(a->x);
+      int started = 0;
+      for (const auto& a : arr) started += a.set == set && a.started_near_wall;
+      per_set.push_back({{"set", set},
+                         {"n_particles", ids.size()},
+                         {"n_arrived", ta.size()},
+                         {"n_started_near_wall", started},
+                         {"median_time_after_injection", num_or_null(quantile(ta, 0.5))},
+                         {"first_time_after_injection", num_or_null(quantile(ta, 0.0))},
+                         {"median_x", num_or_null(quantile(xa, 0.5))}});
+    }
+    j["wall_arrivals"] = {
+        {"n_events", arr.size()}, {"per_set", per_set}, {"events_file", "wall_arrivals.csv"}};
   }
-  j["wall_arrivals"] = {{"n_events", arr.size()}, {"per_set", per_set}, {"events_file", "wall_arrivals.csv"}};
 
   // shear rate
   if (d.last && d.last->n_cols >= 2 && d.last->n_rows >= 2) {
@@ -610,36 +614,42 @@ std::string fmt_num(const nlohmann::json& v, const char* spec = "{:.3g}") {
 }
 
 void print_headline(const nlohmann::json& j) {
-  std::printf("%s (analysis at t = %g)\n", j["label"].get<std::string>().c_str(),
-              j["analysis_time"].get<double>());
-  for (const auto& e : j["first_set_near_front"]["at"]) {
-    if (e["reached"].get<bool>())
-      std::printf("  first set within H behind the front at t = %g: %d of %d\n", e["t"].get<double>(),
-                  e["n_near_front"].get<int>(), e["n_first_set"].get<int>());
+  if (!j["has_particles"].get<bool>()) {
+    std::printf("%s (no particles)\n", j["label"].get<std::string>().c_str());
+  } else {
+    std::printf("%s (analysis at t = %g)\n", j["label"].get<std::string>().c_str(),
+                j["analysis_time"].get<double>());
+    for (const auto& e : j["first_set_near_front"]["at"]) {
+      if (e["reached"].get<bool>())
+        std::printf("  first set within H behind the front at t = %g: %d of %d\n", e["t"].get<double>(),
+                    e["n_near_front"].get<int>(), e["n_first_set"].get<int>());
+    }
+    const auto& w = j["wall_order"];
+    std::printf(
+        "  wall order (rank corr. of x with set; -1 = chronological): bottom %s, top %s, both %s; "
+        "mean band width bottom %s, top %s\n",
+        fmt_num(w["rank_correlation"]["bottom"]).c_str(), fmt_num(w["rank_correlation"]["top"]).c_str(),
+        fmt_num(w["rank_correlation"]["both"]).c_str(), fmt_num(w["mean_band_width"]["bottom"]).c_str(),
+        fmt_num(w["mean_band_width"]["top"]).c_str());
+    std::printf("  newer in the core (rank corr. of |y - H/2| with set): %s over %d sections (%d negative)\n",
+                fmt_num(j["newer_in_core"]["mean_rank_correlation"]).c_str(),
+                j["newer_in_core"]["n_slices_used"].get<int>(),
+                j["newer_in_core"]["n_slices_negative"].get<int>());
   }
-  const auto& w = j["wall_order"];
-  std::printf(
-      "  wall order (rank corr. of x with set; -1 = chronological): bottom %s, top %s, both %s; "
-      "mean band width bottom %s, top %s\n",
-      fmt_num(w["rank_correlation"]["bottom"]).c_str(), fmt_num(w["rank_correlation"]["top"]).c_str(),
-      fmt_num(w["rank_correlation"]["both"]).c_str(), fmt_num(w["mean_band_width"]["bottom"]).c_str(),
-      fmt_num(w["mean_band_width"]["top"]).c_str());
-  std::printf("  newer in the core (rank corr. of |y - H/2| with set): %s over %d sections (%d negative)\n",
-              fmt_num(j["newer_in_core"]["mean_rank_correlation"]).c_str(),
-              j["newer_in_core"]["n_slices_used"].get<int>(),
-              j["newer_in_core"]["n_slices_negative"].get<int>());
   if (j.contains("shear_rate")) {
     const auto& s = j["shear_rate"];
-    const auto& m = s["maxima_around_particles"];
-    const auto& mh = s["maxima_around_particles_high_shear"];
     std::printf("  shear rate at t = %g: mean %s, median %s, p99 %s\n", s["t"].get<double>(),
                 fmt_num(s["mean"]).c_str(), fmt_num(s["p50"]).c_str(), fmt_num(s["p99"]).c_str());
-    std::printf(
-        "  gamma-dot maxima on r = 1.5R, mean distance to +-45/+-135 deg (uniform 22.5): low-shear "
-        "regions %s deg (%d maxima, %d particles), high-shear regions %s deg (%d maxima, %d particles)\n",
-        fmt_num(m["mean_distance_to_diagonal_deg"]).c_str(), m["n_maxima"].get<int>(),
-        m["n_particles_used"].get<int>(), fmt_num(mh["mean_distance_to_diagonal_deg"]).c_str(),
-        mh["n_maxima"].get<int>(), mh["n_particles_used"].get<int>());
+    if (j["has_particles"].get<bool>()) {
+      const auto& m = s["maxima_around_particles"];
+      const auto& mh = s["maxima_around_particles_high_shear"];
+      std::printf(
+          "  gamma-dot maxima on r = 1.5R, mean distance to +-45/+-135 deg (uniform 22.5): low-shear "
+          "regions %s deg (%d maxima, %d particles), sheared regions %s deg (%d maxima, %d particles)\n",
+          fmt_num(m["mean_distance_to_diagonal_deg"]).c_str(), m["n_maxima"].get<int>(),
+          m["n_particles_used"].get<int>(), fmt_num(mh["mean_distance_to_diagonal_deg"]).c_str(),
+          mh["n_maxima"].get<int>(), mh["n_particles_used"].get<int>());
+    }
   }
 }
 
@@ -652,10 +662,10 @@ int analyze_command(const std::string& outdir, const std::optional<std::string>&
   if (compare) runs.push_back(io::load_run(*compare));
   std::vector<nlohmann::json> results;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    if (runs[k].particles.empty())
+    if (k == 0 && runs[k].particles.empty())
       throw std::invalid_argument("analyze: '" + (k ? *compare : outdir) +
                                   "' has no particles (particles.csv missing or empty): the analysis is of "
-                                  "particle-laden filling runs");
+                                  "particle-laden filling runs (a neat run can be the --compare run)");
     Options o = opt;
     if (k > 0 && opt.at) {
       // the other run may end earlier: analyse it at the same time if it has that output

@@ -113,6 +113,7 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     double t_max = 0;
     std::vector<LegendItem> legend;
     for (std::size_t r = 0; r < n; ++r) {
+      if (!results[r].contains("first_set_near_front")) continue;
       for (const auto& e : results[r]["first_set_near_front"]["series_t_near_total"])
         t_max = std::max(t_max, e[0].get<double>());
       legend.push_back({runs[r].info.label, kRunColour[r], 1});
@@ -129,6 +130,7 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     p.draw = [&](cairo_t* cr, const Axes& a) {
       for (const double t : {3.0, 4.0, 7.0}) vline(cr, a, t);
       for (std::size_t r = 0; r < n; ++r) {
+        if (!results[r].contains("first_set_near_front")) continue;
         std::vector<std::array<double, 2>> pts;
         for (const auto& e : results[r]["first_set_near_front"]["series_t_near_total"])
           if (e[2].get<int>() > 0)
@@ -146,6 +148,7 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
   {
     std::vector<PanelSpec> panels;
     for (std::size_t r = 0; r < n; ++r) {
+      if (!results[r].contains("wall_order")) continue;
       const int ns = max_set(runs[r]);
       const json& w = results[r]["wall_order"];
       const double t = w["t"].get<double>();
@@ -195,6 +198,7 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     for (std::size_t k = 0; k < prof0.size(); ++k) {
       double fmax = 0.05;
       for (std::size_t r = 0; r < n; ++r) {
+        if (!results[r].contains("concentration_profiles")) continue;
         const json& pr = results[r]["concentration_profiles"]["profiles"];
         if (k < pr.size())
           for (const auto& v : pr[k]["area_fraction"]) fmax = std::max(fmax, v.get<double>());
@@ -206,9 +210,12 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
       p.xlabel = "y (across the gap)";
       p.ylabel = "area fraction";
       p.x0 = 0, p.x1 = runs[0].info.height, p.y0 = 0, p.y1 = 1.1 * fmax;
-      for (std::size_t r = 0; r < n; ++r) p.legend.push_back({runs[r].info.name, kRunColour[r], 1});
+      for (std::size_t r = 0; r < n; ++r)
+        if (results[r].contains("concentration_profiles"))
+          p.legend.push_back({runs[r].info.name, kRunColour[r], 1});
       p.draw = [&results, n, k](cairo_t* cr, const Axes& a) {
         for (std::size_t r = 0; r < n; ++r) {
+          if (!results[r].contains("concentration_profiles")) continue;
           const json& pr = results[r]["concentration_profiles"]["profiles"];
           if (k >= pr.size()) continue;
           const auto& y = pr[k]["y"];
@@ -235,14 +242,21 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
   {
     std::vector<PanelSpec> panels;
     for (std::size_t r = 0; r < n; ++r) {
+      if (runs[r].particles.empty()) continue;
       const auto arr = std::make_shared<std::vector<Arrival>>(wall_arrivals(runs[r]));
       double t_max = 1;
       for (const auto& p : runs[r].particles) t_max = std::max(t_max, p.t);
-      PanelSpec p;
-      p.title = runs[r].info.name + ": first arrival within one diameter of a wall (hollow: started there)";
-      p.xlabel = "t";
-      p.ylabel = "x";
-      p.x0 = 0, p.x1 = t_max, p.y0 = 0, p.y1 = runs[r].info.length;
+      // brace-initialized: assigning the short labels trips g++ 12's false -Wrestrict
+      PanelSpec p{fmt::format("{}: first arrival within one diameter of a wall (hollow: started there)",
+                              runs[r].info.name),
+                  "t",
+                  "x",
+                  0,
+                  t_max,
+                  0,
+                  runs[r].info.length,
+                  nullptr,
+                  {}};
       p.draw = [arr](cairo_t* cr, const Axes& a) {
         for (const auto& e : *arr) {
           if (e.started_near_wall) {
@@ -271,9 +285,11 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
       if (!results[r].contains("shear_rate")) continue;
       for (const auto& v : results[r]["shear_rate"]["histogram"]["fraction"])
         fmax = std::max(fmax, v.get<double>());
-      const auto& m = results[r]["shear_rate"]["maxima_around_particles"];
-      const double nm = std::max(1, m["n_maxima"].get<int>());
-      for (const auto& v : m["angle_histogram_10deg"]) amax = std::max(amax, v.get<double>() / nm);
+      for (const char* key : {"maxima_around_particles", "maxima_around_particles_high_shear"}) {
+        const auto& m = results[r]["shear_rate"][key];
+        const double nm = std::max(1, m["n_maxima"].get<int>());
+        for (const auto& v : m["angle_histogram_10deg"]) amax = std::max(amax, v.get<double>() / nm);
+      }
       legend.push_back({fmt::format("{} (mean {:.3g}, median {:.3g})", runs[r].info.name,
                                     results[r]["shear_rate"]["mean"].get<double>(),
                                     results[r]["shear_rate"]["p50"].get<double>()),
@@ -303,36 +319,44 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     };
     std::vector<LegendItem> alegend;
     for (std::size_t r = 0; r < n; ++r) {
-      if (!results[r].contains("shear_rate")) continue;
+      if (!results[r].contains("shear_rate") || !results[r]["has_particles"].get<bool>()) continue;
       const auto& m = results[r]["shear_rate"]["maxima_around_particles"];
+      const auto& mh = results[r]["shear_rate"]["maxima_around_particles_high_shear"];
+      alegend.push_back({fmt::format("{}, low-shear regions: {} particles, mean distance to diagonal {} deg",
+                                     runs[r].info.name, m["n_particles_used"].get<int>(),
+                                     short_num(m["mean_distance_to_diagonal_deg"])),
+                         kRunColour[r], 1});
       alegend.push_back(
-          {fmt::format("{}: {} maxima around {} particles, mean distance to diagonal {} deg",
-                       runs[r].info.name, m["n_maxima"].get<int>(), m["n_particles_used"].get<int>(),
-                       short_num(m["mean_distance_to_diagonal_deg"])),
-           kRunColour[r], 1});
+          {fmt::format("sheared regions: {} particles, {} deg", mh["n_particles_used"].get<int>(),
+                       short_num(mh["mean_distance_to_diagonal_deg"])),
+           kRunColour[r], 2});
     }
-    PanelSpec g{"angles of the local shear-rate maxima on the ring r = 1.5 R (dashed: 45, 135, 225, 315 deg)",
-                "angle from the flow direction (deg)",
-                "fraction",
-                0,
-                360,
-                0,
-                1.1 * amax,
-                nullptr,
-                alegend};
+    PanelSpec g{
+        "shear-rate maxima on the ring r = 1.5 R (solid: low-shear regions, dashed: sheared; grey: "
+        "45, 135, 225, 315 deg)",
+        "angle from the flow direction (deg)",
+        "fraction",
+        0,
+        360,
+        0,
+        1.1 * amax,
+        nullptr,
+        alegend};
     g.draw = [&results, n](cairo_t* cr, const Axes& a) {
       for (const double t : {45.0, 135.0, 225.0, 315.0}) vline(cr, a, t, 0.4);
       for (std::size_t r = 0; r < n; ++r) {
-        if (!results[r].contains("shear_rate")) continue;
-        const auto& m = results[r]["shear_rate"]["maxima_around_particles"];
-        const double nm = std::max(1, m["n_maxima"].get<int>());
-        const auto& hist = m["angle_histogram_10deg"];
-        std::vector<std::array<double, 2>> pts;
-        for (std::size_t i = 0; i < hist.size(); ++i) {
-          pts.push_back({10.0 * i, hist[i].get<double>() / nm});
-          pts.push_back({10.0 * (i + 1), hist[i].get<double>() / nm});
+        if (!results[r].contains("shear_rate") || !results[r]["has_particles"].get<bool>()) continue;
+        for (const char* key : {"maxima_around_particles", "maxima_around_particles_high_shear"}) {
+          const auto& m = results[r]["shear_rate"][key];
+          const double nm = std::max(1, m["n_maxima"].get<int>());
+          const auto& hist = m["angle_histogram_10deg"];
+          std::vector<std::array<double, 2>> pts;
+          for (std::size_t i = 0; i < hist.size(); ++i) {
+            pts.push_back({10.0 * i, hist[i].get<double>() / nm});
+            pts.push_back({10.0 * (i + 1), hist[i].get<double>() / nm});
+          }
+          polyline(cr, a, pts, kRunColour[r], 5, std::string(key) != "maxima_around_particles");
         }
-        polyline(cr, a, pts, kRunColour[r], 5);
       }
     };
     const std::string f = (dir / "analysis_shear.png").string();
