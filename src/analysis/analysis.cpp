@@ -127,9 +127,20 @@ WallOrder wall_order(const RunData& d, double t) {
   WallOrder w;
   w.t = t;
   const double h = d.info.height, dia = 2 * d.info.particle_radius;
+  // particles injected within a diameter of a wall creep along it from the gate without passing
+  // the front: they are not deposits of the fountain flow and are left out (counted)
+  std::set<int> started_there;
+  for (const auto& a : wall_arrivals(d))
+    if (a.started_near_wall) started_there.insert(a.id);
   std::map<std::string, std::vector<ParticleRow>> near;
-  for (const auto& p : particles_at(d, t))
-    if (wall_distance(p, h) <= dia && p.x >= d.info.buffer_length) near[wall_of(p, h)].push_back(p);
+  for (const auto& p : particles_at(d, t)) {
+    if (wall_distance(p, h) > dia || p.x < d.info.buffer_length) continue;
+    if (started_there.count(p.id)) {
+      ++w.n_started_near_wall;
+      continue;
+    }
+    near[wall_of(p, h)].push_back(p);
+  }
   std::vector<double> xs_all, sets_all;
   long concordant = 0, discordant = 0;
   for (const char* wall : {"bottom", "top"}) {
@@ -144,8 +155,8 @@ WallOrder wall_order(const RunData& d, double t) {
     for (std::size_t i = 0; i < v.size(); ++i)
       for (std::size_t j = i + 1; j < v.size(); ++j) {
         if (v[i].set == v[j].set || v[i].x == v[j].x) continue;
-        // chronological: the older (smaller) set further from the gate (larger x)
-        ((v[i].set < v[j].set) == (v[i].x > v[j].x) ? concordant : discordant) += 1;
+        // chronological from the gate outwards: the older (smaller) set nearer the gate (smaller x)
+        ((v[i].set < v[j].set) == (v[i].x < v[j].x) ? concordant : discordant) += 1;
       }
     xs_all.insert(xs_all.end(), xs.begin(), xs.end());
     sets_all.insert(sets_all.end(), sets.begin(), sets.end());
@@ -486,6 +497,7 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
                          {"top", num_or_null(w.rank_corr_top)},
                          {"both", num_or_null(w.rank_corr_both)}}},
                        {"discordant_pair_fraction", num_or_null(w.discordant_pairs)},
+                       {"n_left_out_started_near_wall", w.n_started_near_wall},
                        {"mean_band_width",
                         {{"bottom", num_or_null(mean(widths["bottom"]))},
                          {"top", num_or_null(mean(widths["top"]))},

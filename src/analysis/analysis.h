@@ -8,9 +8,11 @@
 //   near a wall        the particle's centre within one diameter of the wall: min(y, H − y) ≤ D.
 //   wall order         Spearman's rank correlation of x against the set number over the particles
 //                      near each wall past the buffer zone (x ≥ d, where the walls are the mold's)
-//                      at the analysis time (−1: every older set further from the
-//                      gate, the paper's chronological order), and each set's band along each wall
-//                      (x from the 10th to the 90th percentile, its width, min and max).
+//                      at the analysis time, leaving out the particles that were near a wall from
+//                      their first output on (injected there: they creep along the wall from the
+//                      gate without passing the front). +1: every older set nearer the gate, the
+//                      paper's "chronological order" of fountain-flow deposits. Each set's band
+//                      along each wall: x from the 10th to the 90th percentile, its width, min, max.
 //   newer in the core  Spearman's correlation of |y − H/2| against the set number in cross-sections
 //                      of width `slice_width` (negative: newer sets nearer the centre line); the
 //                      particle-count-weighted mean over the sections with ≥ 5 particles.
@@ -76,10 +78,11 @@ struct WallBand {
 struct WallOrder {
   double t = 0;
   int n_bottom = 0, n_top = 0;
+  int n_started_near_wall = 0;  ///< near a wall at t but left out (injected there)
   double rank_corr_bottom = 0, rank_corr_top = 0, rank_corr_both = 0;
   std::vector<WallBand> bands;  ///< by wall, then set
   /// Fraction of pairs of near-wall particles (same wall, different sets) whose x order is against
-  /// the set order (0: perfectly chronological; 0.5: no order).
+  /// the set order (0: perfectly chronological, older nearer the gate; 0.5: no order).
   double discordant_pairs = 0;
 };
 WallOrder wall_order(const io::RunData& d, double t);

@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "analysis/analysis.h"
 #include "io/plot.h"
@@ -163,7 +164,10 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
         p.x0 = 0, p.x1 = runs[r].info.length, p.y0 = 0.3, p.y1 = ns + 0.7;
         const io::RunData* d = &runs[r];
         const std::string wall_s = wall;
-        p.draw = [d, w, t, wall_s](cairo_t* cr, const Axes& a) {
+        auto started = std::make_shared<std::set<int>>();
+        for (const auto& e : wall_arrivals(runs[r]))
+          if (e.started_near_wall) started->insert(e.id);
+        p.draw = [d, w, t, wall_s, started](cairo_t* cr, const Axes& a) {
           const double h = d->info.height, dia = 2 * d->info.particle_radius;
           for (const auto& q : d->particles) {
             if (std::abs(q.t - t) > 1e-9 * std::max(1.0, t)) continue;
@@ -171,7 +175,15 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
             const bool bottom = q.y <= h - q.y;
             if (dist > dia || bottom != (wall_s == "bottom") || q.x < d->info.buffer_length) continue;
             // spread the dots of one set by their wall distance so that neighbours stay visible
-            dot(cr, a, q.x, q.set - 0.3 + 0.6 * dist / dia, 7, io::set_colour(q.set));
+            const double y = q.set - 0.3 + 0.6 * dist / dia;
+            if (started->count(q.id)) {  // injected at the wall: left out of the order, hollow
+              rgb(cr, io::set_colour(q.set));
+              cairo_set_line_width(cr, 2.5);
+              cairo_arc(cr, a.X(q.x), a.Y(y), 7, 0, 2 * M_PI);
+              cairo_stroke(cr);
+            } else {
+              dot(cr, a, q.x, y, 7, io::set_colour(q.set));
+            }
           }
           for (const auto& b : w["bands"]) {
             if (b["wall"].get<std::string>() != wall_s) continue;
@@ -187,7 +199,8 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
       }
     }
     const std::string f = (dir / "analysis_wall_order.png").string();
-    draw_panels(f, names + ": particles near the walls (black: 10-90 % band of each set)", panels, 420);
+    draw_panels(f, names + ": particles near the walls (hollow: injected there; black: 10-90 % band)", panels,
+                420);
     written.push_back(f);
   }
 

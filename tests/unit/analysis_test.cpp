@@ -27,18 +27,21 @@ io::RunData synthetic_run() {
   d.info.buffer_length = 1;
   d.info.injection_interval = 1;
   d.info.particle_radius = 0.025;
-  // t = 3: the first set and one set-2 particle already at the bottom wall
-  d.particles = {{3, 0, 1, 3.5, 0.5}, {3, 1, 1, 2.0, 0.5}, {3, 2, 1, 3.1, 0.5}, {3, 3, 2, 1.5, 0.03}};
-  // t = 4: bottom wall (y = 0.03 ≤ D): x 8.5, 7.5 (set 1), 5.5, 4.5 (set 2), 2.0 (set 3) and one in
-  // the buffer zone (x = 0.5, set 3: left out of the wall order); top wall (y = 0.96): x 3.2, 3.6,
-  // 3.4 for sets 1, 2, 3; the core section [6, 7): five particles
+  // t = 4: bottom wall (y = 0.03 ≤ D): x 8.5, 7.5 (set 1), 5.5 (set 2, at the wall since t = 3:
+  // injected there), 4.5 (set 2), 2.0 (set 3) and one in the buffer zone (x = 0.5, set 3); top wall
+  // (y = 0.96): x 3.2, 3.6, 3.4 for sets 1, 2, 3; the core section [6, 7): five particles
   const std::vector<io::ParticleRow> t4 = {{4, 0, 1, 8.5, 0.03},  {4, 1, 1, 7.5, 0.03},  {4, 2, 1, 6.2, 0.9},
                                            {4, 3, 2, 5.5, 0.03},  {4, 4, 2, 4.5, 0.03},  {4, 5, 3, 2.0, 0.03},
                                            {4, 6, 3, 0.5, 0.03},  {4, 7, 1, 3.2, 0.96},  {4, 8, 2, 3.6, 0.96},
                                            {4, 9, 3, 3.4, 0.96},  {4, 10, 2, 6.4, 0.25}, {4, 11, 3, 6.5, 0.6},
                                            {4, 12, 3, 6.6, 0.45}, {4, 13, 2, 6.8, 0.2}};
+  // t = 3: every particle in the core one unit upstream, but ids 3 and 6 already at the wall
+  for (const auto& p : t4)
+    d.particles.push_back(p.id == 3 || p.id == 6 ? io::ParticleRow{3, p.id, p.set, p.x - 1, 0.03}
+                                                 : io::ParticleRow{3, p.id, p.set, p.x - 1, 0.5});
+  // the set-1 x at t = 3 are 7.5, 6.5, 5.2, 2.2
   d.particles.insert(d.particles.end(), t4.begin(), t4.end());
-  d.front = {{3, 4, 4.0, 3.5}, {4, 5, 9.0, 8.6}};
+  d.front = {{3, 4, 7.0, 3.5}, {4, 5, 9.0, 8.6}};
   return d;
 }
 
@@ -84,10 +87,10 @@ TEST(Analysis, DiscAreaBetweenLines) {
 TEST(Analysis, FirstSetNearFront) {
   const auto nf = analysis::first_set_near_front(synthetic_run());
   ASSERT_EQ(nf.size(), 2u);
-  // t = 3, front 4: set-1 x 3.5, 2.0, 3.1 → 3.5 and 3.1 within [3, 4]
-  EXPECT_EQ(nf[0].n_first_set, 3);
+  // t = 3, front 7: set-1 x 7.5, 6.5, 5.2, 2.2 → 7.5 and 6.5 within x ≥ 6
+  EXPECT_EQ(nf[0].n_first_set, 4);
   EXPECT_EQ(nf[0].n_near, 2);
-  // t = 4, front 9: set-1 x 8.5, 7.5, 6.2, 3.2 → only 8.5 within [8, 9]
+  // t = 4, front 9: set-1 x 8.5, 7.5, 6.2, 3.2 → only 8.5 within x ≥ 8
   EXPECT_EQ(nf[1].n_first_set, 4);
   EXPECT_EQ(nf[1].n_near, 1);
   EXPECT_DOUBLE_EQ(nf[1].fraction, 0.25);
@@ -95,12 +98,17 @@ TEST(Analysis, FirstSetNearFront) {
 
 TEST(Analysis, WallOrderAndBands) {
   const auto w = analysis::wall_order(synthetic_run(), 4);
-  EXPECT_EQ(w.n_bottom, 5);  // the buffer-zone particle at x = 0.5 is left out
+  // bottom: x 8.5, 7.5, 4.5, 2.0 for sets 1, 1, 2, 3 (id 3, injected at the wall, and the
+  // buffer-zone id 6 left out): ranks (4, 3, 2, 1) against (1.5, 1.5, 3, 4), deviations
+  // (1.5, 0.5, −0.5, −1.5) and (−1, −1, 0.5, 1.5): −4.5 / √(5 · 4.5) = −3 / √10 (older further out)
+  EXPECT_EQ(w.n_bottom, 4);
   EXPECT_EQ(w.n_top, 3);
-  EXPECT_NEAR(w.rank_corr_bottom, -9 / std::sqrt(90.0), 1e-12);
+  EXPECT_EQ(w.n_started_near_wall, 1);  // id 3 (id 6 is in the buffer zone)
+  EXPECT_NEAR(w.rank_corr_bottom, -3 / std::sqrt(10.0), 1e-12);
+  // top: x 3.2, 3.6, 3.4 for sets 1, 2, 3: 1 − 6 (0 + 1 + 1) / 24
   EXPECT_NEAR(w.rank_corr_top, 0.5, 1e-12);
-  // pairs of different sets: bottom 8, all chronological; top (1,2), (1,3) against, (2,3) with
-  EXPECT_NEAR(w.discordant_pairs, 2.0 / 11.0, 1e-12);
+  // pairs of different sets against "older nearer the gate": bottom all 5, top 1 of 3
+  EXPECT_NEAR(w.discordant_pairs, 6.0 / 8.0, 1e-12);
   const auto it = std::find_if(w.bands.begin(), w.bands.end(),
                                [](const analysis::WallBand& b) { return b.wall == "bottom" && b.set == 1; });
   ASSERT_NE(it, w.bands.end());
@@ -131,19 +139,21 @@ TEST(Analysis, ConcentrationProfile) {
 
 TEST(Analysis, WallArrivals) {
   const auto arr = analysis::wall_arrivals(synthetic_run());
-  // id 3 is at the wall from its first output (t = 3); at t = 4 ids 0 and 1 arrive from the core
-  // and ids 4, 5, 6, 7, 8, 9 appear at a wall (started there); 2, 10-13 never come near
+  // ids 3 and 6 are at the wall from their first output (t = 3); at t = 4 ids 0, 1, 4, 5 (bottom)
+  // and 7, 8, 9 (top) arrive from the core; 2 and 10-13 never come near
   ASSERT_EQ(arr.size(), 9u);
   EXPECT_EQ(arr[0].id, 3);
   EXPECT_TRUE(arr[0].started_near_wall);
-  EXPECT_EQ(arr[1].id, 0);
-  EXPECT_FALSE(arr[1].started_near_wall);
-  EXPECT_DOUBLE_EQ(arr[1].t, 4);
-  EXPECT_EQ(arr[1].wall, "bottom");
-  EXPECT_EQ(arr[2].id, 1);
+  EXPECT_EQ(arr[1].id, 6);
+  EXPECT_TRUE(arr[1].started_near_wall);
+  EXPECT_EQ(arr[2].id, 0);
   EXPECT_FALSE(arr[2].started_near_wall);
-  EXPECT_TRUE(arr[3].started_near_wall);
-  EXPECT_EQ(arr[6].wall, "top");
+  EXPECT_DOUBLE_EQ(arr[2].t, 4);
+  EXPECT_DOUBLE_EQ(arr[2].t_first, 3);
+  EXPECT_EQ(arr[2].wall, "bottom");
+  EXPECT_EQ(arr[8].id, 9);
+  EXPECT_EQ(arr[8].wall, "top");
+  EXPECT_FALSE(arr[8].started_near_wall);
 }
 
 TEST(Analysis, ShearStatisticsOverTheFluid) {
@@ -233,7 +243,7 @@ TEST(Analysis, CommandWritesJsonCsvAndFigures) {
   std::ifstream in(tmp.path() / "analysis.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_DOUBLE_EQ(j["analysis_time"].get<double>(), 4);
-  EXPECT_NEAR(j["wall_order"]["rank_correlation"]["bottom"].get<double>(), -9 / std::sqrt(90.0), 1e-9);
+  EXPECT_NEAR(j["wall_order"]["rank_correlation"]["bottom"].get<double>(), -3 / std::sqrt(10.0), 1e-9);
   EXPECT_NEAR(j["newer_in_core"]["mean_rank_correlation"].get<double>(), -9 / std::sqrt(90.0), 1e-9);
   EXPECT_EQ(j["first_set_near_front"]["at"][0]["n_near_front"].get<int>(), 2);
   EXPECT_FALSE(j["first_set_near_front"]["at"][2]["reached"].get<bool>());  // t = 7 is past the run
