@@ -638,7 +638,7 @@ void print_headline(const nlohmann::json& j) {
     }
     const auto& w = j["wall_order"];
     std::printf(
-        "  wall order (rank corr. of x with set; -1 = chronological): bottom %s, top %s, both %s; "
+        "  wall order (rank corr. of x with set; +1 = chronological from the gate): bottom %s, top %s, both %s; "
         "mean band width bottom %s, top %s\n",
         fmt_num(w["rank_correlation"]["bottom"]).c_str(), fmt_num(w["rank_correlation"]["top"]).c_str(),
         fmt_num(w["rank_correlation"]["both"]).c_str(), fmt_num(w["mean_band_width"]["bottom"]).c_str(),
