@@ -45,7 +45,7 @@ struct Options {
   std::optional<double> at;                  ///< analysis time (default: the last output time)
   std::vector<double> front_times{3, 4, 7};  ///< times of the first-set-near-front counts
   std::vector<double> profile_x;             ///< default: 2, 4, 6, 8 where the fluid is at `at`
-  double profile_window = 0.5;
+  double profile_window = 1.0;
   int profile_bins = 10;
   double slice_width = 1.0;
 };
