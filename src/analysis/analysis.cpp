@@ -704,7 +704,8 @@ int analyze_command(const std::string& outdir, const std::optional<std::string>&
                                             {"median", mb > 0 ? nlohmann::json(ma / mb) : nlohmann::json()}};
     }
   }
-  const fs::path dir(outdir);
+  const fs::path dir(opt.write_to.empty() ? outdir : opt.write_to);
+  fs::create_directories(dir);
   write_json((dir / "analysis.json").string(), out);
   write_arrivals_csv((dir / "wall_arrivals.csv").string(), wall_arrivals(runs[0]));
   std::vector<std::string> written = {(dir / "analysis.json").string(), (dir / "wall_arrivals.csv").string()};

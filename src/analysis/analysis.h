@@ -43,6 +43,7 @@ namespace moldfill::analysis {
 
 struct Options {
   std::optional<double> at;                  ///< analysis time (default: the last output time)
+  std::string write_to;                      ///< where the results go (default: OUTDIR itself)
   std::vector<double> front_times{3, 4, 7};  ///< times of the first-set-near-front counts
   std::vector<double> profile_x;             ///< default: 2, 4, 6, 8 where the fluid is at `at`
   double profile_window = 1.0;

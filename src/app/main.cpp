@@ -75,6 +75,8 @@ int run_main(int argc, char** argv) {
   analyze->add_option("--profile-window", aopt.profile_window, "x-width of each profile's window")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  analyze->add_option("-o,--output", aopt.write_to,
+                      "directory for analysis.json, wall_arrivals.csv and figures/ (default: OUTDIR)");
   analyze->add_option("--slice-width", aopt.slice_width, "cross-section width of the newer-in-the-core test")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

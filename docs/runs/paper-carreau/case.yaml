@@ -21,7 +21,7 @@ particles:
   injection: {per_set: 50, interval: 1, until: 8, seed: 1, same_pattern: true, min_gap: 0.005, on_overlap: skip}
   repulsion: {enabled: false, range: 0, strength: 0}
   list: []
-time: {dt: 0.0025, end: 2}
+time: {dt: 0.0025, end: 8}
 solver: {linear: auto, picard_tol: 1e-06, picard_max_iter: 50, reuse: auto}
 output:
   interval: 0.25
