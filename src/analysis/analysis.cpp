@@ -537,11 +537,14 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
     }
     j["concentration_profiles"] = {{"t", t}, {"profiles", profiles}};
 
-    // wall arrivals
-    const auto arr = wall_arrivals(d);
+    // wall arrivals up to the analysis time (the events file has them all)
+    std::vector<Arrival> arr = wall_arrivals(d);
+    arr.erase(std::remove_if(arr.begin(), arr.end(), [&](const Arrival& a) { return a.t > t + 1e-9; }),
+              arr.end());
     std::map<int, std::vector<const Arrival*>> by_set;
     std::map<int, std::set<int>> ids_of_set;
-    for (const auto& p : d.particles) ids_of_set[p.set].insert(p.id);
+    for (const auto& p : d.particles)
+      if (p.t <= t + 1e-9) ids_of_set[p.set].insert(p.id);
     for (const auto& a : arr)
       if (!a.started_near_wall) by_set[a.set].push_back(&a);
     json per_set = json::array();
@@ -559,7 +562,7 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
                          {"median_x", num_or_null(quantile(xa, 0.5))}});
     }
     j["wall_arrivals"] = {
-        {"n_events", arr.size()}, {"per_set", per_set}, {"events_file", "wall_arrivals.csv"}};
+        {"up_to_t", t}, {"n_events", arr.size()}, {"per_set", per_set}, {"events_file", "wall_arrivals.csv"}};
   }
 
   // shear rate
@@ -638,7 +641,8 @@ void print_headline(const nlohmann::json& j) {
     }
     const auto& w = j["wall_order"];
     std::printf(
-        "  wall order (rank corr. of x with set; +1 = chronological from the gate): bottom %s, top %s, both %s; "
+        "  wall order (rank corr. of x with set; +1 = chronological from the gate): bottom %s, top %s, both "
+        "%s; "
         "mean band width bottom %s, top %s\n",
         fmt_num(w["rank_correlation"]["bottom"]).c_str(), fmt_num(w["rank_correlation"]["top"]).c_str(),
         fmt_num(w["rank_correlation"]["both"]).c_str(), fmt_num(w["mean_band_width"]["bottom"]).c_str(),

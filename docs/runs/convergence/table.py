@@ -35,7 +35,15 @@ def set1_arrivals(j):
     return {}
 
 
+def front_at(j, t):
+    for e in get(j, "first_set_near_front", "at") or []:
+        if abs(e["t"] - t) < 1e-9 and e.get("reached"):
+            return e["front_x_center"]
+    return None
+
+
 ROWS = [
+    ("centre-line front x, t = 4", lambda j: front_at(j, 4), "{:.3f}"),
     ("first set within H behind the front, t = 3", lambda j: near_front(j, 3), "{:d}"),
     ("first set within H behind the front, t = 4", lambda j: near_front(j, 4), "{:d}"),
     ("set-1 particles arrived at a wall from the core", lambda j: set1_arrivals(j).get("n_arrived"), "{:d}"),
