@@ -296,10 +296,10 @@ bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1
 
 RunData load_run(const std::string& outdir, std::optional<FigureRunInfo> info) {
   const fs::path dir(outdir);
-  if (!fs::is_directory(dir)) throw std::invalid_argument("figures: '" + outdir + "' is not a directory");
+  if (!fs::is_directory(dir)) throw std::invalid_argument("'" + outdir + "' is not a directory");
   const bool has_summary = fs::exists(dir / "summary.json");
   if (!has_summary && !fs::exists(dir / "front.csv") && !fs::exists(dir / "particles.csv"))
-    throw std::invalid_argument("figures: '" + outdir +
+    throw std::invalid_argument("'" + outdir +
                                 "' holds no run (no summary.json, front.csv or particles.csv); give the "
                                 "output directory of `moldfill run`");
   RunData d;
@@ -307,14 +307,13 @@ RunData load_run(const std::string& outdir, std::optional<FigureRunInfo> info) {
     d.info = *info;
   } else {
     if (!has_summary)
-      throw std::invalid_argument("figures: '" + outdir +
+      throw std::invalid_argument("'" + outdir +
                                   "' has no summary.json (the run did not finish); rerun it or wait");
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(read_all((dir / "summary.json").string()));
     } catch (const nlohmann::json::exception& e) {
-      throw std::invalid_argument("figures: '" + (dir / "summary.json").string() +
-                                  "' is not valid JSON: " + e.what());
+      throw std::invalid_argument("'" + (dir / "summary.json").string() + "' is not valid JSON: " + e.what());
     }
     d.info = figure_run_info(j.contains("resolved_case") ? j["resolved_case"] : nlohmann::json::object());
     if (d.info.name == "run" && j.contains("case_name") && j["case_name"].is_string()) {

@@ -121,7 +121,11 @@ TEST(CaseCli, CommandLineErrors) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("error: 'no-such-case' is neither a built-in case"), std::string::npos)
       << missing.err;
-  EXPECT_EQ(run_moldfill({"analyze", "out/x"}).exit_code, 2);
+  // analyze on a directory without a run: a clear error naming it, exit 1
+  const Result no_analysis = run_moldfill({"analyze", "no/such/run"});
+  EXPECT_EQ(no_analysis.exit_code, 1);
+  EXPECT_NE(no_analysis.err.find("error: 'no/such/run' is not a directory"), std::string::npos)
+      << no_analysis.err;
   // figures on a directory without a run: a clear error, exit 1
   const Result no_run = run_moldfill({"figures", "no/such/run", "--compare", "out/y"});
   EXPECT_EQ(no_run.exit_code, 1);
