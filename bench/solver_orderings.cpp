@@ -1,17 +1,118 @@
 // Benchmark: analysis / factorization / solve of the paper-size augmented Stokes system for each
 // MUMPS ordering (and UMFPACK), fluid-only and with 450 particles. Not part of ctest.
-//   build/solver_orderings [nx ny n_particles]
+//   build/solver_orderings [nx ny n_particles [ordering [0|1]]]
+// BENCH_DUMP=prefix (opt-in): the "ND, with particles" system is also written to prefix.bin for
+// bench/mumps_mpi.c (format in dump_system below), then the benchmark continues as before.
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "concentration/concentration.h"
 #include "particles/placement.h"
 #include "stokes/StokesSystem.h"
 
 using namespace moldfill;
+
+namespace {
+
+// Read access to StokesSystem's assembled system without changing src/: explicit instantiation
+// of a class template may name private members; the friend get() hands the member pointer out.
+template <class Tag, typename Tag::type M>
+struct Expose {
+  friend typename Tag::type get(Tag) { return M; }
+};
+struct MatrixTag {
+  using type = linalg::SymmetricMatrix stokes::StokesSystem::*;
+  friend type get(MatrixTag);
+};
+struct RhsTag {
+  using type = std::vector<double> stokes::StokesSystem::*;
+  friend type get(RhsTag);
+};
+struct ExtraITag {
+  using type = std::vector<int> stokes::StokesSystem::*;
+  friend type get(ExtraITag);
+};
+struct ExtraJTag {
+  using type = std::vector<int> stokes::StokesSystem::*;
+  friend type get(ExtraJTag);
+};
+struct ExtraVTag {
+  using type = std::vector<double> stokes::StokesSystem::*;
+  friend type get(ExtraVTag);
+};
+struct NTotalTag {
+  using type = int stokes::StokesSystem::*;
+  friend type get(NTotalTag);
+};
+struct OrderTag {
+  using type = std::vector<int> (stokes::StokesSystem::*)(const stokes::RigidRings*) const;
+  friend type get(OrderTag);
+};
+template struct Expose<MatrixTag, &stokes::StokesSystem::A_>;
+template struct Expose<RhsTag, &stokes::StokesSystem::rhs_>;
+template struct Expose<ExtraITag, &stokes::StokesSystem::xi_>;
+template struct Expose<ExtraJTag, &stokes::StokesSystem::xj_>;
+template struct Expose<ExtraVTag, &stokes::StokesSystem::xv_>;
+template struct Expose<NTotalTag, &stokes::StokesSystem::n_total_>;
+template struct Expose<OrderTag, &stokes::StokesSystem::nested_dissection>;
+
+// The system of the last sys.solve() (with the rings rr) as prefix.bin, native byte order:
+//   char magic[8] = "MFDUMP1", int32 n, int64 nnz,
+//   int32 irn[nnz], int32 jcn[nnz], double a[nnz]   (1-based, upper triangle irn <= jcn,
+//                                                     duplicates to be summed, as given to MUMPS)
+//   double rhs[n], int32 perm_in[n]                  (MUMPS PERM_IN of our nested dissection:
+//                                                     perm_in[i] = 1-based pivot position of i)
+//   double x[n]                                      (the sequential program's solution)
+void dump_system(const stokes::StokesSystem& sys, const stokes::RigidRings& rr, const std::string& prefix) {
+  const linalg::SymmetricMatrix& A = sys.*get(MatrixTag{});
+  const std::vector<int>& xi = sys.*get(ExtraITag{});
+  const std::vector<int>& xj = sys.*get(ExtraJTag{});
+  const std::vector<double>& xv = sys.*get(ExtraVTag{});
+  const std::vector<double>& rhs = sys.*get(RhsTag{});
+  const std::int32_t n = sys.*get(NTotalTag{});
+  const std::vector<int> order = (sys.*get(OrderTag{}))(&rr);
+  const std::vector<double>& x = sys.last_solution();
+  if (static_cast<int>(order.size()) != n || static_cast<int>(rhs.size()) != n ||
+      static_cast<int>(x.size()) != n)
+    throw std::logic_error("dump_system: inconsistent sizes");
+  const std::int64_t nnz = A.nnz() + static_cast<std::int64_t>(xi.size());
+  std::vector<std::int32_t> irn(nnz), jcn(nnz), perm(n);
+  std::vector<double> a(nnz);
+  const auto rp = A.row_ptr();
+  const auto cols = A.cols();
+  const auto vals = A.values();
+  std::int64_t k = 0;
+  for (int i = 0; i < A.n(); ++i)
+    for (int p = rp[i]; p < rp[i + 1]; ++p, ++k)
+      irn[k] = std::min(i, cols[p]) + 1, jcn[k] = std::max(i, cols[p]) + 1, a[k] = vals[p];
+  for (std::size_t p = 0; p < xi.size(); ++p, ++k)
+    irn[k] = std::min(xi[p], xj[p]) + 1, jcn[k] = std::max(xi[p], xj[p]) + 1, a[k] = xv[p];
+  for (int q = 0; q < n; ++q) perm[order[q]] = q + 1;
+  const std::string path = prefix + ".bin";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw std::runtime_error("dump_system: cannot open " + path);
+  const char magic[8] = "MFDUMP1";
+  bool ok = std::fwrite(magic, 1, 8, f) == 8 && std::fwrite(&n, sizeof n, 1, f) == 1 &&
+            std::fwrite(&nnz, sizeof nnz, 1, f) == 1;
+  ok = ok && std::fwrite(irn.data(), sizeof(std::int32_t), nnz, f) == static_cast<std::size_t>(nnz);
+  ok = ok && std::fwrite(jcn.data(), sizeof(std::int32_t), nnz, f) == static_cast<std::size_t>(nnz);
+  ok = ok && std::fwrite(a.data(), sizeof(double), nnz, f) == static_cast<std::size_t>(nnz);
+  ok = ok && std::fwrite(rhs.data(), sizeof(double), n, f) == static_cast<std::size_t>(n);
+  ok = ok && std::fwrite(perm.data(), sizeof(std::int32_t), n, f) == static_cast<std::size_t>(n);
+  ok = ok && std::fwrite(x.data(), sizeof(double), n, f) == static_cast<std::size_t>(n);
+  ok = (std::fclose(f) == 0) && ok;
+  if (!ok) throw std::runtime_error("dump_system: write error on " + path);
+  std::printf("dumped n = %d, nnz = %lld to %s\n", n, static_cast<long long>(nnz), path.c_str());
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const int nx = argc > 1 ? std::atoi(argv[1]) : 400, ny = argc > 2 ? std::atoi(argv[2]) : 40;
@@ -76,6 +177,9 @@ int main(int argc, char** argv) {
         rings = rr;
         sys.solve(eta, {}, bc, t2, with_p ? &rings : nullptr);
         const auto& st = sys.solver().stats();
+        if (const char* dump = std::getenv("BENCH_DUMP");
+            dump && *dump && with_p && v.ord == -1 && v.b == linalg::Backend::mumps)
+          dump_system(sys, rings, dump);
         std::printf("%-10s %10.3f %10.3f %10.3f %10.3f %10.2f %12ld %8ld  %s\n", v.name, t2.assembly,
                     t.analysis, t2.factorization, t2.solve, st.factor_flops / 1e9, st.delayed_pivots,
                     st.factor_memory_mb, with_p ? "particles" : "fluid only");
