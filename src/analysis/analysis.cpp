@@ -7,12 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <set>
 #include <stdexcept>
+
+#include "io/vtk.h"
 
 namespace moldfill::analysis {
 
@@ -600,28 +601,11 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
 namespace {
 
 void write_arrivals_csv(const std::string& path, const std::vector<Arrival>& arr) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << "id,set,t_first,t,x,y,wall,started_near_wall\n";
-    for (const auto& a : arr)
-      out << fmt::format("{},{},{},{},{:.10g},{:.10g},{},{}\n", a.id, a.set, a.t_first, a.t, a.x, a.y, a.wall,
-                         a.started_near_wall ? 1 : 0);
-    if (!out) throw std::runtime_error("writing '" + tmp + "' failed");
-  }
-  fs::rename(tmp, path);
-}
-
-void write_json(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error("writing '" + tmp + "' failed");
-  }
-  fs::rename(tmp, path);
+  std::string text = "id,set,t_first,t,x,y,wall,started_near_wall\n";
+  for (const auto& a : arr)
+    text += fmt::format("{},{},{},{},{:.10g},{:.10g},{},{}\n", a.id, a.set, a.t_first, a.t, a.x, a.y, a.wall,
+                        a.started_near_wall ? 1 : 0);
+  io::write_file_atomically(path, text);
 }
 
 std::string fmt_num(const nlohmann::json& v, const char* spec = "{:.3g}") {
@@ -710,7 +694,7 @@ int analyze_command(const std::string& outdir, const std::optional<std::string>&
   }
   const fs::path dir(opt.write_to.empty() ? outdir : opt.write_to);
   fs::create_directories(dir);
-  write_json((dir / "analysis.json").string(), out);
+  io::write_file_atomically((dir / "analysis.json").string(), out.dump(2) + "\n");
   write_arrivals_csv((dir / "wall_arrivals.csv").string(), wall_arrivals(runs[0]));
   std::vector<std::string> written = {(dir / "analysis.json").string(), (dir / "wall_arrivals.csv").string()};
   const auto figs = draw_analysis_figures((dir / "figures").string(), runs, results);
