@@ -199,8 +199,7 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
       }
     }
     const std::string f = (dir / "analysis_wall_order.png").string();
-    draw_panels(f, names + ": particles at the walls (hollow: injected there)", panels,
-                420);
+    draw_panels(f, names + ": particles at the walls (hollow: injected there)", panels, 420);
     written.push_back(f);
   }
 
