@@ -247,6 +247,7 @@ void Simulation::solve_flow(StepStats& st) {
   st.t_analysis += times.analysis;
   st.t_factorization += times.factorization;
   st.t_solve += times.solve;
+  st.t_particles += times.rank_rule;
   state_.totals.picard_total += times.iterations;
   state_.totals.picard_max = std::max(state_.totals.picard_max, times.iterations);
   state_.totals.factorizations += stokes_.solver().stats().factorizations - factorizations0;
@@ -343,7 +344,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       inject_set(state_.injection.n_sets + 1);
       st.skipped_injections = static_cast<int>(state_.totals.skipped_injections - skipped);
     }
-    st.t_particles = now() - tp;
+    st.t_particles += now() - tp;
     st.seconds = now() - t0;
     all.push_back(st);
     for (auto* o : observers) o->on_step(st);

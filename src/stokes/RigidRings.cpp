@@ -1,14 +1,200 @@
 #include "stokes/RigidRings.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <unordered_map>
 
 #include "fe/Elements.h"
 
 namespace moldfill::stokes {
+
+namespace {
+
+/// The three P1disc divergence rows of one element, ∫ psi_q ∂N_a/∂x and ∫ psi_q ∂N_a/∂y, over
+/// the local dofs 2a (x) and 2a + 1 (y). The same for every element of the uniform grid.
+std::array<std::array<double, 18>, 3> element_div_rows(const mesh::Grid& grid) {
+  std::array<std::array<double, 18>, 3> rows{};
+  const auto rule = fe::gauss_square(3);
+  const double hx = grid.hx(), hy = grid.hy();
+  for (int q = 0; q < rule.size(); ++q) {
+    std::array<double, 9> gx{}, gy{};
+    fe::Q2::gradients(rule.xi[q], rule.eta[q], gx, gy);
+    const auto psi = fe::P1disc::values(0.5 * hx * rule.xi[q], 0.5 * hy * rule.eta[q]);
+    const double w = rule.w[q] * 0.25 * hx * hy;
+    for (int r = 0; r < 3; ++r)
+      for (int a = 0; a < 9; ++a) {
+        rows[r][2 * a] += w * psi[r] * gx[a] * 2 / hx;
+        rows[r][2 * a + 1] += w * psi[r] * gy[a] * 2 / hy;
+      }
+  }
+  return rows;
+}
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+/// The cluster rule (see drop_redundant_points): the rows of the cluster's active points and the
+/// divergence rows of the elements they lie in, over the free velocity dofs of those elements,
+/// each row normalised; drops points while the smallest singular value is below
+/// cluster_rank_tolerance. Returns the number of points dropped.
+int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
+                        const std::vector<int>& cluster_points, const std::vector<int>& elements,
+                        const std::array<std::array<double, 18>, 3>& div, double tol) {
+  using Row = std::vector<std::pair<int, double>>;  // (column, value), normalised
+  std::unordered_map<int, int> col;                 // free global velocity dof -> column
+  for (int e : elements)
+    for (int n : grid.element_q2_nodes(e))
+      for (int c = 0; c < 2; ++c)
+        if (!fixed[2 * n + c]) col.emplace(2 * n + c, static_cast<int>(col.size()));
+  auto normalised = [](Row r) {
+    double n2 = 0;
+    for (const auto& [j, v] : r) n2 += v * v;
+    if (n2 > 0)
+      for (auto& [j, v] : r) v /= std::sqrt(n2);
+    return r;
+  };
+  std::vector<Row> div_rows;  // fixed for the cluster
+  for (int e : elements) {
+    const auto nodes = grid.element_q2_nodes(e);
+    for (int r = 0; r < 3; ++r) {
+      Row row;
+      for (int a = 0; a < 9; ++a)
+        for (int c = 0; c < 2; ++c)
+          if (auto it = col.find(2 * nodes[a] + c); it != col.end())
+            row.emplace_back(it->second, div[r][2 * a + c]);
+      div_rows.push_back(normalised(std::move(row)));
+    }
+  }
+  std::vector<std::array<Row, 2>> point_rows(cluster_points.size());  // x and y component
+  for (std::size_t r = 0; r < cluster_points.size(); ++r) {
+    const auto& pt = rr.points[cluster_points[r]];
+    const auto loc = grid.locate(pt.x, pt.y);
+    const auto nodes = grid.element_q2_nodes(grid.element(loc.i, loc.j));
+    const auto N = fe::Q2::values(loc.xi, loc.eta);
+    for (int c = 0; c < 2; ++c) {
+      Row row;
+      for (int a = 0; a < 9; ++a)
+        if (auto it = col.find(2 * nodes[a] + c); it != col.end()) row.emplace_back(it->second, N[a]);
+      point_rows[r][c] = normalised(std::move(row));
+    }
+  }
+  std::vector<char> keep(cluster_points.size(), 1);
+  int dropped = 0;
+  for (;;) {
+    std::vector<Eigen::Index> rows;  // active point rows
+    for (std::size_t r = 0; r < keep.size(); ++r)
+      if (keep[r]) rows.push_back(static_cast<Eigen::Index>(r));
+    if (rows.empty()) break;
+    const Eigen::Index np = static_cast<Eigen::Index>(rows.size());
+    const Eigen::Index m = 2 * np + static_cast<Eigen::Index>(div_rows.size());
+    std::vector<Eigen::Triplet<double>> t;
+    auto put = [&](Eigen::Index i, const Row& row) {
+      for (const auto& [j, v] : row) t.emplace_back(i, j, v);
+    };
+    for (Eigen::Index r = 0; r < np; ++r) {
+      put(2 * r, point_rows[rows[r]][0]);
+      put(2 * r + 1, point_rows[rows[r]][1]);
+    }
+    for (std::size_t d = 0; d < div_rows.size(); ++d) put(2 * np + static_cast<Eigen::Index>(d), div_rows[d]);
+    Eigen::SparseMatrix<double, Eigen::RowMajor> A(m, static_cast<Eigen::Index>(col.size()));
+    A.setFromTriplets(t.begin(), t.end());
+    // G = A Aᵀ: its smallest eigenvalue is σ_min². A Cholesky of G − tol² I succeeds exactly when
+    // σ_min > tol, at a quarter of the cost of the eigenvalues; the eigenvector is needed only to
+    // choose the point to drop.
+    const Eigen::MatrixXd G = Eigen::MatrixXd(A * A.transpose());
+    if (m <= A.cols()) {
+      const Eigen::LLT<Eigen::MatrixXd> llt(G - tol * tol * Eigen::MatrixXd::Identity(m, m));
+      if (llt.info() == Eigen::Success) break;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G);
+    if (eig.eigenvalues()(0) >= tol * tol) break;
+    const auto u = eig.eigenvectors().col(0);
+    std::vector<double> wgt(static_cast<std::size_t>(np));
+    double wmax = 0, wsum = 0;
+    for (Eigen::Index r = 0; r < np; ++r) {
+      wgt[r] = u(2 * r) * u(2 * r) + u(2 * r + 1) * u(2 * r + 1);
+      wmax = std::max(wmax, wgt[r]);
+      wsum += wgt[r];
+    }
+    if (wsum < 0.01) break;  // the near-dependence lives in the divergence rows: not the points'
+    for (Eigen::Index r = 0; r < np; ++r)
+      if (wgt[r] >= wmax * (1 - 1e-6)) {  // ties together, for mirror-image set-ups
+        keep[rows[r]] = 0;
+        rr.points[cluster_points[rows[r]]].active = false;
+        ++dropped;
+      }
+  }
+  return dropped;
+}
+
+/// The elements that hold the active points of a cluster, sorted.
+std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const std::vector<int>& pts) {
+  std::vector<int> el;
+  for (int k : pts) {
+    const auto loc = grid.locate(rr.points[k].x, rr.points[k].y);
+    el.push_back(grid.element(loc.i, loc.j));
+  }
+  std::sort(el.begin(), el.end());
+  el.erase(std::unique(el.begin(), el.end()), el.end());
+  return el;
+}
+
+/// Whether a ring with these offsets, alone in its elements and away from fixed dofs, passes the
+/// cluster rule wherever its centre lies in an element: checked on a 12 × 12 lattice of centres
+/// in one element with three times the tolerance as margin (σ_min varies smoothly with the
+/// centre; 16 points on R = h measure σ_min ≥ 0.075 against the tolerance 0.01). Memoised per grid
+/// spacing and ring shape, so the rule costs nothing for isolated rings (measured 0.3 s per step
+/// for 450 rings when each was tested).
+bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, const Ring& ring,
+                                 const std::array<std::array<double, 18>, 3>& div) {
+  struct Key {
+    double hx, hy;
+    std::vector<double> offsets;
+    bool operator==(const Key&) const = default;
+  };
+  static std::vector<std::pair<Key, bool>> memo;
+  Key key{grid.hx(), grid.hy(), {}};
+  for (int k = 0; k < ring.n_points; ++k) {
+    key.offsets.push_back(rr.points[ring.first_point + k].rx);
+    key.offsets.push_back(rr.points[ring.first_point + k].ry);
+  }
+  for (const auto& m : memo)
+    if (m.first == key) return m.second;
+  bool safe = true;
+  const std::vector<char> fixed(2 * static_cast<std::size_t>(grid.n_q2_nodes()), 0);
+  const double x0 = grid.hx() * (grid.nx() / 2), y0 = grid.hy() * (grid.ny() / 2);
+  for (int a = 0; a < 12 && safe; ++a)
+    for (int b = 0; b < 12 && safe; ++b) {
+      RigidRings one;
+      one.rings.push_back(ring);
+      one.rings[0].first_point = 0;
+      std::vector<int> pts;
+      for (int k = 0; k < ring.n_points; ++k) {
+        RingPoint pt = rr.points[ring.first_point + k];
+        pt.x = x0 + (a + 0.5) / 12 * grid.hx() + pt.rx;
+        pt.y = y0 + (b + 0.5) / 12 * grid.hy() + pt.ry;
+        pt.particle = 0;
+        pt.active = true;
+        if (!grid.contains(pt.x, pt.y) || (grid.periodic_x() && (pt.x < 0 || pt.x > grid.length())))
+          safe = false;
+        one.points.push_back(pt);
+        pts.push_back(k);
+      }
+      if (safe)
+        safe = drop_cluster_points(grid, fixed, one, pts, elements_of(grid, one, pts), div,
+                                   3 * cluster_rank_tolerance) == 0;
+    }
+  memo.emplace_back(std::move(key), safe);
+  return safe;
+}
+
+}  // namespace
 
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr) {
   rr.points_outside = rr.dropped_points = 0;
@@ -75,6 +261,42 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
         ++rr.dropped_points;
       }
     }
+  }
+
+  // the cluster rule: rings that share an element form a cluster; points in different elements
+  // share the nodes of common edges, so per-element independence is not enough
+  const int nr = static_cast<int>(rr.rings.size());
+  std::vector<int> parent(nr);
+  for (int i = 0; i < nr; ++i) parent[i] = i;
+  for (const auto& entry : by_element) {
+    int first = -1;
+    for (int k : entry.second)
+      if (rr.points[k].active) {
+        const int r = find_root(parent, rr.points[k].particle);
+        if (first < 0)
+          first = r;
+        else if (r != first)
+          parent[r] = first;
+      }
+  }
+  std::unordered_map<int, std::vector<int>> cluster_points;
+  std::vector<int> cluster_size(nr, 0);
+  for (int i = 0; i < nr; ++i) ++cluster_size[find_root(parent, i)];
+  for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
+    if (rr.points[k].active) cluster_points[find_root(parent, rr.points[k].particle)].push_back(k);
+  const auto div = element_div_rows(grid);
+  for (auto& entry : cluster_points) {
+    const auto elements = elements_of(grid, rr, entry.second);
+    if (cluster_size[entry.first] == 1) {  // an isolated ring away from fixed dofs: known to pass
+      const Ring& ring = rr.rings[entry.first];
+      bool touches_fixed = ring.n_points != static_cast<int>(entry.second.size());
+      for (int e : elements)
+        for (int n : grid.element_q2_nodes(e))
+          touches_fixed = touches_fixed || bc.fixed[2 * n] || bc.fixed[2 * n + 1];
+      if (!touches_fixed && isolated_ring_always_passes(grid, rr, ring, div)) continue;
+    }
+    rr.dropped_points +=
+        drop_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance);
   }
 }
 

@@ -47,12 +47,20 @@ struct RigidRings {
 
 /// Relative singular-value threshold of the per-element rank rule (see drop_redundant_points).
 inline constexpr double rank_tolerance = 1e-2;
+/// Smallest singular value (rows normalised) below which the cluster rule drops points.
+inline constexpr double cluster_rank_tolerance = 1e-2;
 
 /// The rank rule of SPEC §2. For each element, the constraint rows of its active points restricted
 /// to the element's free velocity dofs (per component) must be independent: while the smallest
 /// singular value of that small matrix is below rank_tolerance times the largest row norm, drop the
 /// most crowded point — the one closest to a point of another ring (or to the wall for a ring's own
 /// points) — and every point tied with it, so that mirror-image set-ups give mirror-image results.
+/// Then the cluster rule: rings that share an element form a cluster, and the rows of its points
+/// together with the P1 divergence rows of the elements they lie in, over the free velocity dofs
+/// of those elements and each row normalised, must have a smallest singular value of at least
+/// cluster_rank_tolerance; while not, drop the point(s) with the largest weight in the singular
+/// vector. (Per-element independence is not enough: 32 points on a ring of radius h pass the
+/// element test and leave the system singular; see docs/decisions.md.)
 /// Marks points outside the domain inactive (counted in points_outside).
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr);
 

@@ -467,7 +467,11 @@ FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid,
                         std::span<const double> phi, const BodyForce& f, const VelocityConstraints& bc,
                         const FlowSolution& initial, const PicardOptions& options, SolveTimes& times,
                         RigidRings* rings) {
-  if (rings) drop_redundant_points(system.grid(), bc, *rings);
+  if (rings) {
+    const auto t0 = std::chrono::steady_clock::now();
+    drop_redundant_points(system.grid(), bc, *rings);
+    times.rank_rule += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   const bool newtonian = rheology::is_newtonian(fluid);
   const double tol2 = options.tol * options.tol;
   auto fail = [&] {

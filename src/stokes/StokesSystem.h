@@ -41,6 +41,7 @@ struct BodyForce {
 /// Timing of the last solve (seconds) and counters.
 struct SolveTimes {
   double assembly = 0, analysis = 0, factorization = 0, solve = 0;
+  double rank_rule = 0;  // drop_redundant_points (reported with the particles stage)
   int iterations = 0;
 };
 

@@ -317,3 +317,30 @@ TEST(ParticleVerification, RepulsionPushesNearDisksApart) {
   EXPECT_NEAR(P.fx[1], -f, 1e-8 * f);                   // load + repulsion = 0
   EXPECT_NEAR(P.fx[0], f, 1e-8 * f);
 }
+
+// More points than the Q2 velocity can carry: 32 and 64 points on a disk of radius h pass the
+// per-element rank test but leave the constraint rows (with the divergence rows) dependent. The
+// cluster rule drops points until they are independent; the disk then moves as with 16 points.
+TEST(ParticleVerification, TooManyPointsForTheMeshAreDroppedNotSolvedSingular) {
+  std::vector<std::array<double, 4>> v;
+  for (int m : {16, 32, 64}) {
+    auto c = base_case(2.0, 1.0, 20, 10, true);  // h = 0.1 = R
+    c.boundaries.bottom = c.boundaries.top = side(BcType::no_slip);
+    c.body_force = {8.0, 0};
+    c.particles.list = {disk(1.03, 0.31, 0.1)};
+    c.particles.collocation_points = m;
+    const auto s = solve(c);
+    v.push_back({s.particles.u[0], s.particles.v[0], s.particles.omega[0],
+                 static_cast<double>(s.totals.dropped_points_max)});
+    std::printf("M = %d: U = %.6f, V = %.2e, omega = %.6f, dropped %d\n", m, v.back()[0], v.back()[1],
+                v.back()[2], s.totals.dropped_points_max);
+  }
+  EXPECT_EQ(v[0][3], 0);  // 16 points on R = h: independent, nothing dropped
+  EXPECT_GT(v[1][3], 0);
+  EXPECT_GT(v[2][3], 32);
+  for (int k : {1, 2}) {
+    EXPECT_NEAR(v[k][0], v[0][0], 0.02 * std::abs(v[0][0]));
+    EXPECT_NEAR(v[k][2], v[0][2], 0.05 * std::abs(v[0][2]));
+    EXPECT_LT(std::abs(v[k][1]), 0.05 * std::abs(v[0][0]));
+  }
+}
