@@ -6,6 +6,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "mesh/Grid.h"
+#include "particles/ParticleSet.h"
+#include "stokes/RigidRings.h"
+
 namespace moldfill::io {
 
 std::vector<std::string> case_warnings(const sim::Case& c) {
@@ -29,6 +33,21 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
           fmt::format("particles.collocation_points: {} is fewer than the about {:.0f} elements a ring of "
                       "radius {} crosses: fluid can leak through the ring",
                       *p.collocation_points, std::ceil(crossed), R));
+      break;
+    }
+  }
+  for (double R : radii) {
+    const int m = p.collocation_points.value_or(0);
+    if (m <= 0) break;
+    const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x);
+    std::vector<std::array<double, 2>> offsets;
+    for (int k = 0; k < m; ++k) offsets.push_back(particles::collocation_offset(R, m, k));
+    if (const int kept = stokes::points_kept_alone(g, offsets); kept >= 0 && kept < m) {
+      w.push_back(
+          fmt::format("particles.collocation_points: {} points on a ring of radius {} are more than the "
+                      "velocity of {}-wide elements can hold apart; the rank rule drops up to {} of them "
+                      "at every step: use fewer points or a finer mesh",
+                      m, R, he, m - kept));
       break;
     }
   }

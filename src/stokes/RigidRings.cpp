@@ -151,45 +151,59 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
 /// centre; 16 points on R = h measure σ_min ≥ 0.075 against the tolerance 0.01). Memoised per grid
 /// spacing and ring shape, so the rule costs nothing for isolated rings (measured 0.3 s per step
 /// for 450 rings when each was tested).
+/// The fewest points the cluster rule (with tolerance tol) keeps of a ring with these offsets lying
+/// alone in the grid's interior, over a 12 × 12 lattice of centres in one element; -1 when such a
+/// ring does not fit in the grid. With first_drop, stops at the first centre where a point goes.
+int fewest_kept_alone(const mesh::Grid& grid, std::span<const std::array<double, 2>> offsets,
+                      const std::array<std::array<double, 18>, 3>& div, double tol, bool first_drop) {
+  const int m = static_cast<int>(offsets.size());
+  int fewest = m;
+  const std::vector<char> fixed(2 * static_cast<std::size_t>(grid.n_q2_nodes()), 0);
+  const double x0 = grid.hx() * (grid.nx() / 2), y0 = grid.hy() * (grid.ny() / 2);
+  for (int a = 0; a < 12; ++a)
+    for (int b = 0; b < 12; ++b) {
+      RigidRings one;
+      one.rings.resize(1);
+      one.rings[0].n_points = m;
+      std::vector<int> pts;
+      for (int k = 0; k < m; ++k) {
+        RingPoint pt;
+        pt.rx = offsets[k][0], pt.ry = offsets[k][1];
+        pt.x = x0 + (a + 0.5) / 12 * grid.hx() + pt.rx;
+        pt.y = y0 + (b + 0.5) / 12 * grid.hy() + pt.ry;
+        if (!grid.contains(pt.x, pt.y) || (grid.periodic_x() && (pt.x < 0 || pt.x > grid.length())))
+          return -1;
+        one.points.push_back(pt);
+        pts.push_back(k);
+      }
+      fewest = std::min(
+          fewest, m - drop_cluster_points(grid, fixed, one, pts, elements_of(grid, one, pts), div, tol));
+      if (first_drop && fewest < m) return fewest;
+    }
+  return fewest;
+}
+
+/// Whether a ring with these offsets, alone in its elements and away from fixed dofs, passes the
+/// cluster rule wherever its centre lies in an element: checked on the 12 × 12 lattice with three
+/// times the tolerance as margin (σ_min varies smoothly with the centre; 16 points on R = h
+/// measure σ_min ≥ 0.075 against the tolerance 0.01). Memoised per grid spacing and ring shape, so
+/// the rule costs nothing for isolated rings (measured 0.3 s per step for 450 rings when each was
+/// tested).
 bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, const Ring& ring,
                                  const std::array<std::array<double, 18>, 3>& div) {
   struct Key {
     double hx, hy;
-    std::vector<double> offsets;
+    std::vector<std::array<double, 2>> offsets;
     bool operator==(const Key&) const = default;
   };
   static std::vector<std::pair<Key, bool>> memo;
   Key key{grid.hx(), grid.hy(), {}};
-  for (int k = 0; k < ring.n_points; ++k) {
-    key.offsets.push_back(rr.points[ring.first_point + k].rx);
-    key.offsets.push_back(rr.points[ring.first_point + k].ry);
-  }
+  for (int k = 0; k < ring.n_points; ++k)
+    key.offsets.push_back({rr.points[ring.first_point + k].rx, rr.points[ring.first_point + k].ry});
   for (const auto& m : memo)
     if (m.first == key) return m.second;
-  bool safe = true;
-  const std::vector<char> fixed(2 * static_cast<std::size_t>(grid.n_q2_nodes()), 0);
-  const double x0 = grid.hx() * (grid.nx() / 2), y0 = grid.hy() * (grid.ny() / 2);
-  for (int a = 0; a < 12 && safe; ++a)
-    for (int b = 0; b < 12 && safe; ++b) {
-      RigidRings one;
-      one.rings.push_back(ring);
-      one.rings[0].first_point = 0;
-      std::vector<int> pts;
-      for (int k = 0; k < ring.n_points; ++k) {
-        RingPoint pt = rr.points[ring.first_point + k];
-        pt.x = x0 + (a + 0.5) / 12 * grid.hx() + pt.rx;
-        pt.y = y0 + (b + 0.5) / 12 * grid.hy() + pt.ry;
-        pt.particle = 0;
-        pt.active = true;
-        if (!grid.contains(pt.x, pt.y) || (grid.periodic_x() && (pt.x < 0 || pt.x > grid.length())))
-          safe = false;
-        one.points.push_back(pt);
-        pts.push_back(k);
-      }
-      if (safe)
-        safe = drop_cluster_points(grid, fixed, one, pts, elements_of(grid, one, pts), div,
-                                   3 * cluster_rank_tolerance) == 0;
-    }
+  const bool safe =
+      fewest_kept_alone(grid, key.offsets, div, 3 * cluster_rank_tolerance, true) == ring.n_points;
   memo.emplace_back(std::move(key), safe);
   return safe;
 }
@@ -298,6 +312,10 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
     rr.dropped_points +=
         drop_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance);
   }
+}
+
+int points_kept_alone(const mesh::Grid& grid, std::span<const std::array<double, 2>> offsets) {
+  return fewest_kept_alone(grid, offsets, element_div_rows(grid), cluster_rank_tolerance, false);
 }
 
 }  // namespace moldfill::stokes

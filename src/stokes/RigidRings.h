@@ -64,4 +64,9 @@ inline constexpr double cluster_rank_tolerance = 1e-2;
 /// Marks points outside the domain inactive (counted in points_outside).
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr);
 
+/// How many of a ring's points (offsets from its centre) the cluster rule keeps when the ring lies
+/// alone in the interior of this grid: the fewest over a 12 × 12 lattice of centres in one element;
+/// -1 when such a ring does not fit in the grid. For the case warning on too many points.
+int points_kept_alone(const mesh::Grid& grid, std::span<const std::array<double, 2>> offsets);
+
 }  // namespace moldfill::stokes
