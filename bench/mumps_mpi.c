@@ -142,6 +142,23 @@ static void run_mumps(DMUMPS_STRUC_C* id, int job, const char* what) {
   }
 }
 
+/* MUMPS_KNOBS="c1=0,c4=1e-10,i10=3": extra CNTL(k) / ICNTL(k) settings, as MOLDFILL_MUMPS does
+ * for the program (src/linalg/DirectSolver.cpp). */
+static void apply_knobs(DMUMPS_STRUC_C* id) {
+  const char* env = getenv("MUMPS_KNOBS");
+  char buf[256];
+  if (!env || !*env) return;
+  strncpy(buf, env, sizeof buf - 1);
+  buf[sizeof buf - 1] = 0;
+  for (char* kv = strtok(buf, ","); kv; kv = strtok(NULL, ",")) {
+    const int k = atoi(kv + 1);
+    const char* eq = strchr(kv, '=');
+    if (!eq || k < 1) continue;
+    if (kv[0] == 'i') id->icntl[k - 1] = atoi(eq + 1);
+    if (kv[0] == 'c') id->cntl[k - 1] = atof(eq + 1);
+  }
+}
+
 int main(int argc, char** argv) {
   int rank, size, reps;
   const char* orderings;
@@ -194,6 +211,7 @@ int main(int argc, char** argv) {
     id.ICNTL(12) = 1;
     id.ICNTL(14) = 60;
     id.ICNTL(28) = 1; /* sequential ordering (PERM_IN / QAMD) */
+    apply_knobs(&id);
     if (rank == 0) {
       id.n = d.n;
       id.nnz = d.nnz;
