@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "fe/Elements.h"
@@ -134,6 +136,38 @@ std::string created(std::string dir) {
   fs::create_directories(dir);
   return dir;
 }
+/// The rows of log.csv (log_columns) as step statistics without a stage breakdown.
+std::vector<sim::StepStats> read_log_steps(const std::string& path) {
+  std::vector<sim::StepStats> r;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::istringstream is(line);
+    std::string f[10];
+    int n = 0;
+    while (n < 10 && std::getline(is, f[n], ',')) ++n;
+    if (n < 10) continue;
+    try {
+      sim::StepStats st;
+      st.step = std::stoi(f[0]);
+      st.t = std::stod(f[1]);
+      st.seconds = std::stod(f[2]);
+      st.picard_iterations = std::stoi(f[3]);
+      st.n_particles = std::stoi(f[4]);
+      st.overlaps = std::stoi(f[5]);
+      st.wall_penetrations = std::stoi(f[6]);
+      st.points_outside = std::stoi(f[7]);
+      st.dropped_points = std::stoi(f[8]);
+      st.skipped_injections = std::stoi(f[9]);
+      st.stages_timed = false;
+      r.push_back(st);
+    } catch (const std::exception&) {
+      // a torn last line of a killed run: the restart redoes that step
+    }
+  }
+  return r;
+}
 }  // namespace
 
 OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::string outdir,
@@ -152,6 +186,7 @@ OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::stri
       particles_pvd_((fs::path(outdir_) / "particles.pvd").string(), append) {
   summary_.case_name = c.name;
   summary_.resolved_case = std::move(resolved_case);
+  if (append) previous_steps_ = read_log_steps((fs::path(outdir_) / "log.csv").string());
   if (c.output.fields) fs::create_directories(fs::path(outdir_) / "fields");
 }
 
@@ -183,10 +218,18 @@ void OutputWriter::on_step(const sim::StepStats& st) {
 void OutputWriter::on_finish(const sim::State& s, const std::vector<sim::StepStats>& steps) {
   probes_csv_.flush();
   log_csv_.flush();
-  summarize_steps(summary_, steps);
+  // a restarted run is summarised whole: its earlier steps come back from log.csv (no stage
+  // breakdown there), and their step seconds are added to this process's wall time
+  std::vector<sim::StepStats> all = previous_steps_;
+  all.insert(all.end(), steps.begin(), steps.end());
+  summarize_steps(summary_, all);
   summary_.simulated_time = s.t;
+  double earlier = 0;
+  for (const auto& st : previous_steps_) earlier += st.seconds;
+  if (append_) summary_.resumed_at_step = previous_steps_.empty() ? 0 : previous_steps_.back().step + 1;
   if (!summary_.wall_time)
-    summary_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    summary_.wall_time =
+        earlier + std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   write_summary((fs::path(outdir_) / "summary.json").string(), summary_);
   particles_csv_.flush();
   if (contours_csv_) contours_csv_->flush();

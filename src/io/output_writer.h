@@ -81,6 +81,7 @@ class OutputWriter : public sim::Observer {
   CsvWriter probes_csv_, log_csv_, front_csv_;
   PvdCollection fields_pvd_;
   SummaryData summary_;
+  std::vector<sim::StepStats> previous_steps_;  // a restart: the steps before it, from log.csv
   std::chrono::steady_clock::time_point started_;
 
   // --- particles and figures (io/particles_output.h, io/figures.h) ----------------------------

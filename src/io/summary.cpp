@@ -25,13 +25,16 @@ void summarize_steps(SummaryData& d, const std::vector<sim::StepStats>& steps) {
   if (steps.empty()) return;
   d.simulated_time = steps.back().t;
   d.n_particles = steps.back().n_particles;
-  auto med = [&](double sim::StepStats::*m) {
+  auto med = [&](double sim::StepStats::*m, bool timed_only = true) {
     std::vector<double> v;
     v.reserve(steps.size());
-    for (const auto& s : steps) v.push_back(s.*m);
+    for (const auto& s : steps)
+      if (s.stages_timed || !timed_only) v.push_back(s.*m);
     return median(std::move(v));
   };
-  d.seconds_per_step_median = med(&sim::StepStats::seconds);
+  d.stage_steps = static_cast<int>(
+      std::count_if(steps.begin(), steps.end(), [](const auto& s) { return s.stages_timed; }));
+  d.seconds_per_step_median = med(&sim::StepStats::seconds, false);
   d.seconds_per_step_max = 0;
   d.median_stages = {med(&sim::StepStats::t_assembly),      med(&sim::StepStats::t_analysis),
                      med(&sim::StepStats::t_factorization), med(&sim::StepStats::t_solve),
@@ -93,7 +96,9 @@ nlohmann::json summary_json(const SummaryData& d) {
                              {"solve", m.solve},
                              {"concentration", m.concentration},
                              {"particles", m.particles},
-                             {"output", m.output}}}};
+                             {"output", m.output}}},
+                           {"stage_steps", d.stage_steps}};
+  j["resumed_at_step"] = opt(d.resumed_at_step);
   j["peak_memory_bytes"] = opt(d.peak_memory_bytes ? d.peak_memory_bytes : peak_memory_bytes());
   j["final_fluid_volume"] = opt(d.final_fluid_volume);
   j["expected_fluid_volume"] = opt(d.expected_fluid_volume);

@@ -5,7 +5,8 @@
 //   program, version, git_commit, case_name, resolved_case{...},
 //   steps, simulated_time, wall_time,
 //   seconds_per_step{median, max, median_stages{assembly, analysis, factorization, solve,
-//                    concentration, particles, output}},
+//                    concentration, particles, output}, stage_steps},
+//   resumed_at_step (null unless the run was restarted),
 //   peak_memory_bytes,
 //   final_fluid_volume, expected_fluid_volume, fluid_lost, phi_min, phi_max,
 //   n_particles, area_fraction, overlaps, wall_penetrations, points_outside, dropped_points,
@@ -37,7 +38,9 @@ struct SummaryData {
   double simulated_time = 0;
   std::optional<double> wall_time;  // seconds; OutputWriter measures it if left unset
   double seconds_per_step_median = 0, seconds_per_step_max = 0;
-  StageSeconds median_stages;  // the median of each stage separately
+  StageSeconds median_stages;          // the median of each stage separately, over the timed steps
+  int stage_steps = 0;                 // steps with a stage breakdown (a restart's earlier steps have none)
+  std::optional<int> resumed_at_step;  // first step of the last restart
   // --- the process ----------------------------------------------------------------------
   std::optional<std::int64_t> peak_memory_bytes;  // VmHWM; filled by write_summary if unset
   // --- filled by the caller ---------------------------------------------------------------
@@ -59,7 +62,8 @@ struct SummaryData {
 double median(std::vector<double> values);
 
 /// Fills steps, simulated_time (last t), per-step timing, Picard totals, n_particles and the
-/// diagnostic counts of d from the step statistics.
+/// diagnostic counts of d from the step statistics. The stage medians are over the steps with
+/// stages_timed only.
 void summarize_steps(SummaryData& d, const std::vector<sim::StepStats>& steps);
 
 /// Peak resident memory (VmHWM of /proc/self/status) in bytes; nullopt where unavailable.
