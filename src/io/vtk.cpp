@@ -7,6 +7,7 @@
 #include <fstream>
 #include <regex>
 #include <stdexcept>
+#include <utility>
 
 #include "fe/Elements.h"
 #include "rheology/Viscosity.h"
@@ -46,32 +47,6 @@ std::string xml_escape(const std::string& s) {
         r += ch;
     }
   }
-  return r;
-}
-
-/// The appended raw block: each array is a UInt64 byte count followed by its bytes.
-class Appended {
- public:
-  template <class T>
-  std::uint64_t add(const std::vector<T>& data) {
-    const std::uint64_t offset = blob_.size();
-    const std::uint64_t n_bytes = data.size() * sizeof(T);
-    append(&n_bytes, sizeof n_bytes);
-    if (n_bytes) append(data.data(), n_bytes);
-    return offset;
-  }
-  const std::string& bytes() const { return blob_; }
-
- private:
-  void append(const void* p, std::size_t n) { blob_.append(static_cast<const char*>(p), n); }
-  std::string blob_;
-};
-
-std::string data_array(const char* type, const std::string& name, int n_components, std::uint64_t offset) {
-  std::string r = "        <DataArray type=\"" + std::string(type) + "\"";
-  if (!name.empty()) r += " Name=\"" + name + "\"";
-  r += " NumberOfComponents=\"" + std::to_string(n_components) + "\" format=\"appended\" offset=\"" +
-       std::to_string(offset) + "\"/>\n";
   return r;
 }
 
@@ -181,51 +156,74 @@ void write_fields_vtu(const std::string& path, const sim::Case& c, const mesh::G
     if (!s.flow.pressure.empty()) pressure_mean[e] = s.flow.pressure[3 * e];
   }
 
-  Appended ap;
-  std::string x;
+  VtkXmlFile x("UnstructuredGrid", s.t, s.step, c.name,
+               "NumberOfPoints=\"" + std::to_string(n_points) + "\" NumberOfCells=\"" +
+                   std::to_string(n_cells) + "\"");
+  x.tag("<PointData Vectors=\"velocity\" Scalars=\"shear_rate\">");
+  x.data_array("velocity", 3, vec3(f.u, f.v, 0.0));
+  x.data_array("perturbed_velocity", 3, vec3(f.u, f.v, U));
+  x.data_array("pressure", 1, f.pressure);
+  x.data_array("shear_rate", 1, f.shear_rate);
+  x.data_array("viscosity", 1, f.viscosity);
+  if (!f.phi.empty()) x.data_array("phi", 1, f.phi);
+  x.tag("</PointData>");
+  x.tag("<CellData Scalars=\"pressure_mean\">");
+  x.data_array("pressure_mean", 1, pressure_mean);
+  x.tag("</CellData>");
+  x.points(points);
+  x.tag("<Cells>");
+  x.data_array("connectivity", 1, connectivity);
+  x.data_array("offsets", 1, offsets);
+  x.data_array("types", 1, types);
+  x.tag("</Cells>");
+  x.write(path);
+}
+
+VtkXmlFile::VtkXmlFile(std::string dataset_type, double t, int step, const std::string& case_name,
+                       const std::string& piece_attributes)
+    : dataset_type_(std::move(dataset_type)) {
+  std::string& x = xml_;
   x += "<?xml version=\"1.0\"?>\n";
-  x += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"";
+  x += "<VTKFile type=\"" + dataset_type_ + "\" version=\"1.0\" byte_order=\"";
   x += std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
   x += "\" header_type=\"UInt64\">\n";
-  x += "  <UnstructuredGrid>\n";
+  x += "  <" + dataset_type_ + ">\n";
   x += "    <FieldData>\n";
   x += "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">" +
-       full(s.t) + "</DataArray>\n";
+       full(t) + "</DataArray>\n";
   x += "      <DataArray type=\"Int32\" Name=\"CYCLE\" NumberOfTuples=\"1\" format=\"ascii\">" +
-       std::to_string(s.step) + "</DataArray>\n";
+       std::to_string(step) + "</DataArray>\n";
   // VTK's ASCII string arrays: the characters as integer codes, each string ended by 0.
   x += "      <DataArray type=\"String\" Name=\"CaseName\" NumberOfTuples=\"1\" format=\"ascii\">";
-  for (const unsigned char ch : c.name) x += std::to_string(static_cast<int>(ch)) + " ";
+  for (const unsigned char ch : case_name) x += std::to_string(static_cast<int>(ch)) + " ";
   x += "0</DataArray>\n";
   x += "    </FieldData>\n";
-  x += "    <Piece NumberOfPoints=\"" + std::to_string(n_points) + "\" NumberOfCells=\"" +
-       std::to_string(n_cells) + "\">\n";
-  x += "      <PointData Vectors=\"velocity\" Scalars=\"shear_rate\">\n";
-  x += data_array("Float64", "velocity", 3, ap.add(vec3(f.u, f.v, 0.0)));
-  x += data_array("Float64", "perturbed_velocity", 3, ap.add(vec3(f.u, f.v, U)));
-  x += data_array("Float64", "pressure", 1, ap.add(f.pressure));
-  x += data_array("Float64", "shear_rate", 1, ap.add(f.shear_rate));
-  x += data_array("Float64", "viscosity", 1, ap.add(f.viscosity));
-  if (!f.phi.empty()) x += data_array("Float64", "phi", 1, ap.add(f.phi));
-  x += "      </PointData>\n";
-  x += "      <CellData Scalars=\"pressure_mean\">\n";
-  x += data_array("Float64", "pressure_mean", 1, ap.add(pressure_mean));
-  x += "      </CellData>\n";
-  x += "      <Points>\n";
-  x += data_array("Float64", "", 3, ap.add(points));
-  x += "      </Points>\n";
-  x += "      <Cells>\n";
-  x += data_array("Int64", "connectivity", 1, ap.add(connectivity));
-  x += data_array("Int64", "offsets", 1, ap.add(offsets));
-  x += data_array("UInt8", "types", 1, ap.add(types));
-  x += "      </Cells>\n";
-  x += "    </Piece>\n";
-  x += "  </UnstructuredGrid>\n";
-  x += "  <AppendedData encoding=\"raw\">\n   _";
-  x += ap.bytes();
-  x += "\n  </AppendedData>\n";
-  x += "</VTKFile>\n";
-  write_file_atomically(path, x);
+  x += "    <Piece " + piece_attributes + ">\n";
+}
+
+void VtkXmlFile::tag(const std::string& tag) { xml_ += "      " + tag + "\n"; }
+
+void VtkXmlFile::points(const std::vector<double>& xyz) {
+  tag("<Points>");
+  data_array("", 3, xyz);
+  tag("</Points>");
+}
+
+void VtkXmlFile::add_array(const char* type, const std::string& name, int n_components, const void* data,
+                           std::uint64_t n_bytes) {
+  const std::uint64_t offset = appended_.size();
+  appended_.append(reinterpret_cast<const char*>(&n_bytes), sizeof n_bytes);
+  if (n_bytes) appended_.append(static_cast<const char*>(data), n_bytes);
+  xml_ += "        <DataArray type=\"" + std::string(type) + "\"";
+  if (!name.empty()) xml_ += " Name=\"" + name + "\"";
+  xml_ += " NumberOfComponents=\"" + std::to_string(n_components) + "\" format=\"appended\" offset=\"" +
+          std::to_string(offset) + "\"/>\n";
+}
+
+void VtkXmlFile::write(const std::string& path) const {
+  write_file_atomically(path, xml_ + "    </Piece>\n  </" + dataset_type_ +
+                                  ">\n  <AppendedData encoding=\"raw\">\n   _" + appended_ +
+                                  "\n  </AppendedData>\n</VTKFile>\n");
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

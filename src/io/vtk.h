@@ -29,7 +29,9 @@
 // byte count before each array, little/big endian as the host, Float64 data, Int64 connectivity.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mesh/Grid.h"
@@ -78,5 +80,48 @@ class PvdCollection {
 
 /// Writes text to path via path + ".tmp" and a rename (atomic on POSIX).
 void write_file_atomically(const std::string& path, const std::string& text);
+
+/// The XML of a .vtu or .vtp in the layout above: a VTKFile holding one dataset (UnstructuredGrid,
+/// PolyData) with the field data TimeValue, CYCLE and CaseName and one Piece, whose data arrays are
+/// appended raw (a UInt64 byte count before each array's bytes).
+class VtkXmlFile {
+ public:
+  /// Starts the file: the header, the dataset, its field data and the opening tag of the Piece
+  /// with the given attributes (NumberOfPoints="…" and the like).
+  VtkXmlFile(std::string dataset_type, double t, int step, const std::string& case_name,
+             const std::string& piece_attributes);
+  /// A line of the piece's XML as given (a section's opening or closing tag), indented.
+  void tag(const std::string& tag);
+  /// A DataArray of the appended block: VTK type from T (Float64, Int64, Int32, UInt8), no Name
+  /// when name is empty.
+  template <class T>
+  void data_array(const std::string& name, int n_components, const std::vector<T>& data);
+  /// The Points section: coordinates (x, y, z) per point.
+  void points(const std::vector<double>& xyz);
+  /// Closes the piece and the dataset, adds the appended block and writes the file to path
+  /// (write_file_atomically).
+  void write(const std::string& path) const;
+
+ private:
+  void add_array(const char* type, const std::string& name, int n_components, const void* data,
+                 std::uint64_t n_bytes);
+  std::string dataset_type_, xml_, appended_;
+};
+
+template <class T>
+void VtkXmlFile::data_array(const std::string& name, int n_components, const std::vector<T>& data) {
+  const char* type = nullptr;
+  if constexpr (std::is_same_v<T, double>)
+    type = "Float64";
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    type = "Int64";
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    type = "Int32";
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    type = "UInt8";
+  else
+    static_assert(std::is_same_v<T, double>, "no VTK type for this element type");
+  add_array(type, name, n_components, data.data(), data.size() * sizeof(T));
+}
 
 }  // namespace moldfill::io

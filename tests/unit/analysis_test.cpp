@@ -4,15 +4,17 @@
 #include "analysis/analysis.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include "../common/test_util.h"
+
 namespace fs = std::filesystem;
 using namespace moldfill;
+using namespace moldfill::test;
 
 namespace {
 
@@ -44,20 +46,6 @@ io::RunData synthetic_run() {
   d.front = {{3, 4, 7.0, 3.5}, {4, 5, 9.0, 8.6}};
   return d;
 }
-
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() / ("moldfill_analysis_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 }  // namespace
 

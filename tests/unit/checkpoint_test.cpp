@@ -13,6 +13,8 @@
 #include <random>
 #include <thread>
 
+#include "../common/test_util.h"
+
 // HDF5 1.10 leaks a few internal buffers on some error paths of a corrupted file (the
 // CorruptedFile test meets them); LeakSanitizer reads this hook (ASan builds only).
 extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial\n"; }
@@ -21,19 +23,7 @@ namespace moldfill::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("moldfill_checkpoint_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using namespace moldfill::test;
 
 void write_bytes(const fs::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
@@ -173,7 +163,7 @@ TEST(CheckpointTest, StateLayoutIsTheOneTheFileCovers) {
 }
 
 TEST(CheckpointTest, RoundTripIsBitExact) {
-  const auto dir = temp_dir("roundtrip");
+  const auto dir = temp_dir("checkpoint_roundtrip");
   const sim::State s = sample_state(20, 4, 23);
   const std::string path = (dir / checkpoint_file_name(s.step)).string();
   EXPECT_EQ(fs::path(path).filename(), "checkpoint_000160.h5");
@@ -192,7 +182,7 @@ TEST(CheckpointTest, RoundTripIsBitExact) {
 }
 
 TEST(CheckpointTest, EmptyStateRoundTrips) {
-  const auto dir = temp_dir("empty");
+  const auto dir = temp_dir("checkpoint_empty");
   const sim::State s;  // no filling, no particles, nothing solved yet
   const std::string path = (dir / "c.h5").string();
   write_checkpoint(path, s, "", 1);
@@ -203,18 +193,18 @@ TEST(CheckpointTest, EmptyStateRoundTrips) {
 }
 
 TEST(CheckpointTest, EqualStatesGiveEqualBytes) {
-  const auto dir = temp_dir("bytes");
+  const auto dir = temp_dir("checkpoint_bytes");
   const sim::State s = sample_state(20, 4, 23);
   write_checkpoint((dir / "a.h5").string(), s, case_yaml, 2);
   // HDF5 timestamps have a resolution of one second: a second later, the bytes must not change
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   write_checkpoint((dir / "b.h5").string(), s, case_yaml, 2);
-  const std::string a = read_bytes(dir / "a.h5"), b = read_bytes(dir / "b.h5");
+  const std::string a = read_text(dir / "a.h5"), b = read_text(dir / "b.h5");
   ASSERT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "checkpoints of equal states differ";
   // and a state read back writes the same bytes again
   write_checkpoint((dir / "c.h5").string(), read_checkpoint((dir / "a.h5").string()).state, case_yaml, 2);
-  EXPECT_TRUE(read_bytes(dir / "c.h5") == a);
+  EXPECT_TRUE(read_text(dir / "c.h5") == a);
   fs::remove_all(dir);
 }
 
@@ -230,11 +220,11 @@ void expect_refused(const std::string& path, const std::string& fragment) {
 }
 
 TEST(CheckpointTest, TruncatedFileIsRefused) {
-  const auto dir = temp_dir("truncated");
+  const auto dir = temp_dir("checkpoint_truncated");
   const sim::State s = sample_state(20, 4, 23);
   const fs::path good = dir / "good.h5";
   write_checkpoint(good.string(), s, case_yaml, 2);
-  const std::string bytes = read_bytes(good);
+  const std::string bytes = read_text(good);
   for (const std::size_t keep : {std::size_t{0}, std::size_t{100}, bytes.size() / 2, bytes.size() - 1}) {
     const fs::path bad = dir / ("cut_" + std::to_string(keep) + ".h5");
     write_bytes(bad, bytes.substr(0, keep));
@@ -247,11 +237,11 @@ TEST(CheckpointTest, TruncatedFileIsRefused) {
 TEST(CheckpointTest, CorruptedFileIsRefusedOrHarmless) {
   // Flip one byte at a time across the file: either the file is refused, or (a byte HDF5 never
   // reads, e.g. padding) the state read is exactly the one written. Never a different state.
-  const auto dir = temp_dir("corrupted");
+  const auto dir = temp_dir("checkpoint_corrupted");
   const sim::State s = sample_state(10, 2, 6);
   const fs::path good = dir / "good.h5";
   write_checkpoint(good.string(), s, case_yaml, 2);
-  const std::string bytes = read_bytes(good);
+  const std::string bytes = read_text(good);
   const fs::path bad = dir / "bad.h5";
   int refused = 0, harmless = 0;
   for (std::size_t pos = 0; pos < bytes.size(); pos += 53) {
@@ -277,12 +267,12 @@ TEST(CheckpointTest, CorruptedFileIsRefusedOrHarmless) {
 }
 
 TEST(CheckpointTest, ChecksumNamesTheDataset) {
-  const auto dir = temp_dir("checksum");
+  const auto dir = temp_dir("checkpoint_checksum");
   sim::State s = sample_state(10, 2, 0);
   for (auto& v : s.phi) v = 0.125;  // a pattern to find in the raw bytes
   const fs::path good = dir / "good.h5";
   write_checkpoint(good.string(), s, case_yaml, 2);
-  std::string b = read_bytes(good);
+  std::string b = read_text(good);
   const double needle = 0.125;
   const std::string pat(reinterpret_cast<const char*>(&needle), sizeof needle);
   const auto at = b.find(pat + pat + pat);
@@ -294,7 +284,7 @@ TEST(CheckpointTest, ChecksumNamesTheDataset) {
 }
 
 TEST(CheckpointTest, WriteFailureIsReportedAndLeavesNothing) {
-  const auto dir = temp_dir("nowrite");
+  const auto dir = temp_dir("checkpoint_nowrite");
   const std::string path = (dir / "missing_dir" / "c.h5").string();
   try {
     write_checkpoint(path, sample_state(4, 2, 1), case_yaml, 2);
@@ -308,7 +298,7 @@ TEST(CheckpointTest, WriteFailureIsReportedAndLeavesNothing) {
 }
 
 TEST(CheckpointTest, OtherFormatVersionIsRefused) {
-  const auto dir = temp_dir("version");
+  const auto dir = temp_dir("checkpoint_version");
   const std::string path = (dir / "v.h5").string();
   write_checkpoint(path, sample_state(4, 2, 1), case_yaml, 2);
   {
@@ -328,7 +318,7 @@ TEST(CheckpointTest, OtherFormatVersionIsRefused) {
 }
 
 TEST(CheckpointTest, WriterKeepsTheNewestAndDropsLaterOnes) {
-  const auto dir = temp_dir("writer");
+  const auto dir = temp_dir("checkpoint_writer");
   CheckpointWriter w(dir.string(), case_yaml, 2, 3);
   sim::State s = sample_state(4, 2, 1);
   for (int step : {10, 20, 30, 40, 50}) {
@@ -358,7 +348,7 @@ TEST(CheckpointTest, WriterKeepsTheNewestAndDropsLaterOnes) {
 
 TEST(CheckpointTest, PaperSizeMeasurement) {
   // The paper case: a 400 × 40 mold with 450 particles.
-  const auto dir = temp_dir("paper");
+  const auto dir = temp_dir("checkpoint_paper");
   const sim::State s = sample_state(400, 40, 450);
   const std::string path = (dir / "paper.h5").string();
   const auto t0 = std::chrono::steady_clock::now();

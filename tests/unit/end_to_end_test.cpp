@@ -13,6 +13,8 @@
 #include <set>
 #include <sstream>
 
+#include "../common/test_util.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -98,27 +100,7 @@ output: {interval: 0.25, probes: [[1.5, 0.5]], lines: [{from: [1, 0], to: [1, 1]
   // summary.json: the volume identity and the counts
   std::ifstream sj(out / "summary.json");
   const auto s = nlohmann::json::parse(sj);
-  for (const char* key : {"version",
-                          "git_commit",
-                          "case_name",
-                          "resolved_case",
-                          "steps",
-                          "simulated_time",
-                          "wall_time",
-                          "seconds_per_step",
-                          "peak_memory_bytes",
-                          "final_fluid_volume",
-                          "expected_fluid_volume",
-                          "fluid_lost",
-                          "phi_min",
-                          "phi_max",
-                          "n_particles",
-                          "overlaps",
-                          "wall_penetrations",
-                          "dropped_points",
-                          "skipped_injections",
-                          "solver"})
-    EXPECT_TRUE(s.contains(key)) << key;
+  for (const char* key : moldfill::test::summary_keys) EXPECT_TRUE(s.contains(key)) << key;
   const double V = s["final_fluid_volume"], Ve = s["expected_fluid_volume"], lost = s["fluid_lost"];
   EXPECT_NEAR(V, Ve - lost, 1e-10 * Ve);
   EXPECT_EQ(s["n_particles"], 8);

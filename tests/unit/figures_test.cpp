@@ -5,45 +5,22 @@
 
 #include <cairo.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 
+#include "../common/test_util.h"
 #include "concentration/concentration.h"
 #include "io/output_writer.h"
 
 namespace fs = std::filesystem;
 using namespace moldfill;
+using namespace moldfill::test;
 
 namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("moldfill_fig_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// A PNG read back with cairo.
 class Png {
@@ -85,7 +62,7 @@ bool is_white(std::array<int, 3> c) { return c[0] == 255 && c[1] == 255 && c[2] 
 
 void expect_png(const fs::path& p, std::uintmax_t min_bytes) {
   ASSERT_TRUE(fs::exists(p)) << p;
-  const std::string b = read_bytes(p);
+  const std::string b = read_text(p);
   ASSERT_GE(b.size(), 8u);
   EXPECT_EQ(b.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << p;
   EXPECT_GT(b.size(), min_bytes) << p;
@@ -291,13 +268,13 @@ TEST(Figures, RunAndCommandDrawTheSameFigures) {
   }
   std::map<std::string, std::string> first;
   for (const auto& e : fs::directory_iterator(figs))
-    if (e.path().extension() == ".png") first[e.path().filename().string()] = read_bytes(e.path());
+    if (e.path().extension() == ".png") first[e.path().filename().string()] = read_text(e.path());
   for (const auto& [name, bytes] : first) fs::remove(figs / name);
 
   EXPECT_EQ(io::figures_command(out, std::nullopt), 0);
   for (const auto& [name, bytes] : first) {
     ASSERT_TRUE(fs::exists(figs / name)) << name;
-    EXPECT_TRUE(read_bytes(figs / name) == bytes) << name << " differs between the run and `figures`";
+    EXPECT_TRUE(read_text(figs / name) == bytes) << name << " differs between the run and `figures`";
   }
   EXPECT_EQ(io::figures_command(out, out), 0);
   expect_png(figs / "compare_trajectories_set1.png", 5000);

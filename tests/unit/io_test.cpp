@@ -1,6 +1,5 @@
 // io/: the .vtu/.pvd writer (parsed back), the CSV tables, summary.json, the output directory.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -10,8 +9,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <sstream>
 
+#include "../common/test_util.h"
 #include "io/csv.h"
 #include "io/output_writer.h"
 #include "io/summary.h"
@@ -19,40 +18,9 @@
 
 namespace fs = std::filesystem;
 using namespace moldfill;
+using namespace moldfill::test;
 
 namespace {
-
-/// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("moldfill_io_" + std::string(info->test_suite_name()) + "_" +
-                                         info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> read_lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> r;
-  std::string line;
-  while (std::getline(in, line)) r.push_back(line);
-  return r;
-}
 
 std::vector<std::string> split(const std::string& s, char sep = ',') {
   std::vector<std::string> r(1);
@@ -399,30 +367,7 @@ TEST(IoOutputWriter, LogFieldsAndSummary) {
             std::string::npos);
 
   const auto j = nlohmann::json::parse(read_text(tmp.path() / "run" / "summary.json"));
-  for (const char* key : {"program",
-                          "version",
-                          "git_commit",
-                          "case_name",
-                          "resolved_case",
-                          "steps",
-                          "simulated_time",
-                          "wall_time",
-                          "seconds_per_step",
-                          "peak_memory_bytes",
-                          "final_fluid_volume",
-                          "expected_fluid_volume",
-                          "fluid_lost",
-                          "phi_min",
-                          "phi_max",
-                          "n_particles",
-                          "area_fraction",
-                          "overlaps",
-                          "wall_penetrations",
-                          "points_outside",
-                          "dropped_points",
-                          "skipped_injections",
-                          "solver"})
-    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : moldfill::test::summary_keys) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["case_name"], "writer-test");
   EXPECT_EQ(j["resolved_case"], resolved);
   EXPECT_EQ(j["steps"], 3);

@@ -3,7 +3,6 @@
 #include "io/particles_output.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -13,45 +12,16 @@
 #include <regex>
 #include <sstream>
 
+#include "../common/test_util.h"
 #include "concentration/concentration.h"
 #include "io/csv.h"
 #include "io/output_writer.h"
 
 namespace fs = std::filesystem;
 using namespace moldfill;
+using namespace moldfill::test;
 
 namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("moldfill_po_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> read_lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> r;
-  std::string line;
-  while (std::getline(in, line)) r.push_back(line);
-  return r;
-}
 
 std::vector<double> numbers(const std::string& line) {
   std::vector<double> r;

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/test_util.h"
 #include "io/case_file.h"
 #include "io/checkpoint.h"
 #include "sim/Simulation.h"
@@ -30,6 +31,7 @@ namespace moldfill {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace moldfill::test;
 
 // Injections at t = 0, 0.2, 0.4, 0.6, checkpoints at 0.2 and 0.4: a restart at 0.2 has two
 // injections after it.
@@ -45,19 +47,6 @@ time: {dt: 0.01, end: 0.6}
 output: {interval: 0.1, fields: true, figures: false, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
          lines: [{from: [3, 0], to: [3, 1], n: 5}]}
 )";
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("moldfill_restart_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 /// Starts the binary with args (and extra NAME=VALUE environment entries), stdout and stderr to log.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log,
@@ -136,7 +125,7 @@ void expect_whole_csv(const fs::path& p) {
 class RestartTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = temp_dir("suite");
+    root_ = temp_dir("restart_suite");
     case_file_ = root_ / "tiny.yaml";
     std::ofstream(case_file_) << tiny_case;
     reference_ = root_ / "reference";

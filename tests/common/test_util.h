@@ -1,0 +1,87 @@
+// Helpers shared by the unit tests: temporary directories, files read back whole or by lines,
+// and the top-level keys of summary.json.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace moldfill::test {
+
+/// An empty directory moldfill_<name>_<pid> in the system's temporary directory (one left by an
+/// earlier run is removed first). It stays after the test; TempDir removes its own.
+inline std::filesystem::path temp_dir(const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("moldfill_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// A fresh directory for the running test, moldfill_<suite>_<test>_<pid>, removed afterwards.
+class TempDir {
+ public:
+  TempDir() : path_(temp_dir(test_name())) {}
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  /// <suite>_<test> with the '/' of parameterised names replaced, so that the path is one directory.
+  static std::string test_name() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    return name;
+  }
+  std::filesystem::path path_;
+};
+
+/// The whole file, byte for byte (empty when it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// The lines of a text file without their line ends.
+inline std::vector<std::string> read_lines(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> r;
+  std::string line;
+  while (std::getline(in, line)) r.push_back(line);
+  return r;
+}
+
+/// Top-level keys that every summary.json has (SPEC §5).
+inline constexpr const char* summary_keys[] = {"program",
+                                               "version",
+                                               "git_commit",
+                                               "case_name",
+                                               "resolved_case",
+                                               "steps",
+                                               "simulated_time",
+                                               "wall_time",
+                                               "seconds_per_step",
+                                               "peak_memory_bytes",
+                                               "final_fluid_volume",
+                                               "expected_fluid_volume",
+                                               "fluid_lost",
+                                               "phi_min",
+                                               "phi_max",
+                                               "n_particles",
+                                               "area_fraction",
+                                               "overlaps",
+                                               "wall_penetrations",
+                                               "points_outside",
+                                               "dropped_points",
+                                               "skipped_injections",
+                                               "solver"};
+
+}  // namespace moldfill::test
