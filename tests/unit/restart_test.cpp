@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -159,6 +160,19 @@ TEST_F(RestartTest, ReproducesTheUninterruptedRunByteForByte) {
             0)
       << read_text(log);
   expect_same_run_files(reference_, dir);
+  // the summary covers the whole run: its earlier steps come back from log.csv (without stages)
+  const auto ref = nlohmann::json::parse(read_text(reference_ / "summary.json"));
+  const auto re = nlohmann::json::parse(read_text(dir / "summary.json"));
+  EXPECT_EQ(re["steps"], ref["steps"]);
+  EXPECT_EQ(re["resumed_at_step"], 20);
+  EXPECT_TRUE(ref["resumed_at_step"].is_null());
+  EXPECT_EQ(re["seconds_per_step"]["stage_steps"].get<int>(), ref["steps"].get<int>() - 20);
+  EXPECT_EQ(ref["seconds_per_step"]["stage_steps"], ref["steps"]);
+  for (const char* k : {"picard_iterations_total", "picard_iterations_max"})
+    EXPECT_EQ(re["solver"][k], ref["solver"][k]) << k;
+  for (const char* k : {"overlaps", "dropped_points", "skipped_injections", "n_particles"})
+    EXPECT_EQ(re[k], ref[k]) << k;
+  EXPECT_GT(re["wall_time"].get<double>(), 0);
   // the state at t = 0.4 after a restart at 0.2 (an injection in between) is the same bit for bit
   EXPECT_TRUE(read_text(reference_ / "checkpoints" / "checkpoint_000040.h5") ==
               read_text(dir / "checkpoints" / "checkpoint_000040.h5"));
