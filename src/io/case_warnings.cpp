@@ -36,6 +36,8 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
       break;
     }
   }
+  std::sort(radii.begin(), radii.end());
+  radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
   for (double R : radii) {
     const int m = p.collocation_points.value_or(0);
     if (m <= 0) break;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -43,6 +44,43 @@ int find_root(std::vector<int>& parent, int i) {
 /// divergence rows of the elements they lie in, over the free velocity dofs of those elements,
 /// each row normalised; drops points while the smallest singular value is below
 /// cluster_rank_tolerance. Returns the number of points dropped.
+/// An orthonormal basis of the eigenvectors of the symmetric positive semi-definite G with
+/// eigenvalues below `below`. Small G: dense eigensolver. Large G (clusters of many rings, where the
+/// dense solver took 0.03–0.09 s for m ≈ 400–500): the dimension from the inertia of G − below·I
+/// (sparse LDLᵀ, Sylvester), the basis by block inverse iteration with G + 1e-2·below·I and a
+/// Rayleigh–Ritz step, from a fixed start block (deterministic).
+Eigen::MatrixXd near_null_space(const Eigen::SparseMatrix<double>& G, double below) {
+  const Eigen::Index m = G.rows();
+  auto dense = [&] {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(G)};
+    Eigen::Index nd = 0;
+    while (nd < m && eig.eigenvalues()(nd) < below) ++nd;
+    return Eigen::MatrixXd(eig.eigenvectors().leftCols(nd));
+  };
+  if (m <= 150) return dense();
+  Eigen::SparseMatrix<double> I(m, m);
+  I.setIdentity();
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(G - below * I);
+  if (ldlt.info() != Eigen::Success) return dense();
+  Eigen::Index nd = 0;
+  for (Eigen::Index i = 0; i < m; ++i) nd += ldlt.vectorD()(i) < 0;
+  if (nd == 0) return Eigen::MatrixXd(m, 0);
+  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> inv(G + 1e-2 * below * I);
+  if (inv.info() != Eigen::Success) return dense();
+  const Eigen::Index k = std::min(m, nd + 4);
+  Eigen::MatrixXd X(m, k);
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < k; ++j) X(i, j) = std::sin(1.0 + 0.7 * static_cast<double>(i * (j + 1) + j));
+  for (int it = 0; it < 6; ++it) {
+    X = inv.solve(X);
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(X);
+    X = qr.householderQ() * Eigen::MatrixXd::Identity(m, k);
+  }
+  const Eigen::MatrixXd H = X.transpose() * (G * X);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz(H);
+  return X * ritz.eigenvectors().leftCols(nd);
+}
+
 int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
                         const std::vector<int>& cluster_points, const std::vector<int>& elements,
                         const std::array<std::array<double, 18>, 3>& div, double tol) {
@@ -104,25 +142,36 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
     for (std::size_t d = 0; d < div_rows.size(); ++d) put(2 * np + static_cast<Eigen::Index>(d), div_rows[d]);
     Eigen::SparseMatrix<double, Eigen::RowMajor> A(m, static_cast<Eigen::Index>(col.size()));
     A.setFromTriplets(t.begin(), t.end());
-    // G = A Aᵀ: its smallest eigenvalue is σ_min². A Cholesky of G − tol² I succeeds exactly when
-    // σ_min > tol, at a quarter of the cost of the eigenvalues; the eigenvector is needed only to
-    // choose the point to drop.
-    const Eigen::MatrixXd G = Eigen::MatrixXd(A * A.transpose());
+    // G = A Aᵀ (sparse: rows of points and elements far apart do not meet): its smallest
+    // eigenvalue is σ_min². A sparse Cholesky of G − tol² I succeeds exactly when σ_min > tol, at
+    // a small part of the cost of the eigenvalues, which are computed (dense) only to choose the
+    // point to drop.
+    Eigen::SparseMatrix<double> Gs = A * A.transpose();
     if (m <= A.cols()) {
-      const Eigen::LLT<Eigen::MatrixXd> llt(G - tol * tol * Eigen::MatrixXd::Identity(m, m));
+      Eigen::SparseMatrix<double> shift(m, m);
+      shift.setIdentity();
+      const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(Gs - tol * tol * shift);
       if (llt.info() == Eigen::Success) break;
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G);
-    if (eig.eigenvalues()(0) >= tol * tol) break;
-    const auto u = eig.eigenvectors().col(0);
-    std::vector<double> wgt(static_cast<std::size_t>(np));
+    const Eigen::MatrixXd basis = near_null_space(Gs, tol * tol);  // m × nd, orthonormal
+    const Eigen::Index nd = basis.cols();
+    if (nd == 0) break;
+    // a point's weight in the whole near-null space (all eigenvalues below tol²): independent of
+    // the basis returned for repeated eigenvalues, so mirror images tie
+    std::unordered_map<int, int> active_in_ring;
+    for (Eigen::Index r = 0; r < np; ++r) ++active_in_ring[rr.points[cluster_points[rows[r]]].particle];
+    std::vector<double> wgt(static_cast<std::size_t>(np), 0.0);
     double wmax = 0, wsum = 0;
     for (Eigen::Index r = 0; r < np; ++r) {
-      wgt[r] = u(2 * r) * u(2 * r) + u(2 * r + 1) * u(2 * r + 1);
-      wmax = std::max(wmax, wgt[r]);
+      wgt[r] = basis.row(2 * r).squaredNorm() + basis.row(2 * r + 1).squaredNorm();
       wsum += wgt[r];
+      // a free ring keeps at least 2 points (its motion is undetermined below that)
+      if (active_in_ring[rr.points[cluster_points[rows[r]]].particle] <= 2) wgt[r] = -1;
+      wmax = std::max(wmax, wgt[r]);
     }
-    if (wsum < 0.01) break;  // the near-dependence lives in the divergence rows: not the points'
+    // the near-dependence lives in the divergence rows (not the points'), or only rings down to
+    // 2 points are involved: nothing to drop
+    if (wsum < 0.01 * static_cast<double>(nd) || wmax <= 0) break;
     for (Eigen::Index r = 0; r < np; ++r)
       if (wgt[r] >= wmax * (1 - 1e-6)) {  // ties together, for mirror-image set-ups
         keep[rows[r]] = 0;
@@ -133,24 +182,43 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
   return dropped;
 }
 
-/// The elements that hold the active points of a cluster, sorted.
+/// The elements of a cluster, sorted: those that hold its active points, with both neighbours of a
+/// point on a grid line (its row is the same in either; mirror images then see mirror elements),
+/// and those whose centre a ring encloses (their divergence rows constrain the same dofs).
 std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const std::vector<int>& pts) {
   std::vector<int> el;
+  auto add = [&](int i, int j) {
+    if (grid.periodic_x()) i = (i % grid.nx() + grid.nx()) % grid.nx();
+    if (i >= 0 && i < grid.nx() && j >= 0 && j < grid.ny()) el.push_back(grid.element(i, j));
+  };
   for (int k : pts) {
     const auto loc = grid.locate(rr.points[k].x, rr.points[k].y);
-    el.push_back(grid.element(loc.i, loc.j));
+    constexpr double on_line = 1 - 1e-9;
+    const int di = loc.xi <= -on_line ? -1 : loc.xi >= on_line ? 1 : 0;
+    const int dj = loc.eta <= -on_line ? -1 : loc.eta >= on_line ? 1 : 0;
+    for (int a : {0, di})
+      for (int b : {0, dj}) add(loc.i + a, loc.j + b);
+  }
+  // enclosed elements: one pass per ring (its first point in the list gives centre and radius)
+  std::vector<int> seen;
+  for (int k : pts) {
+    const auto& p = rr.points[k];
+    if (std::find(seen.begin(), seen.end(), p.particle) != seen.end()) continue;
+    seen.push_back(p.particle);
+    const double cx = p.x - p.rx, cy = p.y - p.ry, R = std::hypot(p.rx, p.ry);
+    const int i0 = static_cast<int>(std::floor((cx - R) / grid.hx())),
+              i1 = static_cast<int>(std::floor((cx + R) / grid.hx()));
+    const int j0 = static_cast<int>(std::floor((cy - R) / grid.hy())),
+              j1 = static_cast<int>(std::floor((cy + R) / grid.hy()));
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j)
+        if (std::hypot((i + 0.5) * grid.hx() - cx, (j + 0.5) * grid.hy() - cy) < R) add(i, j);
   }
   std::sort(el.begin(), el.end());
   el.erase(std::unique(el.begin(), el.end()), el.end());
   return el;
 }
 
-/// Whether a ring with these offsets, alone in its elements and away from fixed dofs, passes the
-/// cluster rule wherever its centre lies in an element: checked on a 12 × 12 lattice of centres
-/// in one element with three times the tolerance as margin (σ_min varies smoothly with the
-/// centre; 16 points on R = h measure σ_min ≥ 0.075 against the tolerance 0.01). Memoised per grid
-/// spacing and ring shape, so the rule costs nothing for isolated rings (measured 0.3 s per step
-/// for 450 rings when each was tested).
 /// The fewest points the cluster rule (with tolerance tol) keeps of a ring with these offsets lying
 /// alone in the grid's interior, over a 12 × 12 lattice of centres in one element; -1 when such a
 /// ring does not fit in the grid. With first_drop, stops at the first centre where a point goes.
@@ -185,10 +253,11 @@ int fewest_kept_alone(const mesh::Grid& grid, std::span<const std::array<double,
 
 /// Whether a ring with these offsets, alone in its elements and away from fixed dofs, passes the
 /// cluster rule wherever its centre lies in an element: checked on the 12 × 12 lattice with three
-/// times the tolerance as margin (σ_min varies smoothly with the centre; 16 points on R = h
-/// measure σ_min ≥ 0.075 against the tolerance 0.01). Memoised per grid spacing and ring shape, so
-/// the rule costs nothing for isolated rings (measured 0.3 s per step for 450 rings when each was
-/// tested).
+/// times the tolerance as margin. A heuristic, not a proof: σ_min is only piecewise smooth in the
+/// centre (the element set jumps when a point crosses a grid line), but for 16 points on R = h it
+/// measures ≥ 0.075 over 200 random centres against the tolerance 0.01. Memoised per grid spacing
+/// and ring shape, so the rule costs nothing for isolated rings (measured 0.3 s per step for 450
+/// rings when each was tested).
 bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, const Ring& ring,
                                  const std::array<std::array<double, 18>, 3>& div) {
   struct Key {
@@ -277,30 +346,38 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
     }
   }
 
-  // the cluster rule: rings that share an element form a cluster; points in different elements
-  // share the nodes of common edges, so per-element independence is not enough
+  // the cluster rule: rings whose elements (elements_of) share a Q2 node form a cluster; points in
+  // different elements share the nodes of common edges, so per-element independence is not enough
   const int nr = static_cast<int>(rr.rings.size());
   std::vector<int> parent(nr);
   for (int i = 0; i < nr; ++i) parent[i] = i;
-  for (const auto& entry : by_element) {
-    int first = -1;
-    for (int k : entry.second)
-      if (rr.points[k].active) {
-        const int r = find_root(parent, rr.points[k].particle);
-        if (first < 0)
-          first = r;
-        else if (r != first)
-          parent[r] = first;
+  std::vector<std::vector<int>> ring_points(nr);
+  for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
+    if (rr.points[k].active) ring_points[rr.points[k].particle].push_back(k);
+  std::vector<std::vector<int>> ring_elements(nr);
+  std::unordered_map<int, int> node_ring;  // Q2 node -> a ring whose elements hold it
+  for (int i = 0; i < nr; ++i) {
+    if (ring_points[i].empty()) continue;
+    ring_elements[i] = elements_of(grid, rr, ring_points[i]);
+    for (int e : ring_elements[i])
+      for (int n : grid.element_q2_nodes(e)) {
+        const auto [it, fresh] = node_ring.emplace(n, i);
+        if (!fresh) {
+          const int a = find_root(parent, it->second), b = find_root(parent, i);
+          if (a != b) parent[b] = a;
+        }
       }
   }
   std::unordered_map<int, std::vector<int>> cluster_points;
   std::vector<int> cluster_size(nr, 0);
-  for (int i = 0; i < nr; ++i) ++cluster_size[find_root(parent, i)];
+  for (int i = 0; i < nr; ++i)
+    if (!ring_points[i].empty()) ++cluster_size[find_root(parent, i)];
   for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
     if (rr.points[k].active) cluster_points[find_root(parent, rr.points[k].particle)].push_back(k);
   const auto div = element_div_rows(grid);
   for (auto& entry : cluster_points) {
-    const auto elements = elements_of(grid, rr, entry.second);
+    const auto elements =
+        cluster_size[entry.first] == 1 ? ring_elements[entry.first] : elements_of(grid, rr, entry.second);
     if (cluster_size[entry.first] == 1) {  // an isolated ring away from fixed dofs: known to pass
       const Ring& ring = rr.rings[entry.first];
       bool touches_fixed = ring.n_points != static_cast<int>(entry.second.size());

@@ -128,3 +128,38 @@ TEST(Particles, RankRuleDropsCoincidentPointsAndPointsOnAFixedWall) {
   EXPECT_EQ(rr.points_outside, 1);
   EXPECT_EQ(rr.dropped_points, 0);
 }
+
+// Two rings mirror-symmetric about the grid line x = 0.5, with one point each just either side of
+// it: the two points lie in different elements (the per-element rule cannot see them), but their
+// rows over the shared edge nodes are nearly equal. The cluster rule drops both (tied), keeps the
+// rest, and leaves well-separated rings alone.
+TEST(Particles, ClusterRuleSeesNearPointsAcrossAnElementEdge) {
+  const mesh::Grid g(4, 4, 1.0, 1.0);
+  stokes::VelocityConstraints free_bc;
+  free_bc.fixed.assign(2 * g.n_q2_nodes(), 0);
+  free_bc.value.assign(2 * g.n_q2_nodes(), 0);
+  auto mirrored = [](double gap) {
+    stokes::RigidRings rr;
+    rr.rings.resize(2);
+    const double xs[2][3] = {{0.5 - gap / 2, 0.3, 0.3}, {0.5 + gap / 2, 0.7, 0.7}};
+    const double ys[3] = {0.4, 0.3, 0.55};
+    for (int r = 0; r < 2; ++r) {
+      rr.rings[r].first_point = 3 * r, rr.rings[r].n_points = 3;
+      for (int k = 0; k < 3; ++k) {
+        stokes::RingPoint p;
+        p.x = xs[r][k], p.y = ys[k], p.particle = r;
+        rr.points.push_back(p);
+      }
+    }
+    return rr;
+  };
+  auto rr = mirrored(1e-5);
+  stokes::drop_redundant_points(g, free_bc, rr);
+  EXPECT_EQ(rr.dropped_points, 2);
+  EXPECT_FALSE(rr.points[0].active);
+  EXPECT_FALSE(rr.points[3].active);
+  for (int k : {1, 2, 4, 5}) EXPECT_TRUE(rr.points[k].active) << k;
+  rr = mirrored(0.2);  // half an element apart: independent
+  stokes::drop_redundant_points(g, free_bc, rr);
+  EXPECT_EQ(rr.dropped_points, 0);
+}
