@@ -1,12 +1,16 @@
 #include "linalg/DirectSolver.h"
 
 #include <dmumps_c.h>
+#include <sys/mman.h>
 
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
+#include <string>
 
 extern "C" void openblas_set_num_threads(int);
 
@@ -87,6 +91,7 @@ class MumpsSolver final : public DirectSolver {
       throw std::logic_error("mumps: factorize with a pattern that was not analysed");
     load_values(A);
     for (int attempt = 0;; ++attempt) {
+      provide_workspace();
       id_.job = 2;
       dmumps_c(&id_);
       // -8/-9: workspace too small (delayed pivots beyond the estimate): relax and retry.
@@ -118,6 +123,39 @@ class MumpsSolver final : public DirectSolver {
 
  private:
   MUMPS_INT& icntl(int k) { return id_.icntl[k - 1]; }
+  // The main workspace of the factorization (fronts and factors) is ours (MUMPS WK_USER), kept
+  // across factorizations and backed by transparent huge pages (madvise; this machine's THP mode
+  // is "madvise", so nothing else gets them). Measured on bench-450, the cores otherwise idle,
+  // 2 rounds: factorization 0.641/0.699 s with MUMPS's own workspace, 0.638/0.685 s with ours on
+  // 4 kB pages, 0.343/0.360 s on huge pages (step 0.87–0.96 → 0.59–0.63 s), peak RSS 387 → 390
+  // MB: the multifrontal assembly and the dense kernels of this system are bound by TLB misses
+  // on the workspace. Size: INFO(8) after the analysis (negative: millions), relaxed by
+  // ICNTL(14) %. MOLDFILL_MUMPS_WK=0 leaves the workspace to MUMPS, =1 without huge pages (A/B).
+  void provide_workspace() {
+    static const int mode = [] {
+      const char* e = std::getenv("MOLDFILL_MUMPS_WK");
+      return e ? std::atoi(e) : 2;
+    }();
+    if (mode == 0) return;
+    const long long need = id_.info[7] >= 0 ? id_.info[7] : -1000000LL * id_.info[7];
+    const long long want = need + need * std::max(0, static_cast<int>(icntl(14))) / 100;
+    if (want <= 0 || want > 2000000000LL) {  // beyond MUMPS_INT: let MUMPS allocate
+      id_.wk_user = nullptr;
+      id_.lwk_user = 0;
+      return;
+    }
+    if (wk_size_ < want) {  // uninitialised: only the pages MUMPS touches become resident
+      wk_.reset();
+      const std::size_t huge = std::size_t{1} << 21;
+      const std::size_t bytes = (static_cast<std::size_t>(want) * sizeof(double) + huge - 1) / huge * huge;
+      wk_.reset(static_cast<double*>(std::aligned_alloc(huge, bytes)));
+      if (!wk_) throw std::bad_alloc();
+      if (mode == 2) madvise(wk_.get(), bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
+      wk_size_ = want;
+    }
+    id_.wk_user = wk_.get();
+    id_.lwk_user = static_cast<MUMPS_INT>(wk_size_);
+  }
   void load_pattern(const SystemView& A) {
     const auto rp = A.base->row_ptr();
     const auto cols = A.base->cols();
@@ -159,6 +197,11 @@ class MumpsSolver final : public DirectSolver {
   std::vector<int> order_;
   std::vector<MUMPS_INT> irn_, jcn_, perm_;
   std::vector<double> a_;
+  struct FreeDeleter {
+    void operator()(double* p) const { std::free(p); }
+  };
+  std::unique_ptr<double, FreeDeleter> wk_;  // WK_USER: holds the factors between factorize() and solve()
+  long long wk_size_ = 0;
 };
 
 // UMFPACK through Eigen on the full (both triangles) matrix: an independent LU to cross-check.
