@@ -4,7 +4,7 @@
 # (solver.reuse: none, everything from scratch every step), in the same run. Writes
 # bench/results/<case>-<mode>.{txt,json} and bench/results/summary.{txt,json}, prints the table.
 #   bash bench/run.sh [BUILD]
-#   BENCH_CASES="bench-450"  BENCH_THREADS=2  BENCH_SCALING=1 (also the scaling series, optimized
+#   BENCH_CASES="bench-450"  BENCH_THREADS=1  BENCH_SCALING=1 (also the scaling series, optimized
 #   path, 2 warm-up + BENCH_SCALING_STEPS measured steps)
 set -euo pipefail
 BUILD=${1:-build}
@@ -12,7 +12,7 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(dirname "$HERE")
 RESULTS="$HERE/results"
 CASES=${BENCH_CASES:-"bench-450 bench-450-carreau"}
-THREADS=${BENCH_THREADS:-2}
+THREADS=${BENCH_THREADS:-1}
 cd "$ROOT"
 [ -f "$BUILD/build.ninja" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j "${JOBS:-2}" --target moldfill >/dev/null

@@ -148,10 +148,16 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
     // point to drop.
     Eigen::SparseMatrix<double> Gs = A * A.transpose();
     if (m <= A.cols()) {
-      Eigen::SparseMatrix<double> shift(m, m);
-      shift.setIdentity();
-      const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(Gs - tol * tol * shift);
-      if (llt.info() == Eigen::Success) break;
+      if (m <= 150) {  // small (a ring or two): dense, without the sparse ordering's overhead
+        Eigen::MatrixXd Gd(Gs);
+        Gd.diagonal().array() -= tol * tol;
+        if (Gd.llt().info() == Eigen::Success) break;
+      } else {
+        Eigen::SparseMatrix<double> shift(m, m);
+        shift.setIdentity();
+        const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(Gs - tol * tol * shift);
+        if (llt.info() == Eigen::Success) break;
+      }
     }
     const Eigen::MatrixXd basis = near_null_space(Gs, tol * tol);  // m × nd, orthonormal
     const Eigen::Index nd = basis.cols();
@@ -313,7 +319,12 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
       if (act.empty()) break;
       bool deficient = false;
       for (int c = 0; c < 2 && !deficient; ++c) {
-        Eigen::MatrixXd P(static_cast<Eigen::Index>(act.size()), 9);
+        if (act.size() > 9) {
+          deficient = true;
+          break;
+        }
+        Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor, 9, 9> P(
+            static_cast<Eigen::Index>(act.size()), 9);
         double row_max = 0;
         for (std::size_t r = 0; r < act.size(); ++r) {
           const auto loc = grid.locate(rr.points[act[r]].x, rr.points[act[r]].y);
@@ -325,13 +336,12 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
           }
           row_max = std::max(row_max, std::sqrt(full));
         }
-        if (act.size() > 9) {
-          deficient = true;
-          break;
-        }
-        Eigen::JacobiSVD<Eigen::MatrixXd> svd(P);
-        const auto& s = svd.singularValues();
-        deficient = s(s.size() - 1) < rank_tolerance * row_max;
+        // σ_min(P) < tol · row_max exactly when P Pᵀ − (tol · row_max)² I is not positive definite
+        // (at most 9 rows): a Cholesky of at most 9 × 9 instead of an SVD (≈ 0.04 s per step for
+        // the ≈ 2 000 elements holding points on bench-450)
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 9, 9> G = P * P.transpose();
+        G.diagonal().array() -= (rank_tolerance * row_max) * (rank_tolerance * row_max);
+        deficient = G.llt().info() != Eigen::Success;
       }
       if (!deficient) break;
       double kmin = std::numeric_limits<double>::infinity();
