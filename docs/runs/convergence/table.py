@@ -55,7 +55,24 @@ ROWS = [
     ("newer in the core, mean rank correlation", lambda j: get(j, "newer_in_core", "mean_rank_correlation"), "{:+.3f}"),
     ("sections with a negative correlation / used",
      lambda j: "{}/{}".format(get(j, "newer_in_core", "n_slices_negative"), get(j, "newer_in_core", "n_slices_used")), "{}"),
+    # shear rate of the run's final state (t = 4 for the reruns; n/a for a base run analysed at an
+    # earlier time than its end)
+    ("γ̇ mean / median in the fluid (with particles)",
+     lambda j: None if shear(j, "mean") is None else "{:.2f} / {:.2f}".format(shear(j, "mean"), shear(j, "p50")),
+     "{}"),
+    ("γ̇ maxima within 15° of ±45°/±135°, low-shear particles",
+     lambda j: shear(j, "maxima_around_particles", "fraction_within_15deg_of_diagonal"), "{:.0%}"),
+    ("γ̇ maxima within 15° of ±45°/±135°, sheared particles",
+     lambda j: shear(j, "maxima_around_particles_high_shear", "fraction_within_15deg_of_diagonal"), "{:.0%}"),
 ]
+
+
+def shear(j, *path):
+    """A shear-rate statistic, only when it is of the analysis time (the state at a run's end)."""
+    t = get(j, "shear_rate", "t")
+    if t is None or abs(t - (j.get("analysis_time") or 0)) > 1e-9:
+        return None
+    return get(j, "shear_rate", *path)
 
 
 def fmt(v, f):
