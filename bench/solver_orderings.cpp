@@ -21,48 +21,6 @@ using namespace moldfill;
 
 namespace {
 
-// Read access to StokesSystem's assembled system without changing src/: explicit instantiation
-// of a class template may name private members; the friend get() hands the member pointer out.
-template <class Tag, typename Tag::type M>
-struct Expose {
-  friend typename Tag::type get(Tag) { return M; }
-};
-struct MatrixTag {
-  using type = linalg::SymmetricMatrix stokes::StokesSystem::*;
-  friend type get(MatrixTag);
-};
-struct RhsTag {
-  using type = std::vector<double> stokes::StokesSystem::*;
-  friend type get(RhsTag);
-};
-struct ExtraITag {
-  using type = std::vector<int> stokes::StokesSystem::*;
-  friend type get(ExtraITag);
-};
-struct ExtraJTag {
-  using type = std::vector<int> stokes::StokesSystem::*;
-  friend type get(ExtraJTag);
-};
-struct ExtraVTag {
-  using type = std::vector<double> stokes::StokesSystem::*;
-  friend type get(ExtraVTag);
-};
-struct NTotalTag {
-  using type = int stokes::StokesSystem::*;
-  friend type get(NTotalTag);
-};
-struct OrderTag {
-  using type = std::vector<int> (stokes::StokesSystem::*)(const stokes::RigidRings*) const;
-  friend type get(OrderTag);
-};
-template struct Expose<MatrixTag, &stokes::StokesSystem::A_>;
-template struct Expose<RhsTag, &stokes::StokesSystem::rhs_>;
-template struct Expose<ExtraITag, &stokes::StokesSystem::xi_>;
-template struct Expose<ExtraJTag, &stokes::StokesSystem::xj_>;
-template struct Expose<ExtraVTag, &stokes::StokesSystem::xv_>;
-template struct Expose<NTotalTag, &stokes::StokesSystem::n_total_>;
-template struct Expose<OrderTag, &stokes::StokesSystem::nested_dissection>;
-
 // The system of the last sys.solve() (with the rings rr) as prefix.bin, native byte order:
 //   char magic[8] = "MFDUMP1", int32 n, int64 nnz,
 //   int32 irn[nnz], int32 jcn[nnz], double a[nnz]   (1-based, upper triangle irn <= jcn,
@@ -71,13 +29,13 @@ template struct Expose<OrderTag, &stokes::StokesSystem::nested_dissection>;
 //                                                     perm_in[i] = 1-based pivot position of i)
 //   double x[n]                                      (the sequential program's solution)
 void dump_system(const stokes::StokesSystem& sys, const stokes::RigidRings& rr, const std::string& prefix) {
-  const linalg::SymmetricMatrix& A = sys.*get(MatrixTag{});
-  const std::vector<int>& xi = sys.*get(ExtraITag{});
-  const std::vector<int>& xj = sys.*get(ExtraJTag{});
-  const std::vector<double>& xv = sys.*get(ExtraVTag{});
-  const std::vector<double>& rhs = sys.*get(RhsTag{});
-  const std::int32_t n = sys.*get(NTotalTag{});
-  const std::vector<int> order = (sys.*get(OrderTag{}))(&rr);
+  const linalg::SystemView view = sys.assembled();
+  const linalg::SymmetricMatrix& A = *view.base;
+  const auto xi = view.extra_i, xj = view.extra_j;
+  const auto xv = view.extra_v;
+  const std::vector<double>& rhs = sys.assembled_rhs();
+  const std::int32_t n = view.n;
+  const std::vector<int> order = sys.pivot_order(&rr);
   const std::vector<double>& x = sys.last_solution();
   if (static_cast<int>(order.size()) != n || static_cast<int>(rhs.size()) != n ||
       static_cast<int>(x.size()) != n)

@@ -341,7 +341,7 @@ bool StokesSystem::prepare(std::span<const double> eta_q, const BodyForce& f, co
 FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce& f,
                                  const VelocityConstraints& bc, SolveTimes& times, RigidRings* rings) {
   const bool with_rings = prepare(eta_q, f, bc, times, rings);
-  const linalg::SystemView sys{&A_, n_total_, xi_, xj_, xv_};
+  const linalg::SystemView sys = assembled();
   const auto& st = solver_->stats();
   const double ta = st.t_analysis, tf = st.t_factorization, ts = st.t_solve;
   // The fluid-only pattern is analysed once (with reuse); particle rows change the pattern every

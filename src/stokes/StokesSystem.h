@@ -66,6 +66,11 @@ class StokesSystem {
                                         std::span<const double> x);
   /// The whole solution vector of the last solve().
   const std::vector<double>& last_solution() const { return x_; }
+  /// The system of the last solve as given to the direct solver, its right-hand side and our
+  /// nested-dissection pivot order for it (for bench/: the system dumped for other solvers).
+  linalg::SystemView assembled() const { return {&A_, n_total_, xi_, xj_, xv_}; }
+  const std::vector<double>& assembled_rhs() const { return rhs_; }
+  std::vector<int> pivot_order(const RigidRings* rr) const { return nested_dissection(rr); }
   /// Velocity and pressure of a solution vector x; the rings' velocities and loads into *rings.
   FlowSolution extract(std::span<const double> x, RigidRings* rings) const;
 
