@@ -40,10 +40,6 @@ int find_root(std::vector<int>& parent, int i) {
   return i;
 }
 
-/// The cluster rule (see drop_redundant_points): the rows of the cluster's active points and the
-/// divergence rows of the elements they lie in, over the free velocity dofs of those elements,
-/// each row normalised; drops points while the smallest singular value is below
-/// cluster_rank_tolerance. Returns the number of points dropped.
 /// An orthonormal basis of the eigenvectors of the symmetric positive semi-definite G with
 /// eigenvalues below `below`. Small G: dense eigensolver. Large G (clusters of many rings, where the
 /// dense solver took 0.03–0.09 s for m ≈ 400–500): the dimension from the inertia of G − below·I
@@ -81,6 +77,11 @@ Eigen::MatrixXd near_null_space(const Eigen::SparseMatrix<double>& G, double bel
   return X * ritz.eigenvectors().leftCols(nd);
 }
 
+/// The cluster rule (see drop_redundant_points): the rows of the cluster's active points and the
+/// divergence rows of the elements they lie in, over the free velocity dofs of those elements,
+/// each row normalised; drops points while the smallest singular value is below tol. Returns the
+/// number of points dropped.
+/// points dropped.
 int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
                         const std::vector<int>& cluster_points, const std::vector<int>& elements,
                         const std::array<std::array<double, 18>, 3>& div, double tol) {
