@@ -81,7 +81,6 @@ Eigen::MatrixXd near_null_space(const Eigen::SparseMatrix<double>& G, double bel
 /// divergence rows of the elements they lie in, over the free velocity dofs of those elements,
 /// each row normalised; drops points while the smallest singular value is below tol. Returns the
 /// number of points dropped.
-/// points dropped.
 int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
                         const std::vector<int>& cluster_points, const std::vector<int>& elements,
                         const std::array<std::array<double, 18>, 3>& div, double tol) {
