@@ -22,6 +22,7 @@
 #include <math.h>
 #include <mpi.h>
 #include <stdint.h>
+#include <sys/mman.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -159,6 +160,30 @@ static void apply_knobs(DMUMPS_STRUC_C* id) {
   }
 }
 
+/* MUMPS_WK=2 (default): the factorization workspace is ours on transparent huge pages, as in
+ * src/linalg/DirectSolver.cpp (each rank sizes its own from its INFO(8) and ICNTL(14));
+ * MUMPS_WK=0: MUMPS allocates it. */
+static double* wk = NULL;
+static long long wk_size = 0;
+static void provide_workspace(DMUMPS_STRUC_C* id) {
+  const char* e = getenv("MUMPS_WK");
+  const long long need = id->info[7] >= 0 ? id->info[7] : -1000000LL * id->info[7];
+  const long long want = need + need * id->ICNTL(14) / 100;
+  const size_t huge = (size_t)1 << 21;
+  size_t bytes;
+  if (e && atoi(e) == 0) return;
+  if (wk_size < want) {
+    free(wk);
+    bytes = ((size_t)want * sizeof(double) + huge - 1) / huge * huge;
+    wk = aligned_alloc(huge, bytes);
+    if (!wk) die("out of memory (workspace)");
+    madvise(wk, bytes, MADV_HUGEPAGE);
+    wk_size = want;
+  }
+  id->wk_user = wk;
+  id->lwk_user = (MUMPS_INT)wk_size;
+}
+
 int main(int argc, char** argv) {
   int rank, size, reps;
   const char* orderings;
@@ -229,6 +254,7 @@ int main(int argc, char** argv) {
       ta[r] = MPI_Wtime() - t0;
       t0 = MPI_Wtime();
       for (int attempt = 0;; ++attempt) { /* DirectSolver.cpp: relax the workspace and retry */
+        provide_workspace(&id);
         id.job = 2;
         dmumps_c(&id);
         if ((id.INFOG(1) == -8 || id.INFOG(1) == -9) && attempt < 4) {
@@ -278,6 +304,7 @@ int main(int argc, char** argv) {
           delayed, worst_res, worst_diff, worst_res < 1e-8 ? "OK" : "RESIDUAL-TOO-LARGE");
     fflush(stdout);
     run_mumps(&id, -2, "termination");
+    free(wk), wk = NULL, wk_size = 0;
     free(ta), free(tf), free(ts);
   }
   if (rank == 0) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/vtk.h"
+#include "linalg/DirectSolver.h"
 
 namespace moldfill::io {
 
@@ -54,8 +55,9 @@ void summarize_steps(SummaryData& d, const std::vector<sim::StepStats>& steps) {
   }
 }
 
-std::optional<std::int64_t> peak_memory_bytes() {
-  std::ifstream in("/proc/self/status");
+namespace {
+std::optional<std::int64_t> vm_hwm(const std::string& status_path) {
+  std::ifstream in(status_path);
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind("VmHWM:", 0) == 0) {
@@ -67,6 +69,14 @@ std::optional<std::int64_t> peak_memory_bytes() {
     }
   }
   return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::int64_t> peak_memory_bytes() {
+  auto total = vm_hwm("/proc/self/status");
+  if (!total) return std::nullopt;
+  *total += linalg::solver_workers_peak_memory_bytes();
+  return total;
 }
 
 namespace {

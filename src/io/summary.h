@@ -66,7 +66,8 @@ double median(std::vector<double> values);
 /// stages_timed only.
 void summarize_steps(SummaryData& d, const std::vector<sim::StepStats>& steps);
 
-/// Peak resident memory (VmHWM of /proc/self/status) in bytes; nullopt where unavailable.
+/// Peak resident memory (VmHWM of /proc/self/status, plus that of the solver worker process when
+/// the two-subdomain solver runs) in bytes; nullopt where unavailable.
 std::optional<std::int64_t> peak_memory_bytes();
 
 /// The summary as JSON (the layout above).

@@ -1,7 +1,6 @@
 #include "linalg/DirectSolver.h"
 
 #include <dmumps_c.h>
-#include <sys/mman.h>
 
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
@@ -11,6 +10,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "linalg/mumps_common.h"
 
 extern "C" void openblas_set_num_threads(int);
 
@@ -34,29 +35,9 @@ class MumpsSolver final : public DirectSolver {
     id_.job = -1;
     dmumps_c(&id_);
     check("initialization");
-    icntl(1) = -1;  // no error/diagnostic/global output streams
-    icntl(2) = -1;
-    icntl(3) = -1;
-    icntl(4) = 0;
+    detail::set_common_options(id_);
     ordering_ = ordering >= 0 ? ordering : 6;
     icntl(7) = ordering_;  // QAMD by default: AMD quality, 3-5x faster analysis here
-    icntl(12) = 1;         // usual ordering, no compression/matching
-    icntl(14) = 60;        // workspace relaxation (%): delayed pivots of the zero-diagonal rows
-    if (const char* env = std::getenv(
-            "MOLDFILL_MUMPS")) {  // developer knob for bench/: "i8=8,c1=0.001" sets ICNTL(8), CNTL(1)
-      std::string s = env;
-      std::size_t pos = 0;
-      while (pos < s.size()) {
-        auto end = s.find(',', pos);
-        if (end == std::string::npos) end = s.size();
-        const std::string kv = s.substr(pos, end - pos);
-        const auto eq = kv.find('=');
-        const int k = std::stoi(kv.substr(1, eq - 1));
-        if (kv[0] == 'i') icntl(k) = std::stoi(kv.substr(eq + 1));
-        if (kv[0] == 'c') id_.cntl[k - 1] = std::stod(kv.substr(eq + 1));
-        pos = end + 1;
-      }
-    }
   }
   ~MumpsSolver() override {
     id_.job = -2;
@@ -90,17 +71,7 @@ class MumpsSolver final : public DirectSolver {
     if (A.n != id_.n || static_cast<std::size_t>(A.nnz()) != irn_.size())
       throw std::logic_error("mumps: factorize with a pattern that was not analysed");
     load_values(A);
-    for (int attempt = 0;; ++attempt) {
-      provide_workspace();
-      id_.job = 2;
-      dmumps_c(&id_);
-      // -8/-9: workspace too small (delayed pivots beyond the estimate): relax and retry.
-      if ((id_.infog[0] == -8 || id_.infog[0] == -9) && attempt < 4) {
-        icntl(14) *= 2;
-        continue;
-      }
-      break;
-    }
+    detail::factorize_with_retries(id_, workspace_);
     check("factorization");
     stats_.delayed_pivots = id_.infog[12];
     stats_.factor_flops = id_.rinfog[2];
@@ -129,33 +100,7 @@ class MumpsSolver final : public DirectSolver {
   // 2 rounds: factorization 0.641/0.699 s with MUMPS's own workspace, 0.638/0.685 s with ours on
   // 4 kB pages, 0.343/0.360 s on huge pages (step 0.87–0.96 → 0.59–0.63 s), peak RSS 387 → 390
   // MB: the multifrontal assembly and the dense kernels of this system are bound by TLB misses
-  // on the workspace. Size: INFO(8) after the analysis (negative: millions), relaxed by
-  // ICNTL(14) %. MOLDFILL_MUMPS_WK=0 leaves the workspace to MUMPS, =1 without huge pages (A/B).
-  void provide_workspace() {
-    static const int mode = [] {
-      const char* e = std::getenv("MOLDFILL_MUMPS_WK");
-      return e ? std::atoi(e) : 2;
-    }();
-    if (mode == 0) return;
-    const long long need = id_.info[7] >= 0 ? id_.info[7] : -1000000LL * id_.info[7];
-    const long long want = need + need * std::max(0, static_cast<int>(icntl(14))) / 100;
-    if (want <= 0 || want > 2000000000LL) {  // beyond MUMPS_INT: let MUMPS allocate
-      id_.wk_user = nullptr;
-      id_.lwk_user = 0;
-      return;
-    }
-    if (wk_size_ < want) {  // uninitialised: only the pages MUMPS touches become resident
-      wk_.reset();
-      const std::size_t huge = std::size_t{1} << 21;
-      const std::size_t bytes = (static_cast<std::size_t>(want) * sizeof(double) + huge - 1) / huge * huge;
-      wk_.reset(static_cast<double*>(std::aligned_alloc(huge, bytes)));
-      if (!wk_) throw std::bad_alloc();
-      if (mode == 2) madvise(wk_.get(), bytes, MADV_HUGEPAGE);  // advice only: failure is harmless
-      wk_size_ = want;
-    }
-    id_.wk_user = wk_.get();
-    id_.lwk_user = static_cast<MUMPS_INT>(wk_size_);
-  }
+  // on the workspace (detail::MumpsWorkspace, mumps_common.cpp).
   void load_pattern(const SystemView& A) {
     const auto rp = A.base->row_ptr();
     const auto cols = A.base->cols();
@@ -185,23 +130,14 @@ class MumpsSolver final : public DirectSolver {
     id_.a = a_.data();
   }
   void check(const char* what) const {
-    if (id_.infog[0] < 0) {
-      std::string msg = std::string("MUMPS ") + what + " failed: INFOG(1) = " + std::to_string(id_.infog[0]) +
-                        ", INFOG(2) = " + std::to_string(id_.infog[1]);
-      if (id_.infog[0] == -10) msg += " (the matrix is numerically singular)";
-      throw std::runtime_error(msg);
-    }
+    if (const std::string msg = detail::failure(id_, what); !msg.empty()) throw std::runtime_error(msg);
   }
   DMUMPS_STRUC_C id_{};
   int ordering_ = 6;
   std::vector<int> order_;
   std::vector<MUMPS_INT> irn_, jcn_, perm_;
   std::vector<double> a_;
-  struct FreeDeleter {
-    void operator()(double* p) const { std::free(p); }
-  };
-  std::unique_ptr<double, FreeDeleter> wk_;  // WK_USER: holds the factors between factorize() and solve()
-  long long wk_size_ = 0;
+  detail::MumpsWorkspace workspace_;
 };
 
 // UMFPACK through Eigen on the full (both triangles) matrix: an independent LU to cross-check.
@@ -259,11 +195,20 @@ class UmfpackSolver final : public DirectSolver {
 
 }  // namespace
 
-std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering) {
+namespace {
+int solver_processes = 1;
+}
+
+std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering, int processes) {
   if (backend == Backend::umfpack) return std::make_unique<UmfpackSolver>();
+  if ((processes > 0 ? processes : solver_processes) >= 2)
+    return detail::make_domain_split_solver(mumps_ordering);
   return std::make_unique<MumpsSolver>(mumps_ordering);
 }
 
-void set_thread_count(int n) { openblas_set_num_threads(n); }
+void set_thread_count(int n) {
+  solver_processes = n >= 2 ? 2 : 1;
+  openblas_set_num_threads(1);
+}
 
 }  // namespace moldfill::linalg

@@ -45,6 +45,14 @@ class DirectSolver {
   /// A pivot order for the next analyses (order[k]: the dof eliminated k-th, a permutation of
   /// 0..n−1); empty: the backend's own ordering. Ignored by backends that order themselves.
   virtual void set_pivot_order(std::vector<int> order) { (void)order; }
+  /// After set_pivot_order: its first n_first dofs and the next n_second form two subdomains that
+  /// do not couple to each other, the rest is their interface (the top separator of a nested
+  /// dissection). extra_interface: dofs of the subdomains to move to the interface (e.g. one mean
+  /// pressure per subdomain: a subdomain enclosed by Dirichlet walls and the interface has a
+  /// constant-pressure null space of its own). Used by the two-process solver; ignored by others.
+  virtual void set_domain_split(int n_first, int n_second, std::vector<int> extra_interface) {
+    (void)n_first, (void)n_second, (void)extra_interface;
+  }
   const SolverStats& stats() const { return stats_; }
 
  protected:
@@ -53,9 +61,23 @@ class DirectSolver {
 
 enum class Backend { mumps, umfpack };
 /// @param[in] mumps_ordering  MUMPS ICNTL(7) (0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 6 QAMD); −1: ours (AMD)
-std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering = -1);
+/// @param[in] processes       1: one MUMPS instance; 2: the two-subdomain solver (a worker process
+///                            factorizes the second subdomain; DomainSplitSolver.cpp); 0: as set by
+///                            set_thread_count
+std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering = -1, int processes = 0);
 
-/// Caps every thread pool we link (OpenBLAS) at n threads.
+/// The cores the solvers may use: n ≥ 2 gives MUMPS solvers made afterwards two processes of one
+/// OpenBLAS thread each (measured faster than one process with two OpenBLAS threads,
+/// bench/README.md); n = 1 one process, one thread.
 void set_thread_count(int n);
+
+/// Systems smaller than n unknowns are solved by one process even with two (default 20 000,
+/// measured in bench/README.md lever (i); tests lower it to exercise the split on small meshes).
+void set_split_min_unknowns(int n);
+
+/// Peak resident memory of the worker processes of the two-subdomain solvers alive now, without
+/// the pages they inherited from us at fork and without their shared mapping with us (the second
+/// subdomain's matrix: in our resident memory already) (bytes; 0 without workers).
+std::int64_t solver_workers_peak_memory_bytes();
 
 }  // namespace moldfill::linalg

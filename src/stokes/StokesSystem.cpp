@@ -222,7 +222,7 @@ void StokesSystem::assemble_rings(const VelocityConstraints& bc, const RigidRing
 // and the (U, V, ω) of the rings whose points straddle it. Every zero-diagonal pivot thus comes
 // after velocity dofs it couples to, so MUMPS meets few zero pivots (few delayed pivots), and the
 // fronts are the few large, dense ones of nested dissection (good BLAS-3 rates).
-std::vector<int> StokesSystem::nested_dissection(const RigidRings* rr) const {
+std::vector<int> StokesSystem::nested_dissection(const RigidRings* rr, TopSplit* top_split) const {
   const int n_u = n_velocity_dofs();
   std::vector<int> order;
   order.reserve(n_total_);
@@ -268,13 +268,15 @@ std::vector<int> StokesSystem::nested_dissection(const RigidRings* rr) const {
       order.push_back(point_dof_[pt_list[q]]), order.push_back(point_dof_[pt_list[q]] + 1);
   };
   // elements [i0, i1) × [j0, j1), owning the nodes [I0, I1] × [J0, J1]; rings: boxes inside it
+  // returns the rings inside a single element (smaller than it): their (U, V, ω) go after the
+  // parent separator's zero-diagonal dofs, which include their points' multipliers
   auto rec = [&](auto&& self, int i0, int i1, int j0, int j1, int I0, int I1, int J0, int J1,
-                 std::vector<Box> inside) -> void {
+                 std::vector<Box> inside) -> std::vector<Box> {
     if (i1 - i0 == 1 && j1 - j0 == 1) {
       emit_nodes(I0, I1, J0, J1);
       const int e = grid_.element(i0, j0);
       order.push_back(n_u + 3 * e + 1), order.push_back(n_u + 3 * e + 2);
-      return;
+      return inside;
     }
     const bool cut_x = (i1 - i0) * grid_.hx() >= (j1 - j0) * grid_.hy() && i1 - i0 > 1 ? true : j1 - j0 == 1;
     const int k = cut_x ? (i0 + i1) / 2 : (j0 + j1) / 2;
@@ -283,15 +285,38 @@ std::vector<int> StokesSystem::nested_dissection(const RigidRings* rr) const {
       const int a0 = cut_x ? b.i0 : b.j0, a1 = cut_x ? b.i1 : b.j1;
       (a1 < k ? lo : a0 >= k ? hi : here).push_back(b);
     }
+    const bool top = i0 == 0 && j0 == 0 && i1 == grid_.nx() && j1 == grid_.ny();
+    std::size_t after_first = 0;
+    std::vector<Box> small_lo, small_hi;
     if (cut_x) {
-      self(self, i0, k, j0, j1, I0, 2 * k - 1, J0, J1, std::move(lo));
-      self(self, k, i1, j0, j1, 2 * k + 1, I1, J0, J1, std::move(hi));
-      emit_nodes(2 * k, 2 * k, J0, J1);
+      small_lo = self(self, i0, k, j0, j1, I0, 2 * k - 1, J0, J1, std::move(lo));
+      after_first = order.size();
+      small_hi = self(self, k, i1, j0, j1, 2 * k + 1, I1, J0, J1, std::move(hi));
     } else {
-      self(self, i0, i1, j0, k, I0, I1, J0, 2 * k - 1, std::move(lo));
-      self(self, i0, i1, k, j1, I0, I1, 2 * k + 1, J1, std::move(hi));
-      emit_nodes(I0, I1, 2 * k, 2 * k);
+      small_lo = self(self, i0, i1, j0, k, I0, I1, J0, 2 * k - 1, std::move(lo));
+      after_first = order.size();
+      small_hi = self(self, i0, i1, k, j1, I0, I1, 2 * k + 1, J1, std::move(hi));
     }
+    here.insert(here.end(), small_lo.begin(), small_lo.end());
+    here.insert(here.end(), small_hi.begin(), small_hi.end());
+    // the two halves of the top level couple only through what follows (DirectSolver::set_domain_split)
+    if (top && top_split) {
+      top_split->n_first = static_cast<int>(after_first);
+      top_split->n_second = static_cast<int>(order.size() - after_first);
+      top_split->adjacent.clear();
+      if (cut_x)
+        for (int j = j0; j < j1; ++j)
+          top_split->adjacent.push_back(grid_.element(k - 1, j)),
+              top_split->adjacent.push_back(grid_.element(k, j));
+      else
+        for (int i = i0; i < i1; ++i)
+          top_split->adjacent.push_back(grid_.element(i, k - 1)),
+              top_split->adjacent.push_back(grid_.element(i, k));
+    }
+    if (cut_x)
+      emit_nodes(2 * k, 2 * k, J0, J1);
+    else
+      emit_nodes(I0, I1, 2 * k, 2 * k);
     // zero-diagonal dofs of child leaves (single elements) next to this separator
     if (cut_x) {
       if (k - i0 == 1 && j1 - j0 == 1) emit_zero_diagonal(grid_.element(i0, j0));
@@ -302,14 +327,43 @@ std::vector<int> StokesSystem::nested_dissection(const RigidRings* rr) const {
     }
     for (const Box& b : here)
       for (int c = 0; c < 3; ++c) order.push_back(ring_dof_[b.ring] + c);
+    return {};
   };
-  rec(rec, 0, grid_.nx(), 0, grid_.ny(), 0, grid_.n_q2_cols() - 1, 0, grid_.n_q2_rows() - 1, boxes);
+  const std::vector<Box> single =
+      rec(rec, 0, grid_.nx(), 0, grid_.ny(), 0, grid_.n_q2_cols() - 1, 0, grid_.n_q2_rows() - 1, boxes);
   if (grid_.nx() == 1 && grid_.ny() == 1) emit_zero_diagonal(0);
+  for (const Box& b : single)  // a 1 × 1 grid
+    for (int c = 0; c < 3; ++c) order.push_back(ring_dof_[b.ring] + c);
   if (mu_dof_ >= 0) order.push_back(mu_dof_);
   if (static_cast<int>(order.size()) != n_total_)
     throw std::logic_error("nested_dissection: " + std::to_string(order.size()) + " pivots for " +
                            std::to_string(n_total_) + " dofs");
   return order;
+}
+
+// Dofs of the two halves that must join the interface of the two-subdomain solver
+// (DirectSolver::set_domain_split): one mean pressure ψ_1 of each half (a half enclosed by
+// Dirichlet walls and the separator has a constant-pressure null space of its own) and the
+// multipliers of the points in the elements next to the separator (their rows restricted to a
+// half lose the separator's velocity weights and can vanish for a point near it), and the
+// (U, V, ω) of those points' rings (else a ring could keep fewer than two multipliers in its half).
+std::vector<int> StokesSystem::interface_extras(const TopSplit& split, const RigidRings* rr) const {
+  std::vector<int> extra;
+  if (split.adjacent.size() < 2) return extra;
+  extra.push_back(n_velocity_dofs() + 3 * split.adjacent[0]);
+  extra.push_back(n_velocity_dofs() + 3 * split.adjacent[1]);
+  if (!rr) return extra;
+  std::vector<char> next_to(grid_.n_elements(), 0), ring_added(rr->rings.size(), 0);
+  for (int e : split.adjacent) next_to[e] = 1;
+  for (std::size_t k = 0; k < point_element_.size(); ++k)
+    if (point_dof_[k] >= 0 && point_element_[k] >= 0 && next_to[point_element_[k]]) {
+      extra.push_back(point_dof_[k]), extra.push_back(point_dof_[k] + 1);
+      const int i = rr->points[k].particle;
+      if (!ring_added[i] && ring_dof_[i] >= 0)
+        for (int c = 0; c < 3; ++c) extra.push_back(ring_dof_[i] + c);
+      ring_added[i] = 1;
+    }
+  return extra;
 }
 
 bool StokesSystem::prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
@@ -347,8 +401,12 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce&
   // The fluid-only pattern is analysed once (with reuse); particle rows change the pattern every
   // step (see bench/README.md for the fixed-window superset pattern we did not adopt).
   if (!reuse_ || !analysed_ || with_rings || analysed_with_rings_) {
-    if (backend_ == linalg::Backend::mumps && mumps_ordering_ < 0)
-      solver_->set_pivot_order(nested_dissection(with_rings ? rings : nullptr));
+    if (backend_ == linalg::Backend::mumps && mumps_ordering_ < 0) {
+      TopSplit split;
+      solver_->set_pivot_order(nested_dissection(with_rings ? rings : nullptr, &split));
+      solver_->set_domain_split(split.n_first, split.n_second,
+                                interface_extras(split, with_rings ? rings : nullptr));
+    }
     solver_->analyze(sys);
     analysed_ = true;
     analysed_with_rings_ = with_rings;

@@ -86,7 +86,13 @@ class StokesSystem {
   void build_pattern(bool with_nullspace);
   void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
   void assemble_rings(const VelocityConstraints& bc, const RigidRings& rr);
-  std::vector<int> nested_dissection(const RigidRings* rr) const;
+  struct TopSplit {
+    int n_first = 0, n_second = 0;  ///< sizes of the order's two top-level halves
+    std::vector<int> adjacent;      ///< the elements next to the top separator, alternately each side
+  };
+  /// top_split (if given): the top level of the dissection (unchanged for a single element)
+  std::vector<int> nested_dissection(const RigidRings* rr, TopSplit* top_split = nullptr) const;
+  std::vector<int> interface_extras(const TopSplit& split, const RigidRings* rr) const;
 
   const mesh::Grid& grid_;
   linalg::Backend backend_;

@@ -2,7 +2,8 @@
 // analysis, factorization and solve from scratch at every Picard iteration of every step) on a
 // small filling with 30 particles: the particle velocities must agree at every step, to 1e-8
 // relative for a Newtonian fluid and to the nonlinear tolerance for Carreau–Yasuda (both paths
-// converged to 1e-10).
+// converged to 1e-10). The same with the optimized path on two processes (the two-subdomain
+// solver: DomainSplitSolver.cpp) against the plain pipeline on one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "io/case_file.h"
+#include "linalg/DirectSolver.h"
 #include "sim/Simulation.h"
 
 using namespace moldfill;
@@ -33,8 +35,8 @@ class Recorder final : public sim::Observer {
   const sim::Simulation& sim_;
 };
 
-std::vector<std::vector<double>> run(const std::string& fluid, const std::string& reuse,
-                                     long* factorizations) {
+std::vector<std::vector<double>> run(const std::string& fluid, const std::string& reuse, long* factorizations,
+                                     int processes = 1) {
   // 20 steps Newtonian; 10 for Carreau, whose plain pipeline factorizes ~15 times a step
   const std::string end = fluid == "carreau" ? "0.025" : "0.05";
   std::vector<std::string> set = {"name=optimized-path",
@@ -54,16 +56,23 @@ std::vector<std::vector<double>> run(const std::string& fluid, const std::string
   if (fluid == "carreau")
     set.push_back("fluid={model: carreau-yasuda, eta0: 1, eta_inf: 0.2, lambda: 1.6, n: 0.2, a: 1.25}");
   const sim::Case c = io::parse_case(io::builtin_case_text("bench-450"), "bench-450", set);
+  linalg::set_thread_count(processes);
+  linalg::set_split_min_unknowns(1000);  // this mesh has ≈ 22 000 unknowns
   sim::Simulation s(c);
   Recorder rec(s);
   s.run({&rec});
   if (factorizations) *factorizations = s.totals().factorizations;
+  if (processes == 2) {
+    EXPECT_GT(linalg::solver_workers_peak_memory_bytes(), 0) << "the two-subdomain solver did not split";
+  }
+  linalg::set_thread_count(1);
+  linalg::set_split_min_unknowns(20000);
   return rec.steps;
 }
 
-void compare(const std::string& fluid, double tol) {
+void compare(const std::string& fluid, double tol, int processes = 1) {
   long f_opt = 0, f_plain = 0;
-  const auto opt = run(fluid, "auto", &f_opt);
+  const auto opt = run(fluid, "auto", &f_opt, processes);
   const auto plain = run(fluid, "none", &f_plain);
   ASSERT_EQ(opt.size(), plain.size());
   ASSERT_GE(opt.size(), fluid == "carreau" ? 10u : 20u);
@@ -87,3 +96,7 @@ void compare(const std::string& fluid, double tol) {
 TEST(OptimizedPath, NewtonianParticleVelocitiesMatchPlainPipeline) { compare("newtonian", 1e-8); }
 
 TEST(OptimizedPath, CarreauParticleVelocitiesMatchPlainPipeline) { compare("carreau", 1e-8); }
+
+TEST(OptimizedPath, TwoProcessNewtonianParticleVelocitiesMatchOneProcess) { compare("newtonian", 1e-8, 2); }
+
+TEST(OptimizedPath, TwoProcessCarreauParticleVelocitiesMatchOneProcess) { compare("carreau", 1e-8, 2); }

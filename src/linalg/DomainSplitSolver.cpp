@@ -1,0 +1,554 @@
+// Two-subdomain direct solver on the two cores: the system is split at the top separator of our
+// nested-dissection order (set_domain_split) into two subdomains I₁, I₂ that do not couple to each
+// other and the interface Γ (the separator and the zero-diagonal dofs ordered with it). Each
+// subdomain [I_s, Γ] is factorized by its own sequential MUMPS instance with Γ as its Schur
+// complement (ICNTL(19)), one in this process and one in a forked worker process, at the same
+// time; the interface system S = S₁ + S₂ (a few hundred unknowns) is dense and solved here.
+// Solve: both reduce their right-hand sides onto Γ (ICNTL(26) = 1), we solve S x_Γ = g, both
+// expand (ICNTL(26) = 2).
+//
+// Why a process and not a thread: the sequential MUMPS keeps factorization state in Fortran
+// module variables (its load-balancing module is initialised by every factorization), so two
+// instances must not run in one address space at the same time. The worker is forked once,
+// shares a memfd mapping with us for its matrix, right-hand side and Schur complement, and takes
+// commands over a pipe; it dies with us (PR_SET_PDEATHSIG) and ignores SIGINT/SIGTERM so that a
+// stop request reaches only the simulation, which checkpoints.
+//
+// Measured (bench/README.md, lever (i)): MUMPS's own parallel version on 2 MPI ranks gains only
+// 1.1× on this system once the workspace is on huge pages; this split gains more because the two
+// halves of the tree are independent and the interface is tiny (≈ 200 dofs).
+#include <dmumps_c.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "linalg/DirectSolver.h"
+#include "linalg/mumps_common.h"
+
+extern "C" void openblas_set_num_threads(int);
+
+namespace moldfill::linalg {
+
+namespace {
+
+int split_min_unknowns = 20000;  // set_split_min_unknowns
+
+struct WorkerProcess {
+  pid_t pid;
+  std::int64_t inherited_bytes;  // its RSS right after fork: our pages, mapped copy-on-write
+};
+
+std::vector<WorkerProcess>& worker_registry() {
+  static std::vector<WorkerProcess> workers;
+  return workers;
+}
+
+std::int64_t status_field_bytes(pid_t pid, const char* field) {
+  FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/status").c_str(), "r");
+  if (!f) return 0;
+  char line[256];
+  long long kb = 0;
+  const std::size_t len = std::strlen(field);
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, field, len) == 0) {
+      kb = std::atoll(line + len);
+      break;
+    }
+  std::fclose(f);
+  return kb * 1024;
+}
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// One subdomain: n local unknowns, the last ng of them the interface (its Schur complement). The
+// local numbering follows our pivot order, so the pivot order given to MUMPS is the identity.
+class SchurDomain {
+ public:
+  SchurDomain() {
+    id_.comm_fortran = -987654;  // USE_COMM_WORLD of the sequential MPI stub
+    id_.par = 1;
+    id_.sym = 2;
+    id_.job = -1;
+    dmumps_c(&id_);
+    detail::set_common_options(id_);
+    id_.icntl[6] = 1;   // ICNTL(7): our order (PERM_IN)
+    id_.icntl[18] = 1;  // ICNTL(19): Schur complement, centralized, returned in SCHUR
+  }
+  ~SchurDomain() {
+    id_.job = -2;
+    dmumps_c(&id_);
+  }
+  SchurDomain(const SchurDomain&) = delete;
+  SchurDomain& operator=(const SchurDomain&) = delete;
+
+  /// irn, jcn (1-based, one triangle) and a must stay valid until the next analyze.
+  int analyze(int n, int ng, std::int64_t nnz, int* irn, int* jcn, double* a) {
+    perm_.resize(n);
+    for (int i = 0; i < n; ++i) perm_[i] = i + 1;
+    listvar_.resize(ng);
+    for (int g = 0; g < ng; ++g) listvar_[g] = n - ng + g + 1;
+    id_.n = n;
+    id_.nnz = nnz;
+    id_.irn = irn;
+    id_.jcn = jcn;
+    id_.a = a;
+    id_.perm_in = perm_.data();
+    id_.size_schur = ng;
+    id_.listvar_schur = listvar_.data();
+    id_.job = 1;
+    dmumps_c(&id_);
+    return id_.infog[0];
+  }
+  /// schur: ng × ng, filled with the Schur complement (one triangle or both; see symmetrize()).
+  int factorize(double* a, double* schur) {
+    id_.a = a;
+    id_.schur = schur;
+    std::fill(schur, schur + static_cast<std::size_t>(id_.size_schur) * id_.size_schur, 0.0);
+    detail::factorize_with_retries(id_, workspace_);
+    return id_.infog[0];
+  }
+  /// phase 1: rhs (n) → reduced right-hand side red (ng); phase 2: red holds x_Γ, rhs → solution.
+  int solve(int phase, double* rhs, double* red) {
+    id_.nrhs = 1;
+    id_.lrhs = id_.n;
+    id_.rhs = rhs;
+    id_.redrhs = red;
+    id_.lredrhs = id_.size_schur;
+    id_.icntl[25] = phase;  // ICNTL(26)
+    id_.job = 3;
+    dmumps_c(&id_);
+    id_.icntl[25] = 0;
+    return id_.infog[0];
+  }
+  const DMUMPS_STRUC_C& id() const { return id_; }
+
+ private:
+  DMUMPS_STRUC_C id_{};
+  std::vector<MUMPS_INT> perm_, listvar_;
+  detail::MumpsWorkspace workspace_;
+};
+
+// What the worker process reads and writes, at the start of the shared mapping.
+struct Shared {
+  std::uint64_t bytes;  // size of the mapping (grows at analyze; the worker remaps)
+  std::int32_t n, ng;
+  std::int64_t nnz;
+  std::uint64_t off_irn, off_jcn, off_a, off_rhs, off_red, off_schur;
+  std::int32_t infog1, infog2, delayed, memory_mb;
+  double flops;
+};
+
+enum Command : char { kAnalyze = 'a', kFactorize = 'f', kReduce = 'r', kExpand = 'e' };
+
+void full_write(int fd, char c) {
+  while (write(fd, &c, 1) != 1)
+    if (errno != EINTR) throw std::runtime_error("domain split: lost the worker process (write)");
+}
+char full_read(int fd) {
+  char c = 0;
+  for (;;) {
+    const ssize_t r = read(fd, &c, 1);
+    if (r == 1) return c;
+    if (r < 0 && errno == EINTR) continue;
+    throw std::runtime_error("domain split: the worker process died");
+  }
+}
+
+template <class T>
+T* at(void* base, std::uint64_t off) {
+  return reinterpret_cast<T*>(static_cast<char*>(base) + off);
+}
+
+[[noreturn]] void worker_main(int cmd_fd, int ack_fd, int mem_fd) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  signal(SIGINT, SIG_IGN);
+  signal(SIGTERM, SIG_IGN);
+  openblas_set_num_threads(1);
+  void* base = nullptr;
+  std::uint64_t mapped = 0;
+  {
+    SchurDomain dom;
+    for (;;) {
+      char c = 0;
+      const ssize_t r = read(cmd_fd, &c, 1);
+      if (r < 0 && errno == EINTR) continue;
+      if (r != 1) break;  // the solver is gone
+      struct stat st {};
+      fstat(mem_fd, &st);
+      if (static_cast<std::uint64_t>(st.st_size) != mapped) {
+        if (base) munmap(base, mapped);
+        mapped = static_cast<std::uint64_t>(st.st_size);
+        base = mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_SHARED, mem_fd, 0);
+        if (base == MAP_FAILED) _exit(3);
+      }
+      auto* h = static_cast<Shared*>(base);
+      int info = 0;
+      if (c == kAnalyze)
+        info = dom.analyze(h->n, h->ng, h->nnz, at<int>(base, h->off_irn), at<int>(base, h->off_jcn),
+                           at<double>(base, h->off_a));
+      else if (c == kFactorize)
+        info = dom.factorize(at<double>(base, h->off_a), at<double>(base, h->off_schur));
+      else if (c == kReduce || c == kExpand)
+        info = dom.solve(c == kReduce ? 1 : 2, at<double>(base, h->off_rhs), at<double>(base, h->off_red));
+      h->infog1 = info;
+      h->infog2 = dom.id().infog[1];
+      h->delayed = dom.id().infog[12];
+      h->flops = dom.id().rinfog[2];
+      h->memory_mb = dom.id().infog[21];
+      if (write(ack_fd, &c, 1) != 1) break;
+    }
+  }
+  _exit(0);  // no atexit handlers, no leak check of the parent's copied state
+}
+
+// ng × ng from MUMPS (SYM = 2, ICNTL(19) = 1): the lower triangle by rows, i.e. the upper
+// triangle of our column-major array; the other triangle holds work values (measured: entries up
+// to 0.3 beside 176). Mirrors the valid triangle.
+void symmetrize(double* s, int ng) {
+  for (int j = 0; j < ng; ++j)
+    for (int i = j + 1; i < ng; ++i)
+      s[static_cast<std::size_t>(j) * ng + i] = s[static_cast<std::size_t>(i) * ng + j];
+}
+
+class DomainSplitSolver final : public DirectSolver {
+ public:
+  explicit DomainSplitSolver(int ordering) : ordering_(ordering) {}
+  ~DomainSplitSolver() override { stop_worker(); }
+  std::string name() const override { return "mumps-split"; }
+
+  void set_pivot_order(std::vector<int> order) override {
+    order_ = std::move(order);
+    n1_ = n2_ = 0;
+    extra_.clear();
+  }
+  void set_domain_split(int n_first, int n_second, std::vector<int> extra_interface) override {
+    n1_ = n_first, n2_ = n_second, extra_ = std::move(extra_interface);
+  }
+
+  void analyze(const SystemView& A) override {
+    const double t0 = now();
+    split_ = plan(A);
+    if (!split_) {
+      if (!single_) single_ = make_solver(Backend::mumps, ordering_, 1);
+      single_->set_pivot_order(order_);
+      single_->analyze(A);
+      stats_.t_analysis += now() - t0;
+      ++stats_.analyses;
+      return;
+    }
+    start_worker();
+    const std::size_t nnz1 = n_entries_[1];
+    const std::size_t need = layout(nnz1);
+    if (need > mapped_) grow(need);
+    auto* h = header();
+    h->n = n_local_[1], h->ng = ng_, h->nnz = static_cast<std::int64_t>(nnz1);
+    // fill the pattern of both subdomains
+    irn0_.resize(n_entries_[0]), jcn0_.resize(n_entries_[0]), a0_.resize(n_entries_[0]);
+    int* irn1 = at<int>(base_, h->off_irn);
+    int* jcn1 = at<int>(base_, h->off_jcn);
+    std::size_t k0 = 0, k1 = 0;
+    for_each_entry(A, [&](std::size_t, int i, int j) {
+      const int s = sub_of(i, j);
+      const int li = local(i, s), lj = local(j, s);
+      if (s == 0)
+        irn0_[k0] = li + 1, jcn0_[k0] = lj + 1, ++k0;
+      else
+        irn1[k1] = li + 1, jcn1[k1] = lj + 1, ++k1;
+    });
+    scatter_values(A);
+    full_write(cmd_[1], kAnalyze);
+    const int info0 = dom0_.analyze(n_local_[0], ng_, static_cast<std::int64_t>(k0), irn0_.data(),
+                                    jcn0_.data(), a0_.data());
+    full_read(ack_[0]);
+    check(info0, dom0_.id().infog[1], "analysis (subdomain 1)");
+    check(h->infog1, h->infog2, "analysis (subdomain 2)");
+    stats_.t_analysis += now() - t0;
+    ++stats_.analyses;
+  }
+
+  void factorize(const SystemView& A) override {
+    const double t0 = now();
+    if (!split_) {
+      single_->factorize(A);
+      stats_.t_factorization += now() - t0;
+      ++stats_.factorizations;
+      const auto& s = single_->stats();
+      stats_.delayed_pivots = s.delayed_pivots, stats_.factor_flops = s.factor_flops;
+      stats_.factor_memory_mb = s.factor_memory_mb;
+      return;
+    }
+    if (A.nnz() != static_cast<std::int64_t>(n_entries_[0] + n_entries_[1]))
+      throw std::logic_error("mumps-split: factorize with a pattern that was not analysed");
+    scatter_values(A);
+    auto* h = header();
+    full_write(cmd_[1], kFactorize);
+    schur0_.resize(static_cast<std::size_t>(ng_) * ng_);
+    const int info0 = dom0_.factorize(a0_.data(), schur0_.data());
+    full_read(ack_[0]);
+    check(info0, dom0_.id().infog[1], "factorization (subdomain 1)");
+    check(h->infog1, h->infog2, "factorization (subdomain 2)");
+    double* s1 = at<double>(base_, h->off_schur);
+    symmetrize(schur0_.data(), ng_);
+    symmetrize(s1, ng_);
+    Eigen::Map<Eigen::MatrixXd> S0(schur0_.data(), ng_, ng_), S1(s1, ng_, ng_);
+    interface_.compute(S0 + S1);
+    const double rcond = interface_.rcond();
+    if (!(rcond > 1e-15))
+      throw std::runtime_error("MUMPS factorization failed: the interface system is singular (rcond " +
+                               std::to_string(rcond) + ")");
+    stats_.delayed_pivots = dom0_.id().infog[12] + h->delayed;
+    stats_.factor_flops = dom0_.id().rinfog[2] + h->flops;
+    stats_.factor_memory_mb = dom0_.id().infog[21] + h->memory_mb;
+    stats_.t_factorization += now() - t0;
+    ++stats_.factorizations;
+  }
+
+  void solve(std::span<double> b) override {
+    const double t0 = now();
+    if (!split_) {
+      single_->solve(b);
+      stats_.t_solve += now() - t0;
+      ++stats_.solves;
+      return;
+    }
+    if (static_cast<int>(b.size()) != n_) throw std::logic_error("mumps-split: rhs size mismatch");
+    auto* h = header();
+    double* rhs1 = at<double>(base_, h->off_rhs);
+    double* red1 = at<double>(base_, h->off_red);
+    rhs0_.resize(n_local_[0]), red0_.resize(ng_);
+    auto load = [&] {
+      for (int k = 0; k < ni_[0]; ++k) rhs0_[k] = b[vars_[0][k]];
+      for (int k = 0; k < ni_[1]; ++k) rhs1[k] = b[vars_[1][k]];
+      for (int g = 0; g < ng_; ++g) {
+        rhs0_[ni_[0] + g] = b[gamma_[g]];
+        rhs1[ni_[1] + g] = 0;  // the interface's own entries are all in subdomain 1
+      }
+    };
+    load();
+    full_write(cmd_[1], kReduce);
+    const int r0 = dom0_.solve(1, rhs0_.data(), red0_.data());
+    full_read(ack_[0]);
+    check(r0, dom0_.id().infog[1], "solve (subdomain 1)");
+    check(h->infog1, h->infog2, "solve (subdomain 2)");
+    Eigen::Map<Eigen::VectorXd> g0(red0_.data(), ng_), g1(red1, ng_);
+    const Eigen::VectorXd xg = interface_.solve(g0 + g1);
+    g0 = xg, g1 = xg;
+    load();
+    full_write(cmd_[1], kExpand);
+    const int e0 = dom0_.solve(2, rhs0_.data(), red0_.data());
+    full_read(ack_[0]);
+    check(e0, dom0_.id().infog[1], "solve (subdomain 1)");
+    check(h->infog1, h->infog2, "solve (subdomain 2)");
+    for (int k = 0; k < ni_[0]; ++k) b[vars_[0][k]] = rhs0_[k];
+    for (int k = 0; k < ni_[1]; ++k) b[vars_[1][k]] = rhs1[k];
+    for (int g = 0; g < ng_; ++g) b[gamma_[g]] = xg[g];
+    stats_.t_solve += now() - t0;
+    ++stats_.solves;
+  }
+
+ private:
+  template <class F>
+  static void for_each_entry(const SystemView& A, F&& f) {
+    const auto rp = A.base->row_ptr();
+    const auto cols = A.base->cols();
+    std::size_t k = 0;
+    for (int i = 0; i < A.base->n(); ++i)
+      for (int q = rp[i]; q < rp[i + 1]; ++q) f(k++, i, cols[q]);
+    for (std::size_t e = 0; e < A.extra_i.size(); ++e) f(k++, A.extra_i[e], A.extra_j[e]);
+  }
+  // subdomain of entry (i, j): 0 or 1; −1 if it couples the two subdomains
+  int sub_of(int i, int j) const {
+    const int pi = part_[i], pj = part_[j];
+    if (pi == 2) return pj == 2 ? 0 : pj;
+    return pj == 2 || pj == pi ? pi : -1;
+  }
+  // local index in subdomain s (its interior first, then the interface)
+  int local(int i, int s) const { return part_[i] == 2 ? ni_[s] + loc_[i] : loc_[i]; }
+
+  // The split of this pattern, or false (then one instance solves the whole system): needs our
+  // pivot order with a top split, two non-empty subdomains and an interface, no entry coupling the
+  // two subdomains, and enough unknowns for the split to pay (below ~20 000 the pipe round trips
+  // and the dense interface cost more than the second core gains). The extra interface dofs
+  // (set_domain_split) leave the subdomains' interiors for the interface.
+  bool plan(const SystemView& A) {
+    n_ = A.n;
+    if (order_.size() != static_cast<std::size_t>(n_) || n1_ <= 0 || n2_ <= 0 || n1_ + n2_ >= n_ ||
+        n_ < min_unknowns())
+      return false;
+    part_.assign(n_, 0);
+    loc_.assign(n_, 0);
+    for (int v : extra_)
+      if (v < 0 || v >= n_) return false;
+    for (int v : extra_) part_[v] = 3;  // marked
+    vars_[0].clear(), vars_[1].clear(), gamma_.clear();
+    for (int k = 0; k < n_; ++k) {
+      const int v = order_[k];
+      const int p = part_[v] == 3 || k >= n1_ + n2_ ? 2 : k < n1_ ? 0 : 1;
+      part_[v] = static_cast<char>(p);
+      auto& list = p == 2 ? gamma_ : vars_[p];
+      loc_[v] = static_cast<int>(list.size());
+      list.push_back(v);
+    }
+    ng_ = static_cast<int>(gamma_.size());
+    ni_[0] = static_cast<int>(vars_[0].size()), ni_[1] = static_cast<int>(vars_[1].size());
+    n_local_[0] = ni_[0] + ng_, n_local_[1] = ni_[1] + ng_;
+    n_entries_[0] = n_entries_[1] = 0;
+    bool coupled = false;
+    for_each_entry(A, [&](std::size_t, int i, int j) {
+      const int s = sub_of(i, j);
+      if (s < 0)
+        coupled = true;
+      else
+        ++n_entries_[s];
+    });
+    if (coupled) return false;
+    return true;
+  }
+  static int min_unknowns() { return split_min_unknowns; }
+
+  // The values in the entry order of analyze() (no map kept: ≈ 5 ms to redo the split against
+  // 13 MB for a map on the paper mesh, which is within 1 % of the 400 MB target).
+  void scatter_values(const SystemView& A) {
+    double* a1 = at<double>(base_, header()->off_a);
+    const auto rp = A.base->row_ptr();
+    const auto cols = A.base->cols();
+    const auto v = A.base->values();
+    std::size_t k0 = 0, k1 = 0;
+    for (int i = 0; i < A.base->n(); ++i)
+      for (int q = rp[i]; q < rp[i + 1]; ++q) (sub_of(i, cols[q]) == 0 ? a0_[k0++] : a1[k1++]) = v[q];
+    for (std::size_t e = 0; e < A.extra_i.size(); ++e)
+      (sub_of(A.extra_i[e], A.extra_j[e]) == 0 ? a0_[k0++] : a1[k1++]) = A.extra_v[e];
+  }
+
+  Shared* header() const { return static_cast<Shared*>(base_); }
+  std::size_t layout(std::size_t nnz1) {
+    auto align = [](std::size_t x) { return (x + 63) / 64 * 64; };
+    Shared h{};
+    std::size_t off = align(sizeof(Shared));
+    h.off_irn = off, off = align(off + nnz1 * sizeof(int));
+    h.off_jcn = off, off = align(off + nnz1 * sizeof(int));
+    h.off_a = off, off = align(off + nnz1 * sizeof(double));
+    h.off_rhs = off, off = align(off + static_cast<std::size_t>(n_local_[1]) * sizeof(double));
+    h.off_red = off, off = align(off + static_cast<std::size_t>(ng_) * sizeof(double));
+    h.off_schur = off, off = align(off + static_cast<std::size_t>(ng_) * ng_ * sizeof(double));
+    pending_ = h;
+    if (base_) copy_offsets();
+    return off;
+  }
+  void copy_offsets() {
+    auto* h = header();
+    h->off_irn = pending_.off_irn, h->off_jcn = pending_.off_jcn, h->off_a = pending_.off_a;
+    h->off_rhs = pending_.off_rhs, h->off_red = pending_.off_red, h->off_schur = pending_.off_schur;
+  }
+  void grow(std::size_t need) {
+    const std::size_t bytes = std::max(need + need / 4, std::size_t{1} << 20);
+    if (ftruncate(mem_fd_, static_cast<off_t>(bytes)) != 0)
+      throw std::runtime_error("domain split: cannot size the shared memory");
+    if (base_) munmap(base_, mapped_);
+    base_ = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, mem_fd_, 0);
+    if (base_ == MAP_FAILED) {
+      base_ = nullptr;
+      throw std::runtime_error("domain split: cannot map the shared memory");
+    }
+    mapped_ = bytes;
+    header()->bytes = bytes;
+    copy_offsets();
+  }
+
+  void start_worker() {
+    if (pid_ > 0) return;
+    mem_fd_ = memfd_create("moldfill-split", MFD_CLOEXEC);
+    if (mem_fd_ < 0) throw std::runtime_error("domain split: memfd_create failed");
+    if (pipe2(cmd_, O_CLOEXEC) != 0 || pipe2(ack_, O_CLOEXEC) != 0)
+      throw std::runtime_error("domain split: pipe failed");
+    std::fflush(nullptr);
+    pid_ = fork();
+    if (pid_ < 0) throw std::runtime_error("domain split: fork failed");
+    if (pid_ == 0) {
+      close(cmd_[1]), close(ack_[0]);
+      worker_main(cmd_[0], ack_[1], mem_fd_);
+    }
+    close(cmd_[0]), close(ack_[1]);
+    cmd_[0] = ack_[1] = -1;
+    // right after fork the worker's page tables map our pages: that much of its RSS is ours
+    worker_registry().push_back({pid_, status_field_bytes(pid_, "VmRSS:")});
+  }
+  void stop_worker() {
+    if (pid_ > 0) {
+      close(cmd_[1]);  // EOF: the worker leaves its loop
+      close(ack_[0]);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+      auto& r = worker_registry();
+      r.erase(std::remove_if(r.begin(), r.end(), [&](const WorkerProcess& w) { return w.pid == pid_; }),
+              r.end());
+      pid_ = -1;
+    }
+    if (base_) munmap(base_, mapped_), base_ = nullptr;
+    if (mem_fd_ >= 0) close(mem_fd_), mem_fd_ = -1;
+  }
+  static void check(int infog1, int infog2, const char* what) {
+    if (infog1 >= 0) return;
+    std::string msg = std::string("MUMPS ") + what + " failed: INFOG(1) = " + std::to_string(infog1) +
+                      ", INFOG(2) = " + std::to_string(infog2);
+    if (infog1 == -10) msg += " (the matrix is numerically singular)";
+    throw std::runtime_error(msg);
+  }
+
+  int ordering_;
+  std::vector<int> order_;
+  int n1_ = 0, n2_ = 0, ng_ = 0, n_ = 0;
+  bool split_ = false;
+  std::unique_ptr<DirectSolver> single_;
+  std::vector<char> part_;
+  std::vector<int> loc_;
+  std::vector<int> extra_, vars_[2], gamma_;  // interior dofs of each subdomain, interface dofs
+  int ni_[2] = {0, 0}, n_local_[2] = {0, 0};
+  std::size_t n_entries_[2] = {0, 0};
+  SchurDomain dom0_;
+  std::vector<int> irn0_, jcn0_;
+  std::vector<double> a0_, rhs0_, red0_, schur0_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> interface_;
+  pid_t pid_ = -1;
+  int cmd_[2] = {-1, -1}, ack_[2] = {-1, -1}, mem_fd_ = -1;
+  void* base_ = nullptr;
+  std::size_t mapped_ = 0;
+  Shared pending_{};
+};
+
+}  // namespace
+
+void set_split_min_unknowns(int n) { split_min_unknowns = n; }
+
+std::int64_t solver_workers_peak_memory_bytes() {
+  std::int64_t sum = 0;
+  for (const WorkerProcess& w : worker_registry())
+    sum += std::max<std::int64_t>(
+        0, status_field_bytes(w.pid, "VmHWM:") - w.inherited_bytes - status_field_bytes(w.pid, "RssShmem:"));
+  return sum;
+}
+
+namespace detail {
+std::unique_ptr<DirectSolver> make_domain_split_solver(int ordering) {
+  return std::make_unique<DomainSplitSolver>(ordering);
+}
+}  // namespace detail
+
+}  // namespace moldfill::linalg

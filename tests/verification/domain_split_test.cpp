@@ -1,0 +1,95 @@
+// The two-subdomain solver (src/linalg/DomainSplitSolver.cpp: the halves of the top nested-
+// dissection level factorized by two processes, the interface solved densely) against one MUMPS
+// instance on the same systems, in the set-ups that make a half's own system singular unless the
+// right dofs join the interface: the inlet half is enclosed by Dirichlet walls and the separator
+// (a constant-pressure null space of its own), a particle smaller than an element lies inside an
+// element next to the separator (all its multipliers in the interface), one straddles the
+// separator, one has a point on the separator line and one a point 1e-3 h from it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "linalg/DirectSolver.h"
+#include "sim/Simulation.h"
+
+using namespace moldfill;
+using stokes::BcType;
+
+namespace {
+
+stokes::SideBc side(BcType t, std::array<double, 2> v = {0, 0}) {
+  stokes::SideBc s;
+  s.segments = {{-1e300, 1e300, t, v}};
+  return s;
+}
+
+sim::ParticleSpec disk(double x, double y, double R) {
+  sim::ParticleSpec p;
+  p.x = x, p.y = y, p.radius = R;
+  return p;
+}
+
+sim::Case split_case() {
+  sim::Case c;
+  c.name = "split";
+  c.length = 4, c.height = 1, c.nx = 40, c.ny = 10, c.periodic_x = false;  // separator at x = 2
+  c.fluid = rheology::Newtonian{1.0};
+  c.time.end = 0;
+  c.output.fields = c.output.figures = false;
+  c.boundaries.left = side(BcType::velocity, {1, 0});
+  c.boundaries.bottom = side(BcType::velocity);
+  c.boundaries.top = side(BcType::velocity);
+  c.boundaries.right = side(BcType::traction_free);
+  c.particles.given = true;
+  c.particles.list = {disk(1.0, 0.5, 0.1),        // inside the inlet half
+                      disk(1.95, 0.55, 0.03),     // inside element (19, 5), next to the separator
+                      disk(2.0, 0.82, 0.08),      // straddling it
+                      disk(1.9375, 0.2, 0.0625),  // its point k = 0 exactly on the separator line
+                      disk(2.0401, 0.4, 0.04)};   // its leftmost point 1e-4 from it
+  return c;
+}
+
+struct Result {
+  std::vector<double> velocity, particles;
+  std::int64_t worker_memory = 0;
+};
+
+Result solve(int processes) {
+  linalg::set_thread_count(processes);
+  linalg::set_split_min_unknowns(100);
+  Result r;
+  {
+    sim::Simulation s(split_case());
+    s.run({});
+    r.velocity = s.state().flow.velocity;
+    const auto& P = s.state().particles;
+    for (int i = 0; i < P.size(); ++i) r.particles.insert(r.particles.end(), {P.u[i], P.v[i], P.omega[i]});
+    r.worker_memory = linalg::solver_workers_peak_memory_bytes();
+  }
+  linalg::set_thread_count(1);
+  linalg::set_split_min_unknowns(20000);
+  return r;
+}
+
+double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0, s = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    d = std::max(d, std::abs(a[k] - b[k])), s = std::max(s, std::abs(b[k]));
+  return d / s;
+}
+
+}  // namespace
+
+TEST(DomainSplit, TwoProcessesSolveTheSameSystemAsOne) {
+  const Result one = solve(1), two = solve(2);
+  EXPECT_EQ(one.worker_memory, 0);
+  EXPECT_GT(two.worker_memory, 0) << "the system was not split";
+  ASSERT_EQ(one.velocity.size(), two.velocity.size());
+  ASSERT_EQ(one.particles.size(), 15u);
+  ASSERT_EQ(two.particles.size(), 15u);
+  const double dv = rel_diff(two.velocity, one.velocity), dp = rel_diff(two.particles, one.particles);
+  std::printf("max velocity difference %.2e, particle velocities %.2e (relative to the largest)\n", dv, dp);
+  EXPECT_LT(dv, 1e-10);
+  EXPECT_LT(dp, 1e-10);
+}
