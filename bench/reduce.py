@@ -29,7 +29,11 @@ def reduce(run_dir, rss_kb, name, command, load, out):
         "picard_iterations_median": statistics.median(picard),
         "factorizations": summary["solver"]["factorizations"],
         "symbolic_analyses": summary.get("symbolic_analyses"),
-        "peak_rss_mb": int(rss_kb) / 1024,
+        # summary.json adds the solver's worker process (--threads 2) to ours; /usr/bin/time sees
+        # only the largest single process
+        "peak_rss_mb": (summary["peak_memory_bytes"] / 2**20 if summary.get("peak_memory_bytes")
+                        else int(rss_kb) / 1024),
+        "peak_rss_mb_largest_process": int(rss_kb) / 1024,
         "n_particles": summary["n_particles"],
     }
     json.dump(d, open(out + ".json", "w"), indent=2)

@@ -12,7 +12,7 @@ HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(dirname "$HERE")
 RESULTS="$HERE/results"
 CASES=${BENCH_CASES:-"bench-450 bench-450-carreau"}
-THREADS=${BENCH_THREADS:-1}
+THREADS=${BENCH_THREADS:-2}
 cd "$ROOT"
 [ -f "$BUILD/build.ninja" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j "${JOBS:-2}" --target moldfill >/dev/null

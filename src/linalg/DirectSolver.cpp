@@ -196,7 +196,7 @@ class UmfpackSolver final : public DirectSolver {
 }  // namespace
 
 namespace {
-int solver_processes = 1;
+int solver_processes = 1, threads_allowed = 1;
 }
 
 std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering, int processes) {
@@ -206,7 +206,10 @@ std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering, i
   return std::make_unique<MumpsSolver>(mumps_ordering);
 }
 
+int thread_count() { return threads_allowed; }
+
 void set_thread_count(int n) {
+  threads_allowed = std::max(1, n);
   solver_processes = n >= 2 ? 2 : 1;
   openblas_set_num_threads(1);
 }

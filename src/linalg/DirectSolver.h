@@ -70,6 +70,8 @@ std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering = 
 /// OpenBLAS thread each (measured faster than one process with two OpenBLAS threads,
 /// bench/README.md); n = 1 one process, one thread.
 void set_thread_count(int n);
+/// The n of the last set_thread_count (1 before any): other stages may use as many threads.
+int thread_count();
 
 /// Systems smaller than n unknowns are solved by one process even with two (default 20 000,
 /// measured in bench/README.md lever (i); tests lower it to exercise the split on small meshes).

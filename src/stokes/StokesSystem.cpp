@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace moldfill::stokes {
 
@@ -90,13 +91,14 @@ void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
   if (static_cast<int>(eta_q.size()) != n_quad * n_el)
     throw std::invalid_argument("assemble: eta_q must hold 9 values per element");
   A_.set_zero();
-  std::fill(rhs_.begin(), rhs_.end(), 0.0);
+  rhs_.resize(std::max<std::size_t>(rhs_.size(), n_dofs_));
+  std::fill(rhs_.begin(), rhs_.begin() + n_dofs_, 0.0);  // the ring rows' part is assemble_rings'
+
   auto vals = A_.values();
   const double detJ = 0.25 * grid_.hx() * grid_.hy();
   const double area = grid_.hx() * grid_.hy();
-  std::array<double, n_local * n_local> K{};
-  for (int e = 0; e < n_el; ++e) {
-    K.fill(0.0);
+  auto element = [&](int e) {
+    std::array<double, n_local * n_local> K{};
     // 2η D(φ_a e_c) : D(φ_b e_d) summed over quadrature points
     for (int q = 0; q < n_quad; ++q) {
       const double we = quad_.w[q] * detJ * eta_q[n_quad * e + q];
@@ -139,6 +141,25 @@ void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
       }
     }
     if (pattern_nullspace_) vals[mu_pos_[e]] = area;  // Σ_e |K| p_e0 = 0: mean-zero pressure
+  };
+  const int nx = grid_.nx(), ny = grid_.ny();
+  auto columns = [&](int i0, int i1) {
+    for (int j = 0; j < ny; ++j)
+      for (int i = i0; i < i1; ++i) element(grid_.element(i, j));
+  };
+  // Two threads when we may use two cores (the solver's worker waits meanwhile): the element
+  // columns left of the middle one and right of it share no node, so no entry of A or b; the
+  // middle column (and, periodic, the last, which shares nodes with the first) follows alone.
+  // Measured on bench-450-carreau (7 assemblies a step): see bench/README.md lever (j).
+  if (linalg::thread_count() >= 2 && nx >= 8) {
+    const int mid = nx / 2, last = grid_.periodic_x() ? nx - 1 : nx;
+    std::thread left([&] { columns(0, mid); });
+    columns(mid + 1, last);
+    left.join();
+    columns(mid, mid + 1);
+    if (last < nx) columns(last, nx);
+  } else {
+    columns(0, nx);
   }
   // Dirichlet dofs: move their columns to the rhs, keep the assembled diagonal (its scale).
   const auto rp = A_.row_ptr();
@@ -367,12 +388,14 @@ std::vector<int> StokesSystem::interface_extras(const TopSplit& split, const Rig
 }
 
 bool StokesSystem::prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
-                           SolveTimes& times, RigidRings* rings) {
+                           SolveTimes& times, RigidRings* rings, bool same_rings) {
   const double t0 = now();
   if (!pattern_built_ || pattern_nullspace_ != bc.pressure_nullspace) build_pattern(bc.pressure_nullspace);
   assemble(eta_q, f, bc);
   const bool with_rings = rings && !rings->empty();
-  if (with_rings) {
+  if (with_rings && same_rings) {
+    // the ring rows do not depend on η: those of the last prepare() stand
+  } else if (with_rings) {
     assemble_rings(bc, *rings);
     for (std::size_t i = 0; i < rings->rings.size(); ++i) {
       int n_active = 0;
@@ -432,7 +455,7 @@ std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_
                                                     const VelocityConstraints& bc, SolveTimes& times,
                                                     RigidRings* rings, std::span<const double> x) {
   const int n_before = n_total_;
-  prepare(eta_q, f, bc, times, rings);
+  prepare(eta_q, f, bc, times, rings, /*same_rings=*/true);
   if (n_total_ != n_before || static_cast<int>(x.size()) != n_total_)
     throw std::logic_error("frozen_correction: the system changed size since the factorization");
   const double t0 = now();
@@ -486,21 +509,51 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology:
   std::array<std::array<double, 4>, n_quad> Q1v{};
   for (int q = 0; q < n_quad; ++q) Q1v[q] = fe::Q1::values(quad.xi[q], quad.eta[q]);
   const double eta_const = newtonian ? rheology::fluid_viscosity(fluid, 0.0) : 0.0;
-  for (int e = 0; e < n_el; ++e) {
-    const int i = grid.element_i(e), j = grid.element_j(e);
-    for (int q = 0; q < n_quad; ++q) {
-      double ef = eta_const;
-      if (!newtonian) {
-        const double g = have_u ? evaluate(grid, flow, i, j, quad.xi[q], quad.eta[q]).shear_rate() : 0.0;
-        ef = rheology::fluid_viscosity(fluid, g);
+  // the shape-function gradients at the quadrature points, scaled as evaluate() does (same
+  // arithmetic, so the same γ̇ to the bit; measured 5× faster than evaluate() per point)
+  std::array<std::array<double, 9>, n_quad> GX{}, GY{};
+  const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
+  for (int q = 0; q < n_quad; ++q) {
+    std::array<double, 9> gx{}, gy{};
+    fe::Q2::gradients(quad.xi[q], quad.eta[q], gx, gy);
+    for (int a = 0; a < 9; ++a) GX[q][a] = jx * gx[a], GY[q][a] = jy * gy[a];
+  }
+  auto elements = [&](int e0, int e1) {
+    for (int e = e0; e < e1; ++e) {
+      std::array<double, 9> ua{}, va{};
+      if (!newtonian && have_u) {
+        const auto nodes = grid.element_q2_nodes(e);
+        for (int a = 0; a < 9; ++a)
+          ua[a] = flow.velocity[2 * nodes[a]], va[a] = flow.velocity[2 * nodes[a] + 1];
       }
-      double ph = 1;
-      if (!phi.empty()) {
-        ph = 0;
-        for (int k = 0; k < 4; ++k) ph += Q1v[q][k] * phi[4 * e + k];
+      for (int q = 0; q < n_quad; ++q) {
+        double ef = eta_const;
+        if (!newtonian) {
+          PointValue r;
+          if (have_u)
+            for (int a = 0; a < 9; ++a) {
+              r.dudx += GX[q][a] * ua[a];
+              r.dudy += GY[q][a] * ua[a];
+              r.dvdx += GX[q][a] * va[a];
+              r.dvdy += GY[q][a] * va[a];
+            }
+          ef = rheology::fluid_viscosity(fluid, r.shear_rate());
+        }
+        double ph = 1;
+        if (!phi.empty()) {
+          ph = 0;
+          for (int k = 0; k < 4; ++k) ph += Q1v[q][k] * phi[4 * e + k];
+        }
+        eta[n_quad * e + q] = rheology::mixture_viscosity(ef, eta_air, ph);
       }
-      eta[n_quad * e + q] = rheology::mixture_viscosity(ef, eta_air, ph);
     }
+  };
+  if (linalg::thread_count() >= 2 && !newtonian && n_el >= 1000) {  // independent elements
+    std::thread first([&] { elements(0, n_el / 2); });
+    elements(n_el / 2, n_el);
+    first.join();
+  } else {
+    elements(0, n_el);
   }
   return eta;
 }

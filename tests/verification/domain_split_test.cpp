@@ -93,3 +93,33 @@ TEST(DomainSplit, TwoProcessesSolveTheSameSystemAsOne) {
   EXPECT_LT(dv, 1e-10);
   EXPECT_LT(dp, 1e-10);
 }
+
+// Periodic in x the two halves couple through the wrap-around column: the solver must notice and
+// solve in one piece; the two-thread assembly must leave the shared first/last column alone.
+TEST(DomainSplit, PeriodicChannelFallsBackToOnePieceWithTheSameSolution) {
+  auto periodic = [] {
+    sim::Case c = split_case();
+    c.periodic_x = true;
+    c.boundaries.left = c.boundaries.right = stokes::SideBc{};
+    c.boundaries.bottom = side(BcType::velocity, {-0.5, 0});
+    c.boundaries.top = side(BcType::velocity, {0.5, 0});
+    return c;
+  };
+  std::vector<double> v[2];
+  std::int64_t worker[2] = {0, 0};
+  for (int processes : {1, 2}) {
+    linalg::set_thread_count(processes);
+    linalg::set_split_min_unknowns(100);
+    {
+      sim::Simulation s(periodic());
+      s.run({});
+      v[processes - 1] = s.state().flow.velocity;
+      worker[processes - 1] = linalg::solver_workers_peak_memory_bytes();
+    }
+    linalg::set_thread_count(1);
+    linalg::set_split_min_unknowns(20000);
+  }
+  EXPECT_EQ(worker[1], 0) << "a coupled split must not be used";
+  ASSERT_EQ(v[0].size(), v[1].size());
+  EXPECT_LT(rel_diff(v[1], v[0]), 1e-12);
+}
