@@ -73,8 +73,8 @@ void set_thread_count(int n);
 /// The n of the last set_thread_count (1 before any): other stages may use as many threads.
 int thread_count();
 
-/// Systems smaller than n unknowns are solved by one process even with two (default 20 000,
-/// measured in bench/README.md lever (i); tests lower it to exercise the split on small meshes).
+/// Systems smaller than n unknowns are solved by one process even with two (n < 0: the default,
+/// 8 000, measured in bench/README.md lever (i); tests lower it to split small meshes).
 void set_split_min_unknowns(int n);
 
 /// Peak resident memory of the worker processes of the two-subdomain solvers alive now, without

@@ -32,6 +32,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -46,7 +47,14 @@ namespace moldfill::linalg {
 
 namespace {
 
-int split_min_unknowns = 20000;  // set_split_min_unknowns
+// Below this many unknowns one process is faster (bench/README.md lever (i): 50 × 5 elements,
+// n ≈ 3 200: 0.0073 s/step with one process, 0.0081 s with two; 100 × 10, n ≈ 12 000: 0.028 vs
+// 0.020 s). MOLDFILL_SPLIT_MIN: developer knob for bench/ (the threshold's measurement).
+int default_split_min_unknowns() {
+  const char* e = std::getenv("MOLDFILL_SPLIT_MIN");
+  return e ? std::atoi(e) : 8000;
+}
+int split_min_unknowns = default_split_min_unknowns();  // set_split_min_unknowns
 
 struct WorkerProcess {
   pid_t pid;
@@ -384,8 +392,7 @@ class DomainSplitSolver final : public DirectSolver {
 
   // The split of this pattern, or false (then one instance solves the whole system): needs our
   // pivot order with a top split, two non-empty subdomains and an interface, no entry coupling the
-  // two subdomains, and enough unknowns for the split to pay (below ~20 000 the pipe round trips
-  // and the dense interface cost more than the second core gains). The extra interface dofs
+  // two subdomains, and enough unknowns for the split to pay (split_min_unknowns). The extra interface dofs
   // (set_domain_split) leave the subdomains' interiors for the interface.
   bool plan(const SystemView& A) {
     n_ = A.n;
@@ -535,7 +542,7 @@ class DomainSplitSolver final : public DirectSolver {
 
 }  // namespace
 
-void set_split_min_unknowns(int n) { split_min_unknowns = n; }
+void set_split_min_unknowns(int n) { split_min_unknowns = n >= 0 ? n : default_split_min_unknowns(); }
 
 std::int64_t solver_workers_peak_memory_bytes() {
   std::int64_t sum = 0;

@@ -68,7 +68,7 @@ Result solve(int processes) {
     r.worker_memory = linalg::solver_workers_peak_memory_bytes();
   }
   linalg::set_thread_count(1);
-  linalg::set_split_min_unknowns(20000);
+  linalg::set_split_min_unknowns(-1);
   return r;
 }
 
@@ -117,7 +117,7 @@ TEST(DomainSplit, PeriodicChannelFallsBackToOnePieceWithTheSameSolution) {
       worker[processes - 1] = linalg::solver_workers_peak_memory_bytes();
     }
     linalg::set_thread_count(1);
-    linalg::set_split_min_unknowns(20000);
+    linalg::set_split_min_unknowns(-1);
   }
   EXPECT_EQ(worker[1], 0) << "a coupled split must not be used";
   ASSERT_EQ(v[0].size(), v[1].size());

@@ -66,7 +66,7 @@ std::vector<std::vector<double>> run(const std::string& fluid, const std::string
     EXPECT_GT(linalg::solver_workers_peak_memory_bytes(), 0) << "the two-subdomain solver did not split";
   }
   linalg::set_thread_count(1);
-  linalg::set_split_min_unknowns(20000);
+  linalg::set_split_min_unknowns(-1);
   return rec.steps;
 }
 
