@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <span>
 #include <unordered_map>
 
@@ -178,12 +179,34 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
     // the near-dependence lives in the divergence rows (not the points'), or only rings down to
     // 2 points are involved: nothing to drop
     if (wsum < 0.01 * static_cast<double>(nd) || wmax <= 0) break;
-    for (Eigen::Index r = 0; r < np; ++r)
-      if (wgt[r] >= wmax * (1 - 1e-6)) {  // ties together, for mirror-image set-ups
-        keep[rows[r]] = 0;
-        rr.points[cluster_points[rows[r]]].active = false;
-        ++dropped;
+    // Which points: the one of largest weight in each basis vector (nd near-dependences need nd
+    // rows gone; in a large cluster they are far apart, and dropping one point per pass took ~40
+    // passes, 2 s a step with 900 particles on bench-450's mesh), and every point whose weight in
+    // the whole space ties with one of those (mirror images go together).
+    std::vector<double> chosen;  // whole-space weights of the points picked
+    for (Eigen::Index j = 0; j < nd; ++j) {
+      Eigen::Index best = -1;
+      double best_w = 0;
+      for (Eigen::Index r = 0; r < np; ++r) {
+        if (wgt[r] < 0) continue;
+        const double w = basis(2 * r, j) * basis(2 * r, j) + basis(2 * r + 1, j) * basis(2 * r + 1, j);
+        if (w > best_w) best_w = w, best = r;
       }
+      if (best >= 0 && wgt[best] >= 0.01 * wmax) chosen.push_back(wgt[best]);
+    }
+    if (chosen.empty()) chosen.push_back(wmax);
+    std::map<int, int> dropped_in_ring;
+    for (Eigen::Index r = 0; r < np; ++r) {
+      if (wgt[r] < 0) continue;
+      bool ties = false;
+      for (double w : chosen) ties = ties || std::abs(wgt[r] - w) <= 1e-6 * w;
+      const int ring = rr.points[cluster_points[rows[r]]].particle;
+      if (!ties || active_in_ring[ring] - dropped_in_ring[ring] <= 2) continue;  // keep 2 a ring
+      ++dropped_in_ring[ring];
+      keep[rows[r]] = 0;
+      rr.points[cluster_points[rows[r]]].active = false;
+      ++dropped;
+    }
   }
   return dropped;
 }
