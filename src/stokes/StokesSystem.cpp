@@ -142,25 +142,7 @@ void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
     }
     if (pattern_nullspace_) vals[mu_pos_[e]] = area;  // Σ_e |K| p_e0 = 0: mean-zero pressure
   };
-  const int nx = grid_.nx(), ny = grid_.ny();
-  auto columns = [&](int i0, int i1) {
-    for (int j = 0; j < ny; ++j)
-      for (int i = i0; i < i1; ++i) element(grid_.element(i, j));
-  };
-  // Two threads when we may use two cores (the solver's worker waits meanwhile): the element
-  // columns left of the middle one and right of it share no node, so no entry of A or b; the
-  // middle column (and, periodic, the last, which shares nodes with the first) follows alone.
-  // Measured on bench-450-carreau (7 assemblies a step): see bench/README.md lever (j).
-  if (linalg::thread_count() >= 2 && nx >= 8) {
-    const int mid = nx / 2, last = grid_.periodic_x() ? nx - 1 : nx;
-    std::thread left([&] { columns(0, mid); });
-    columns(mid + 1, last);
-    left.join();
-    columns(mid, mid + 1);
-    if (last < nx) columns(last, nx);
-  } else {
-    columns(0, nx);
-  }
+  for_each_element(element);
   // Dirichlet dofs: move their columns to the rhs, keep the assembled diagonal (its scale).
   const auto rp = A_.row_ptr();
   const auto cols = A_.cols();
@@ -454,18 +436,18 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce&
 std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_q, const BodyForce& f,
                                                     const VelocityConstraints& bc, SolveTimes& times,
                                                     RigidRings* rings, std::span<const double> x) {
-  const int n_before = n_total_;
-  prepare(eta_q, f, bc, times, rings, /*same_rings=*/true);
-  if (n_total_ != n_before || static_cast<int>(x.size()) != n_total_)
-    throw std::logic_error("frozen_correction: the system changed size since the factorization");
+  const bool with_rings = rings && !rings->empty();
+  if (static_cast<int>(x.size()) != n_total_ || with_rings != !xi_.empty())
+    throw std::logic_error("frozen_correction: the system changed since the factorization");
   const double t0 = now();
   std::vector<double> r(n_total_);
-  A_.multiply(x.first(n_dofs_), std::span<double>(r).first(n_dofs_));
+  fluid_residual(eta_q, f, bc, x, r);
+  // the ring rows and their coupling do not depend on η: those of the last solve()
+  for (int i = n_dofs_; i < n_total_; ++i) r[i] = rhs_[i];
   for (std::size_t k = 0; k < xi_.size(); ++k) {
-    r[xi_[k]] += xv_[k] * x[xj_[k]];
-    if (xi_[k] != xj_[k]) r[xj_[k]] += xv_[k] * x[xi_[k]];
+    r[xi_[k]] -= xv_[k] * x[xj_[k]];
+    if (xi_[k] != xj_[k]) r[xj_[k]] -= xv_[k] * x[xi_[k]];
   }
-  for (int i = 0; i < n_total_; ++i) r[i] = rhs_[i] - r[i];
   times.assembly += now() - t0;
   const double ts = solver_->stats().t_solve;
   solver_->solve(r);
@@ -473,6 +455,73 @@ std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_
   for (double v : r)
     if (!std::isfinite(v)) throw std::runtime_error("Stokes solve produced a NaN or Inf");
   return r;
+}
+
+// b − A(η) x of the fluid rows without assembling A (assemble() builds each element matrix, 18 × 18
+// at 9 points; here the stress at the 9 points is enough: ≈ 7× fewer flops). With x equal to the
+// Dirichlet values on the fixed dofs (every iterate of the frozen Picard loop is), the free rows
+// equal those of the assembled system, whose fixed columns went to its right-hand side; the fixed
+// rows' residual is 0. Measured on bench-450-carreau: bench/README.md lever (k).
+void StokesSystem::fluid_residual(std::span<const double> eta_q, const BodyForce& f,
+                                  const VelocityConstraints& bc, std::span<const double> x,
+                                  std::span<double> r) const {
+  const int n_el = grid_.n_elements(), n_u = n_velocity_dofs();
+  if (static_cast<int>(eta_q.size()) != n_quad * n_el)
+    throw std::invalid_argument("fluid_residual: eta_q must hold 9 values per element");
+  std::fill(r.begin(), r.begin() + n_dofs_, 0.0);
+  const double detJ = 0.25 * grid_.hx() * grid_.hy();
+  const double area = grid_.hx() * grid_.hy();
+  auto element = [&](int e) {
+    const auto nodes = grid_.element_q2_nodes(e);
+    std::array<double, 18> u{}, ru{};
+    for (int a = 0; a < 9; ++a) u[2 * a] = x[2 * nodes[a]], u[2 * a + 1] = x[2 * nodes[a] + 1];
+    for (int q = 0; q < n_quad; ++q) {
+      const double we = quad_.w[q] * detJ * eta_q[n_quad * e + q];
+      const auto &X = Nx_[q], &Y = Ny_[q];
+      double ux = 0, uy = 0, vx = 0, vy = 0;
+      for (int a = 0; a < 9; ++a) {
+        ux += X[a] * u[2 * a], uy += Y[a] * u[2 * a];
+        vx += X[a] * u[2 * a + 1], vy += Y[a] * u[2 * a + 1];
+      }
+      const double sxx = 2 * we * ux, sxy = we * (uy + vx), syy = 2 * we * vy;
+      for (int a = 0; a < 9; ++a) {
+        ru[2 * a] += X[a] * sxx + Y[a] * sxy;
+        ru[2 * a + 1] += X[a] * sxy + Y[a] * syy;
+      }
+    }
+    const double* p = &x[n_u + 3 * e];
+    double* rp = &r[n_u + 3 * e];
+    for (int k = 0; k < 3; ++k) {
+      double div = 0;
+      for (int l = 0; l < 18; ++l) ru[l] += B_[k][l] * p[k], div += B_[k][l] * u[l];
+      rp[k] -= div;
+    }
+    if (pattern_nullspace_) rp[0] -= area * x[mu_dof_];
+    for (int a = 0; a < 9; ++a) r[2 * nodes[a]] -= ru[2 * a], r[2 * nodes[a] + 1] -= ru[2 * a + 1];
+    if (!f.empty())
+      for (int q = 0; q < n_quad; ++q) {
+        const double w = quad_.w[q] * detJ;
+        auto fq = f.uniform;
+        if (f.field) {
+          const auto xy =
+              grid_.to_physical(grid_.element_i(e), grid_.element_j(e), quad_.xi[q], quad_.eta[q]);
+          const auto g = f.field(xy[0], xy[1]);
+          fq[0] += g[0], fq[1] += g[1];
+        }
+        for (int a = 0; a < 9; ++a) {
+          r[2 * nodes[a]] += w * fq[0] * N_[q][a];
+          r[2 * nodes[a] + 1] += w * fq[1] * N_[q][a];
+        }
+      }
+  };
+  for_each_element(element);
+  if (pattern_nullspace_) {
+    double s = 0;
+    for (int e = 0; e < n_el; ++e) s += area * x[n_u + 3 * e];
+    r[mu_dof_] = -s;
+  }
+  for (int d = 0; d < n_u; ++d)
+    if (bc.fixed[d]) r[d] = 0;
 }
 
 FlowSolution StokesSystem::extract(std::span<const double> x, RigidRings* rings) const {

@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <thread>
 #include <vector>
 
 #include "fe/Elements.h"
@@ -86,6 +87,30 @@ class StokesSystem {
   void build_pattern(bool with_nullspace);
   void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
   void assemble_rings(const VelocityConstraints& bc, const RigidRings& rr);
+  void fluid_residual(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
+                      std::span<const double> x, std::span<double> r) const;
+  /// fn(e) for every element. Two threads when we may use two cores (the solver's worker waits
+  /// meanwhile): the element columns left of the middle one and right of it share no node, so no
+  /// entry of A or b; the middle column (and, periodic, the last, which shares nodes with the
+  /// first) follows alone. Measured on bench-450-carreau: bench/README.md lever (j).
+  template <class Fn>
+  void for_each_element(Fn&& fn) const {
+    const int nx = grid_.nx(), ny = grid_.ny();
+    auto columns = [&](int i0, int i1) {
+      for (int j = 0; j < ny; ++j)
+        for (int i = i0; i < i1; ++i) fn(grid_.element(i, j));
+    };
+    if (linalg::thread_count() >= 2 && nx >= 8) {
+      const int mid = nx / 2, last = grid_.periodic_x() ? nx - 1 : nx;
+      std::thread left([&] { columns(0, mid); });
+      columns(mid + 1, last);
+      left.join();
+      columns(mid, mid + 1);
+      if (last < nx) columns(last, nx);
+    } else {
+      columns(0, nx);
+    }
+  }
   struct TopSplit {
     int n_first = 0, n_second = 0;  ///< sizes of the order's two top-level halves
     std::vector<int> adjacent;      ///< the elements next to the top separator, alternately each side
