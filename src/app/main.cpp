@@ -43,7 +43,7 @@ int run_main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
   run->add_option("--restart", restart, "continue from a checkpoint (a file, a run directory or DIR/latest)");
-  run->add_option("--threads", opt.threads, "total thread count (>= 1)")
+  run->add_option("--threads", opt.threads, "cores to use (>= 1; from 2 the solver runs in two processes)")
       ->check(CLI::Range(1, 1 << 16))
       ->capture_default_str();
   run->add_flag("--overwrite", opt.overwrite, "replace an existing output directory");
