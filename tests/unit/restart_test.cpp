@@ -356,5 +356,28 @@ TEST_F(RestartTest, FullDiskStopsTheRunWithAMessage) {
   for (const auto& f : fs::directory_iterator(dir / "checkpoints")) ADD_FAILURE() << "left " << f.path();
 }
 
+// The same with the two-process solver (--threads 2, the default, forced to split this small
+// mesh): the worker's state across steps is reset at checkpoint times too.
+TEST_F(RestartTest, TwoProcessSolverRestartsByteForByte) {
+  const std::vector<std::string> env = {"MOLDFILL_SPLIT_MIN=100"};
+  const fs::path ref = root_ / "split_reference", dir = root_ / "split_restarted";
+  fs::remove_all(ref);
+  ASSERT_EQ(run_binary({"run", case_file_.string(), "-o", ref.string(), "--quiet", "--threads", "2"},
+                       root_ / "split_reference.log", env),
+            0)
+      << read_text(root_ / "split_reference.log");
+  // the split changes round-off only: the particles' table differs from one process's
+  EXPECT_FALSE(read_text(ref / "particles.csv") == read_text(reference_ / "particles.csv"))
+      << "MOLDFILL_SPLIT_MIN did not make the solver split";
+  fs::remove_all(dir);
+  fs::copy(ref, dir, fs::copy_options::recursive);
+  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart",
+                        (dir / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet", "--threads", "2"},
+                       root_ / "split_restarted.log", env),
+            0)
+      << read_text(root_ / "split_restarted.log");
+  expect_same_run_files(ref, dir);
+}
+
 }  // namespace
 }  // namespace moldfill
