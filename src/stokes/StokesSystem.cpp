@@ -123,23 +123,7 @@ void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
     const int* pos = &elem_pos_[static_cast<std::size_t>(e) * n_local * n_local];
     for (int l = 0; l < n_local * n_local; ++l)
       if (pos[l] >= 0) vals[pos[l]] += K[l];
-    if (!f.empty()) {
-      const auto nodes = grid_.element_q2_nodes(e);
-      for (int q = 0; q < n_quad; ++q) {
-        const double w = quad_.w[q] * detJ;
-        auto fq = f.uniform;
-        if (f.field) {
-          const auto xy =
-              grid_.to_physical(grid_.element_i(e), grid_.element_j(e), quad_.xi[q], quad_.eta[q]);
-          const auto g = f.field(xy[0], xy[1]);
-          fq[0] += g[0], fq[1] += g[1];
-        }
-        for (int a = 0; a < 9; ++a) {
-          rhs_[2 * nodes[a]] += w * fq[0] * N_[q][a];
-          rhs_[2 * nodes[a] + 1] += w * fq[1] * N_[q][a];
-        }
-      }
-    }
+    if (!f.empty()) add_body_force(e, f, rhs_);
     if (pattern_nullspace_) vals[mu_pos_[e]] = area;  // Σ_e |K| p_e0 = 0: mean-zero pressure
   };
   for_each_element(element);
@@ -457,6 +441,25 @@ std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_
   return r;
 }
 
+// ∫ f · φ_a over element e, added to v at the element's velocity dofs.
+void StokesSystem::add_body_force(int e, const BodyForce& f, std::span<double> v) const {
+  const double detJ = 0.25 * grid_.hx() * grid_.hy();
+  const auto nodes = grid_.element_q2_nodes(e);
+  for (int q = 0; q < n_quad; ++q) {
+    const double w = quad_.w[q] * detJ;
+    auto fq = f.uniform;
+    if (f.field) {
+      const auto xy = grid_.to_physical(grid_.element_i(e), grid_.element_j(e), quad_.xi[q], quad_.eta[q]);
+      const auto g = f.field(xy[0], xy[1]);
+      fq[0] += g[0], fq[1] += g[1];
+    }
+    for (int a = 0; a < 9; ++a) {
+      v[2 * nodes[a]] += w * fq[0] * N_[q][a];
+      v[2 * nodes[a] + 1] += w * fq[1] * N_[q][a];
+    }
+  }
+}
+
 // b − A(η) x of the fluid rows without assembling A (assemble() builds each element matrix, 18 × 18
 // at 9 points; here the stress at the 9 points is enough: ≈ 7× fewer flops). With x equal to the
 // Dirichlet values on the fixed dofs (every iterate of the frozen Picard loop is), the free rows
@@ -498,21 +501,7 @@ void StokesSystem::fluid_residual(std::span<const double> eta_q, const BodyForce
     }
     if (pattern_nullspace_) rp[0] -= area * x[mu_dof_];
     for (int a = 0; a < 9; ++a) r[2 * nodes[a]] -= ru[2 * a], r[2 * nodes[a] + 1] -= ru[2 * a + 1];
-    if (!f.empty())
-      for (int q = 0; q < n_quad; ++q) {
-        const double w = quad_.w[q] * detJ;
-        auto fq = f.uniform;
-        if (f.field) {
-          const auto xy =
-              grid_.to_physical(grid_.element_i(e), grid_.element_j(e), quad_.xi[q], quad_.eta[q]);
-          const auto g = f.field(xy[0], xy[1]);
-          fq[0] += g[0], fq[1] += g[1];
-        }
-        for (int a = 0; a < 9; ++a) {
-          r[2 * nodes[a]] += w * fq[0] * N_[q][a];
-          r[2 * nodes[a] + 1] += w * fq[1] * N_[q][a];
-        }
-      }
+    if (!f.empty()) add_body_force(e, f, r);
   };
   for_each_element(element);
   if (pattern_nullspace_) {

@@ -87,6 +87,7 @@ class StokesSystem {
   void build_pattern(bool with_nullspace);
   void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
   void assemble_rings(const VelocityConstraints& bc, const RigidRings& rr);
+  void add_body_force(int e, const BodyForce& f, std::span<double> v) const;
   void fluid_residual(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
                       std::span<const double> x, std::span<double> r) const;
   /// fn(e) for every element. Two threads when we may use two cores (the solver's worker waits
