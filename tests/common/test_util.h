@@ -1,5 +1,5 @@
-// Helpers shared by the unit tests: temporary directories, files read back whole or by lines,
-// and the top-level keys of summary.json.
+// Helpers shared by the tests: temporary directories, files read back whole or by lines, the
+// top-level keys of summary.json, a side with one boundary condition, a disk particle.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -11,6 +11,8 @@
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include "sim/Case.h"
 
 namespace moldfill::test {
 
@@ -83,5 +85,19 @@ inline constexpr const char* summary_keys[] = {"program",
                                                "dropped_points",
                                                "skipped_injections",
                                                "solver"};
+
+/// A side of the box with one boundary condition along its whole length.
+inline stokes::SideBc side(stokes::BcType t, std::array<double, 2> v = {0, 0}) {
+  stokes::SideBc s;
+  s.segments = {{-1e300, 1e300, t, v}};
+  return s;
+}
+
+/// A particle of radius R centred at (x, y).
+inline sim::ParticleSpec disk(double x, double y, double R) {
+  sim::ParticleSpec p;
+  p.x = x, p.y = y, p.radius = R;
+  return p;
+}
 
 }  // namespace moldfill::test

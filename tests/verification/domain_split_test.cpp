@@ -10,25 +10,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../common/test_util.h"
 #include "linalg/DirectSolver.h"
 #include "sim/Simulation.h"
 
 using namespace moldfill;
 using stokes::BcType;
+using test::disk;
+using test::side;
 
 namespace {
-
-stokes::SideBc side(BcType t, std::array<double, 2> v = {0, 0}) {
-  stokes::SideBc s;
-  s.segments = {{-1e300, 1e300, t, v}};
-  return s;
-}
-
-sim::ParticleSpec disk(double x, double y, double R) {
-  sim::ParticleSpec p;
-  p.x = x, p.y = y, p.radius = R;
-  return p;
-}
 
 sim::Case split_case() {
   sim::Case c;

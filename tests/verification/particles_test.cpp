@@ -5,18 +5,15 @@
 
 #include <cmath>
 
+#include "../common/test_util.h"
 #include "sim/Simulation.h"
 
 using namespace moldfill;
 using stokes::BcType;
+using test::disk;
+using test::side;
 
 namespace {
-
-stokes::SideBc side(BcType t, std::array<double, 2> v = {0, 0}) {
-  stokes::SideBc s;
-  s.segments = {{-1e300, 1e300, t, v}};
-  return s;
-}
 
 sim::Case base_case(double L, double H, int nx, int ny, bool periodic) {
   sim::Case c;
@@ -27,12 +24,6 @@ sim::Case base_case(double L, double H, int nx, int ny, bool periodic) {
   c.output.fields = c.output.figures = false;
   c.particles.given = true;
   return c;
-}
-
-sim::ParticleSpec disk(double x, double y, double R) {
-  sim::ParticleSpec p;
-  p.x = x, p.y = y, p.radius = R;
-  return p;
 }
 
 sim::State solve(const sim::Case& c) {
