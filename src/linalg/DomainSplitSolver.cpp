@@ -155,7 +155,6 @@ class SchurDomain {
 
 // What the worker process reads and writes, at the start of the shared mapping.
 struct Shared {
-  std::uint64_t bytes;  // size of the mapping (grows at analyze; the worker remaps)
   std::int32_t n, ng;
   std::int64_t nnz;
   std::uint64_t off_irn, off_jcn, off_a, off_rhs, off_red, off_schur;
@@ -263,24 +262,26 @@ class DomainSplitSolver final : public DirectSolver {
     }
     start_worker();
     const std::size_t nnz1 = n_entries_[1];
-    const std::size_t need = layout(nnz1);
+    Shared offsets{};
+    const std::size_t need = layout(nnz1, offsets);
     if (need > mapped_) grow(need);
     auto* h = header();
+    *h = offsets;
     h->n = n_local_[1], h->ng = ng_, h->nnz = static_cast<std::int64_t>(nnz1);
     // fill the pattern of both subdomains
     irn0_.resize(n_entries_[0]), jcn0_.resize(n_entries_[0]), a0_.resize(n_entries_[0]);
     int* irn1 = at<int>(base_, h->off_irn);
     int* jcn1 = at<int>(base_, h->off_jcn);
+    double* a1 = at<double>(base_, h->off_a);
     std::size_t k0 = 0, k1 = 0;
-    for_each_entry(A, [&](std::size_t, int i, int j) {
+    for_each_entry(A, [&](int i, int j, double v) {  // pattern and values in one pass
       const int s = sub_of(i, j);
-      const int li = local(i, s), lj = local(j, s);
+      const int li = local(i, s) + 1, lj = local(j, s) + 1;
       if (s == 0)
-        irn0_[k0] = li + 1, jcn0_[k0] = lj + 1, ++k0;
+        irn0_[k0] = li, jcn0_[k0] = lj, a0_[k0++] = v;
       else
-        irn1[k1] = li + 1, jcn1[k1] = lj + 1, ++k1;
+        irn1[k1] = li, jcn1[k1] = lj, a1[k1++] = v;
     });
-    scatter_values(A);
     full_write(cmd_[1], kAnalyze);
     const int info0 = dom0_.analyze(n_local_[0], ng_, static_cast<std::int64_t>(k0), irn0_.data(),
                                     jcn0_.data(), a0_.data());
@@ -372,14 +373,15 @@ class DomainSplitSolver final : public DirectSolver {
   }
 
  private:
+  // f(i, j, value) for every entry of A, in the order that fixes the subdomains' entry order
   template <class F>
   static void for_each_entry(const SystemView& A, F&& f) {
     const auto rp = A.base->row_ptr();
     const auto cols = A.base->cols();
-    std::size_t k = 0;
+    const auto v = A.base->values();
     for (int i = 0; i < A.base->n(); ++i)
-      for (int q = rp[i]; q < rp[i + 1]; ++q) f(k++, i, cols[q]);
-    for (std::size_t e = 0; e < A.extra_i.size(); ++e) f(k++, A.extra_i[e], A.extra_j[e]);
+      for (int q = rp[i]; q < rp[i + 1]; ++q) f(i, cols[q], v[q]);
+    for (std::size_t e = 0; e < A.extra_i.size(); ++e) f(A.extra_i[e], A.extra_j[e], A.extra_v[e]);
   }
   // subdomain of entry (i, j): 0 or 1; −1 if it couples the two subdomains
   int sub_of(int i, int j) const {
@@ -418,7 +420,7 @@ class DomainSplitSolver final : public DirectSolver {
     n_local_[0] = ni_[0] + ng_, n_local_[1] = ni_[1] + ng_;
     n_entries_[0] = n_entries_[1] = 0;
     bool coupled = false;
-    for_each_entry(A, [&](std::size_t, int i, int j) {
+    for_each_entry(A, [&](int i, int j, double) {
       const int s = sub_of(i, j);
       if (s < 0)
         coupled = true;
@@ -434,20 +436,14 @@ class DomainSplitSolver final : public DirectSolver {
   // 13 MB for a map on the paper mesh, which is within 1 % of the 400 MB target).
   void scatter_values(const SystemView& A) {
     double* a1 = at<double>(base_, header()->off_a);
-    const auto rp = A.base->row_ptr();
-    const auto cols = A.base->cols();
-    const auto v = A.base->values();
     std::size_t k0 = 0, k1 = 0;
-    for (int i = 0; i < A.base->n(); ++i)
-      for (int q = rp[i]; q < rp[i + 1]; ++q) (sub_of(i, cols[q]) == 0 ? a0_[k0++] : a1[k1++]) = v[q];
-    for (std::size_t e = 0; e < A.extra_i.size(); ++e)
-      (sub_of(A.extra_i[e], A.extra_j[e]) == 0 ? a0_[k0++] : a1[k1++]) = A.extra_v[e];
+    for_each_entry(A, [&](int i, int j, double v) { (sub_of(i, j) == 0 ? a0_[k0++] : a1[k1++]) = v; });
   }
 
   Shared* header() const { return static_cast<Shared*>(base_); }
-  std::size_t layout(std::size_t nnz1) {
+  // offsets of the worker's arrays in the shared mapping (into h); returns the bytes needed
+  std::size_t layout(std::size_t nnz1, Shared& h) const {
     auto align = [](std::size_t x) { return (x + 63) / 64 * 64; };
-    Shared h{};
     std::size_t off = align(sizeof(Shared));
     h.off_irn = off, off = align(off + nnz1 * sizeof(int));
     h.off_jcn = off, off = align(off + nnz1 * sizeof(int));
@@ -455,14 +451,7 @@ class DomainSplitSolver final : public DirectSolver {
     h.off_rhs = off, off = align(off + static_cast<std::size_t>(n_local_[1]) * sizeof(double));
     h.off_red = off, off = align(off + static_cast<std::size_t>(ng_) * sizeof(double));
     h.off_schur = off, off = align(off + static_cast<std::size_t>(ng_) * ng_ * sizeof(double));
-    pending_ = h;
-    if (base_) copy_offsets();
     return off;
-  }
-  void copy_offsets() {
-    auto* h = header();
-    h->off_irn = pending_.off_irn, h->off_jcn = pending_.off_jcn, h->off_a = pending_.off_a;
-    h->off_rhs = pending_.off_rhs, h->off_red = pending_.off_red, h->off_schur = pending_.off_schur;
   }
   void grow(std::size_t need) {
     const std::size_t bytes = std::max(need + need / 4, std::size_t{1} << 20);
@@ -475,8 +464,6 @@ class DomainSplitSolver final : public DirectSolver {
       throw std::runtime_error("domain split: cannot map the shared memory");
     }
     mapped_ = bytes;
-    header()->bytes = bytes;
-    copy_offsets();
   }
 
   void start_worker() {
@@ -512,11 +499,8 @@ class DomainSplitSolver final : public DirectSolver {
     if (mem_fd_ >= 0) close(mem_fd_), mem_fd_ = -1;
   }
   static void check(int infog1, int infog2, const char* what) {
-    if (infog1 >= 0) return;
-    std::string msg = std::string("MUMPS ") + what + " failed: INFOG(1) = " + std::to_string(infog1) +
-                      ", INFOG(2) = " + std::to_string(infog2);
-    if (infog1 == -10) msg += " (the matrix is numerically singular)";
-    throw std::runtime_error(msg);
+    if (const std::string msg = detail::failure(infog1, infog2, what); !msg.empty())
+      throw std::runtime_error(msg);
   }
 
   int ordering_;
@@ -537,7 +521,6 @@ class DomainSplitSolver final : public DirectSolver {
   int cmd_[2] = {-1, -1}, ack_[2] = {-1, -1}, mem_fd_ = -1;
   void* base_ = nullptr;
   std::size_t mapped_ = 0;
-  Shared pending_{};
 };
 
 }  // namespace

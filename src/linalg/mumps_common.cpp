@@ -34,11 +34,11 @@ void set_common_options(DMUMPS_STRUC_C& id) {
   }
 }
 
-std::string failure(const DMUMPS_STRUC_C& id, const char* what) {
-  if (id.infog[0] >= 0) return {};
-  std::string msg = std::string("MUMPS ") + what + " failed: INFOG(1) = " + std::to_string(id.infog[0]) +
-                    ", INFOG(2) = " + std::to_string(id.infog[1]);
-  if (id.infog[0] == -10) msg += " (the matrix is numerically singular)";
+std::string failure(int infog1, int infog2, const char* what) {
+  if (infog1 >= 0) return {};
+  std::string msg = std::string("MUMPS ") + what + " failed: INFOG(1) = " + std::to_string(infog1) +
+                    ", INFOG(2) = " + std::to_string(infog2);
+  if (infog1 == -10) msg += " (the matrix is numerically singular)";
   return msg;
 }
 

@@ -18,7 +18,10 @@ namespace moldfill::linalg::detail {
 void set_common_options(DMUMPS_STRUC_C& id);
 
 /// "" when INFOG(1) ≥ 0, otherwise the message for a failed phase `what`.
-std::string failure(const DMUMPS_STRUC_C& id, const char* what);
+std::string failure(int infog1, int infog2, const char* what);
+inline std::string failure(const DMUMPS_STRUC_C& id, const char* what) {
+  return failure(id.infog[0], id.infog[1], what);
+}
 
 /// The factorization workspace (MUMPS WK_USER) on transparent huge pages, kept across
 /// factorizations; see the measurement in DirectSolver.cpp. provide() before every JOB = 2.

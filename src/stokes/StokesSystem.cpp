@@ -91,8 +91,7 @@ void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
   if (static_cast<int>(eta_q.size()) != n_quad * n_el)
     throw std::invalid_argument("assemble: eta_q must hold 9 values per element");
   A_.set_zero();
-  rhs_.resize(std::max<std::size_t>(rhs_.size(), n_dofs_));
-  std::fill(rhs_.begin(), rhs_.begin() + n_dofs_, 0.0);  // the ring rows' part is assemble_rings'
+  std::fill(rhs_.begin(), rhs_.end(), 0.0);
 
   auto vals = A_.values();
   const double detJ = 0.25 * grid_.hx() * grid_.hy();
@@ -354,14 +353,12 @@ std::vector<int> StokesSystem::interface_extras(const TopSplit& split, const Rig
 }
 
 bool StokesSystem::prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
-                           SolveTimes& times, RigidRings* rings, bool same_rings) {
+                           SolveTimes& times, RigidRings* rings) {
   const double t0 = now();
   if (!pattern_built_ || pattern_nullspace_ != bc.pressure_nullspace) build_pattern(bc.pressure_nullspace);
   assemble(eta_q, f, bc);
   const bool with_rings = rings && !rings->empty();
-  if (with_rings && same_rings) {
-    // the ring rows do not depend on η: those of the last prepare() stand
-  } else if (with_rings) {
+  if (with_rings) {
     assemble_rings(bc, *rings);
     for (std::size_t i = 0; i < rings->rings.size(); ++i) {
       int n_active = 0;
@@ -548,7 +545,7 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology:
   for (int q = 0; q < n_quad; ++q) Q1v[q] = fe::Q1::values(quad.xi[q], quad.eta[q]);
   const double eta_const = newtonian ? rheology::fluid_viscosity(fluid, 0.0) : 0.0;
   // the shape-function gradients at the quadrature points, scaled as evaluate() does (same
-  // arithmetic, so the same γ̇ to the bit; measured 5× faster than evaluate() per point)
+  // arithmetic, so the same γ̇ to the bit, without evaluate()'s shape functions per point)
   std::array<std::array<double, 9>, n_quad> GX{}, GY{};
   const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
   for (int q = 0; q < n_quad; ++q) {

@@ -83,7 +83,7 @@ class StokesSystem {
 
  private:
   bool prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
-               SolveTimes& times, RigidRings* rings, bool same_rings = false);
+               SolveTimes& times, RigidRings* rings);
   void build_pattern(bool with_nullspace);
   void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
   void assemble_rings(const VelocityConstraints& bc, const RigidRings& rr);
