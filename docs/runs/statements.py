@@ -42,6 +42,10 @@ def maxima(m):
             f"({m['n_particles_used']} particles)")
 
 
+def signed(v):
+    return "n/a" if v is None else f"{v:+.2f}"
+
+
 def rows(j):
     wo, sr, cmp = j["wall_order"], j["shear_rate"], j.get("compare", {}).get("shear_rate")
     rc = wo["rank_correlation"]
@@ -51,7 +55,7 @@ def rows(j):
         ("2 set-1 arrivals: first / median after injection, number", arrivals(j, 1)),
         ("3 set-2 arrivals", arrivals(j, 2)),
         ("4 wall order rank corr. bottom / top / both",
-         f"{rc['bottom']:+.2f} / {rc['top']:+.2f} / {rc['both']:+.2f}"),
+         " / ".join(signed(rc[w]) for w in ("bottom", "top", "both"))),
         ("4 discordant pairs", f"{100 * wo['discordant_pair_fraction']:.1f} %"),
         ("4 set-1 band bottom", band(j, 1, "bottom")),
         ("4 set-1 band top", band(j, 1, "top")),

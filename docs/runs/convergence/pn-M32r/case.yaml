@@ -1,0 +1,33 @@
+# resolved case: every key with its value (moldfill check)
+name: paper-newtonian
+domain: {length: 10, height: 1, periodic_x: false}
+mesh: {nx: 400, ny: 40}
+fluid: {model: newtonian, viscosity: 1}
+air: {viscosity: 0.001}
+body_force: [0, 0]
+filling:
+  inlet_velocity: 1
+  buffer_length: 1
+  initial_fill_length: 1
+  dry_walls: traction_free
+# boundaries: implied by filling (SPEC §1):
+#  bottom: [{from: 0, to: 1, type: velocity, value: [1, 0]}, {from: 1, to: 10, type: wetting}]
+#  top: [{from: 0, to: 1, type: velocity, value: [1, 0]}, {from: 1, to: 10, type: wetting}]
+#  left: {type: velocity, value: [1, 0]}
+#  right: {type: traction_free}
+particles:
+  radius: 0.025
+  collocation_points: 32
+  injection: {per_set: 50, interval: 1, until: 8, seed: 1, same_pattern: true, min_gap: 0.005, on_overlap: skip}
+  repulsion: {enabled: false, range: 0, strength: 0}
+  list: []
+time: {dt: 0.0025, end: 4}
+solver: {linear: auto, picard_tol: 1e-06, picard_max_iter: 50, reuse: auto}
+output:
+  interval: 0.25
+  fields: false
+  figures: true
+  checkpoint_interval: 0.5
+  probes: [[5, 0.5], [5, 0.25]]
+  lines:
+    - {from: [5, 0], to: [5, 1], n: 41}
