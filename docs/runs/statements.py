@@ -50,7 +50,7 @@ def rows(j):
     wo, sr, cmp = j["wall_order"], j["shear_rate"], j.get("compare", {}).get("shear_rate")
     rc = wo["rank_correlation"]
     ratio = j.get("shear_rate_ratio_to_compare", {})
-    out = [
+    return [
         ("1 first set within H of the front, t = 3", near_front_series(j, 3)),
         ("2 set-1 arrivals: first / median after injection, number", arrivals(j, 1)),
         ("3 set-2 arrivals", arrivals(j, 2)),
@@ -78,7 +78,6 @@ def rows(j):
         ("10 maxima, low-shear regions", maxima(sr["maxima_around_particles"])),
         ("11 γ̇ p10 with particles", f"{sr['p10']:.2f}"),
     ]
-    return out
 
 
 def main(paths):

@@ -7,7 +7,7 @@ T="/usr/bin/env python3 table.py"
 echo "Newtonian"
 $T pn-base/analysis_t4.json "M16 (current)=pn-M16c/analysis_t4.json" "M16 (6de0055 rule)=pn-M16r/analysis_t4.json" \
    "h/2=pn-h2/analysis_t4.json" "Δt/2=pn-dt2/analysis_t4.json" "M8=pn-M8/analysis_t4.json" \
-   "M32 (current)=pn-M32r/analysis_t4.json" ${H2M32:+"h/2, M32=pn-h2-M32/analysis_t4.json"}
+   "M32 (current)=pn-M32r/analysis_t4.json"
 echo
 echo "Carreau–Yasuda"
 $T pc-base/analysis_t4.json "M16 (current)=pc-M16c/analysis_t4.json" "h/2=pc-h2/analysis_t4.json" \
