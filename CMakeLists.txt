@@ -43,17 +43,19 @@ find_path(SUITESPARSE_INCLUDE umfpack.h PATHS /usr/include/suitesparse REQUIRED)
 # OpenBLAS linked directly so that its kernels win over the reference BLAS for MUMPS' frontal work.
 find_library(BLAS_LIB openblas REQUIRED)
 
-# Git commit for summary.json
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE MOLDFILL_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MOLDFILL_GIT_COMMIT)
-  set(MOLDFILL_GIT_COMMIT "unknown")
-endif()
-configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/moldfill/version.h @ONLY)
+# Git commit for summary.json, checkpoints and --version: taken at every build, not only at
+# configure time (a build configured once would otherwise report a stale commit).
+set(MOLDFILL_VERSION_H ${CMAKE_BINARY_DIR}/generated/moldfill/version.h)
+add_custom_target(moldfill_version
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_SOURCE_DIR} -DDST=${MOLDFILL_VERSION_H}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${MOLDFILL_VERSION_H}
+  COMMENT "moldfill version header")
 
 file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
 list(FILTER LIB_SOURCES EXCLUDE REGEX "src/app/main.cpp$")
 add_library(moldfill_lib STATIC ${LIB_SOURCES})
+add_dependencies(moldfill_lib moldfill_version)
 target_include_directories(moldfill_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(moldfill_lib SYSTEM PRIVATE ${MUMPS_SEQ_INCLUDE} ${SUITESPARSE_INCLUDE})
 target_compile_definitions(moldfill_lib PUBLIC MOLDFILL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
