@@ -58,7 +58,6 @@ add_library(moldfill_lib STATIC ${LIB_SOURCES})
 add_dependencies(moldfill_lib moldfill_version)
 target_include_directories(moldfill_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(moldfill_lib SYSTEM PRIVATE ${MUMPS_SEQ_INCLUDE} ${SUITESPARSE_INCLUDE})
-target_compile_definitions(moldfill_lib PUBLIC MOLDFILL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(moldfill_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt CLI11::CLI11
                       nlohmann_json::nlohmann_json PkgConfig::CAIRO
                       PRIVATE ${DMUMPS_SEQ} ${MUMPS_COMMON_SEQ} ${MPISEQ} ${UMFPACK} ${BLAS_LIB} PkgConfig::HDF5C)
@@ -94,7 +93,8 @@ include(GoogleTest)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/unit/*.cpp tests/verification/*.cpp)
 add_executable(moldfill_tests ${TEST_SOURCES})
 target_link_libraries(moldfill_tests PRIVATE moldfill_lib GTest::gtest_main PkgConfig::HDF5C)  # HDF5: checkpoint_test edits a file
-target_compile_definitions(moldfill_tests PRIVATE MOLDFILL_BINARY="$<TARGET_FILE:moldfill>")
+target_compile_definitions(moldfill_tests PRIVATE MOLDFILL_BINARY="$<TARGET_FILE:moldfill>"
+                           MOLDFILL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(moldfill_tests moldfill)
 gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
