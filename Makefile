@@ -1,7 +1,7 @@
 # moldfill — the two set-up commands are `make run` and `make test` (see README.md).
 DEB_PACKAGES := cmake ninja-build g++ pkg-config git libmumps-seq-dev libopenblas-dev libeigen3-dev \
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libcairo2-dev libhdf5-dev \
-  libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev
+  libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev clang-format
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= 2
@@ -9,7 +9,7 @@ CASE ?=
 # ccache, when installed, speeds up rebuilds in several checkouts (not needed otherwise)
 LAUNCHER := $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: deps build run test test-asan bench fuzz clean
+.PHONY: deps build run test test-asan bench fuzz format format-check clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -52,6 +52,13 @@ fuzz: deps $(FUZZ_BUILD)/build.ninja
 	$(FUZZ_BUILD)/case_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
 	  -artifact_prefix=$(FUZZ_BUILD)/crashes/ $(FUZZ_BUILD)/corpus > $(FUZZ_BUILD)/fuzz.log 2>&1; \
 	  status=$$?; tail -n 3 $(FUZZ_BUILD)/fuzz.log; exit $$status
+
+# The tree stays clang-format clean (.clang-format); CI runs format-check.
+FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
+format:
+	clang-format -i $(FORMAT_FILES)
+format-check: deps
+	clang-format --dry-run --Werror $(FORMAT_FILES)
 
 bench: build
 	bash bench/run.sh $(BUILD)
