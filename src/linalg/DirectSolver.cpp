@@ -51,7 +51,8 @@ class MumpsSolver final : public DirectSolver {
     load_pattern(A);
     if (!order_.empty()) {
       if (static_cast<int>(order_.size()) != A.n)
-        throw std::logic_error("mumps: pivot order of the wrong size");
+        throw std::logic_error("mumps: a pivot order of " + std::to_string(order_.size()) +
+                               " dofs for a system of " + std::to_string(A.n));
       perm_.assign(A.n, 0);
       for (int k = 0; k < A.n; ++k) perm_[order_[k]] = k + 1;  // PERM_IN(i): position of variable i
       id_.perm_in = perm_.data();
@@ -69,7 +70,10 @@ class MumpsSolver final : public DirectSolver {
   void factorize(const SystemView& A) override {
     const double t0 = now();
     if (A.n != id_.n || static_cast<std::size_t>(A.nnz()) != irn_.size())
-      throw std::logic_error("mumps: factorize with a pattern that was not analysed");
+      throw std::logic_error(
+          "mumps: factorize with a pattern that was not analysed (n = " + std::to_string(A.n) + ", " +
+          std::to_string(A.nnz()) + " entries; analysed n = " + std::to_string(id_.n) + ", " +
+          std::to_string(irn_.size()) + " entries)");
     load_values(A);
     detail::factorize_with_retries(id_, workspace_);
     check("factorization");
@@ -81,7 +85,9 @@ class MumpsSolver final : public DirectSolver {
   }
   void solve(std::span<double> b) override {
     const double t0 = now();
-    if (static_cast<int>(b.size()) != id_.n) throw std::logic_error("mumps: rhs size mismatch");
+    if (static_cast<int>(b.size()) != id_.n)
+      throw std::logic_error("mumps: a right-hand side of " + std::to_string(b.size()) +
+                             " entries for a system of " + std::to_string(id_.n));
     id_.nrhs = 1;
     id_.lrhs = id_.n;
     id_.rhs = b.data();
@@ -163,6 +169,9 @@ class UmfpackSolver final : public DirectSolver {
   }
   void solve(std::span<double> b) override {
     const double t0 = now();
+    if (static_cast<Eigen::Index>(b.size()) != full_.rows())
+      throw std::logic_error("umfpack: a right-hand side of " + std::to_string(b.size()) +
+                             " entries for a system of " + std::to_string(full_.rows()));
     Eigen::Map<Eigen::VectorXd> bb(b.data(), static_cast<Eigen::Index>(b.size()));
     Eigen::VectorXd x = lu_.solve(bb);
     bb = x;

@@ -166,7 +166,9 @@ enum Command : char { kAnalyze = 'a', kFactorize = 'f', kReduce = 'r', kExpand =
 
 void full_write(int fd, char c) {
   while (write(fd, &c, 1) != 1)
-    if (errno != EINTR) throw std::runtime_error("domain split: lost the worker process (write)");
+    if (errno != EINTR)
+      throw std::runtime_error(std::string("domain split: lost the worker process (write: ") +
+                               std::strerror(errno) + ")");
 }
 char full_read(int fd) {
   char c = 0;
@@ -304,7 +306,9 @@ class DomainSplitSolver final : public DirectSolver {
       return;
     }
     if (A.nnz() != static_cast<std::int64_t>(n_entries_[0] + n_entries_[1]))
-      throw std::logic_error("mumps-split: factorize with a pattern that was not analysed");
+      throw std::logic_error("mumps-split: factorize with a pattern that was not analysed (" +
+                             std::to_string(A.nnz()) + " entries, analysed " +
+                             std::to_string(n_entries_[0] + n_entries_[1]) + ")");
     scatter_values(A);
     auto* h = header();
     full_write(cmd_[1], kFactorize);
@@ -337,7 +341,9 @@ class DomainSplitSolver final : public DirectSolver {
       ++stats_.solves;
       return;
     }
-    if (static_cast<int>(b.size()) != n_) throw std::logic_error("mumps-split: rhs size mismatch");
+    if (static_cast<int>(b.size()) != n_)
+      throw std::logic_error("mumps-split: a right-hand side of " + std::to_string(b.size()) +
+                             " entries for a system of " + std::to_string(n_));
     auto* h = header();
     double* rhs1 = at<double>(base_, h->off_rhs);
     double* red1 = at<double>(base_, h->off_red);
@@ -456,12 +462,14 @@ class DomainSplitSolver final : public DirectSolver {
   void grow(std::size_t need) {
     const std::size_t bytes = std::max(need + need / 4, std::size_t{1} << 20);
     if (ftruncate(mem_fd_, static_cast<off_t>(bytes)) != 0)
-      throw std::runtime_error("domain split: cannot size the shared memory");
+      throw std::runtime_error("domain split: cannot size the shared memory to " + std::to_string(bytes) +
+                               " bytes: " + std::strerror(errno));
     if (base_) munmap(base_, mapped_);
     base_ = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, mem_fd_, 0);
     if (base_ == MAP_FAILED) {
       base_ = nullptr;
-      throw std::runtime_error("domain split: cannot map the shared memory");
+      throw std::runtime_error("domain split: cannot map " + std::to_string(bytes) +
+                               " bytes of shared memory: " + std::strerror(errno));
     }
     mapped_ = bytes;
   }
@@ -469,12 +477,13 @@ class DomainSplitSolver final : public DirectSolver {
   void start_worker() {
     if (pid_ > 0) return;
     mem_fd_ = memfd_create("moldfill-split", MFD_CLOEXEC);
-    if (mem_fd_ < 0) throw std::runtime_error("domain split: memfd_create failed");
+    if (mem_fd_ < 0)
+      throw std::runtime_error(std::string("domain split: memfd_create failed: ") + std::strerror(errno));
     if (pipe2(cmd_, O_CLOEXEC) != 0 || pipe2(ack_, O_CLOEXEC) != 0)
-      throw std::runtime_error("domain split: pipe failed");
+      throw std::runtime_error(std::string("domain split: pipe failed: ") + std::strerror(errno));
     std::fflush(nullptr);
     pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("domain split: fork failed");
+    if (pid_ < 0) throw std::runtime_error(std::string("domain split: fork failed: ") + std::strerror(errno));
     if (pid_ == 0) {
       close(cmd_[1]), close(ack_[0]);
       worker_main(cmd_[0], ack_[1], mem_fd_);

@@ -89,7 +89,9 @@ void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
                             const VelocityConstraints& bc) {
   const int n_el = grid_.n_elements();
   if (static_cast<int>(eta_q.size()) != n_quad * n_el)
-    throw std::invalid_argument("assemble: eta_q must hold 9 values per element");
+    throw std::invalid_argument(
+        fmt::format("assemble: eta_q holds {} values, {} expected (9 per element, {} elements)", eta_q.size(),
+                    n_quad * n_el, n_el));
   A_.set_zero();
   std::fill(rhs_.begin(), rhs_.end(), 0.0);
 
@@ -419,7 +421,10 @@ std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_
                                                     RigidRings* rings, std::span<const double> x) {
   const bool with_rings = rings && !rings->empty();
   if (static_cast<int>(x.size()) != n_total_ || with_rings != !xi_.empty())
-    throw std::logic_error("frozen_correction: the system changed since the factorization");
+    throw std::logic_error(fmt::format(
+        "frozen_correction: the system changed since the factorization ({} unknowns given, {} factorized; "
+        "rings {} now, {} then)",
+        x.size(), n_total_, with_rings ? "present" : "absent", xi_.empty() ? "absent" : "present"));
   const double t0 = now();
   std::vector<double> r(n_total_);
   fluid_residual(eta_q, f, bc, x, r);
@@ -467,7 +472,9 @@ void StokesSystem::fluid_residual(std::span<const double> eta_q, const BodyForce
                                   std::span<double> r) const {
   const int n_el = grid_.n_elements(), n_u = n_velocity_dofs();
   if (static_cast<int>(eta_q.size()) != n_quad * n_el)
-    throw std::invalid_argument("fluid_residual: eta_q must hold 9 values per element");
+    throw std::invalid_argument(
+        fmt::format("fluid_residual: eta_q holds {} values, {} expected (9 per element, {} elements)",
+                    eta_q.size(), n_quad * n_el, n_el));
   std::fill(r.begin(), r.begin() + n_dofs_, 0.0);
   const double detJ = 0.25 * grid_.hx() * grid_.hy();
   const double area = grid_.hx() * grid_.hy();

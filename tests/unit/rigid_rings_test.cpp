@@ -1,0 +1,169 @@
+// Rigid rings (src/stokes/RigidRings.*) on their own: the rank rule (a well-resolved ring is kept
+// whole, a duplicated point is dropped, points outside the domain are inactive), the rows a ring
+// adds to the Stokes system (the fluid moves with a prescribed ring at its points) and the loads
+// (drag against a towed ring, torque against a turning one, none on a free ring).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../common/test_util.h"
+#include "stokes/RigidRings.h"
+#include "stokes/StokesSystem.h"
+
+using namespace moldfill;
+using stokes::BcType;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// One ring of m points at radius R about (x, y); prescribed velocity (U, V, ω) unless free.
+void add_ring(stokes::RigidRings& rr, double x, double y, double R, int m, bool free,
+              std::array<double, 3> velocity = {0, 0, 0}) {
+  stokes::Ring r;
+  r.id = static_cast<int>(rr.rings.size());
+  r.free = free;
+  if (!free) r.velocity = velocity;
+  r.first_point = static_cast<int>(rr.points.size());
+  r.n_points = m;
+  for (int k = 0; k < m; ++k) {
+    stokes::RingPoint p;
+    p.rx = R * std::cos(2 * pi * k / m), p.ry = R * std::sin(2 * pi * k / m);
+    p.x = x + p.rx, p.y = y + p.ry;
+    p.particle = r.id;
+    rr.points.push_back(p);
+  }
+  rr.rings.push_back(r);
+}
+
+int n_active(const stokes::RigidRings& rr) {
+  int n = 0;
+  for (const auto& p : rr.points) n += p.active;
+  return n;
+}
+
+// A closed box [0, 2] × [0, 1], 20 × 10 elements, walls no-slip except a lid moving at `lid`.
+struct Box {
+  mesh::Grid grid{20, 10, 2.0, 1.0};
+  stokes::VelocityConstraints bc;
+  explicit Box(double lid = 0) {
+    stokes::Boundaries b;
+    b.bottom = b.left = b.right = test::side(BcType::no_slip);
+    b.top = test::side(BcType::velocity, {lid, 0});
+    bc = stokes::make_constraints(grid, b, stokes::DryWalls::traction_free, {});
+  }
+  // the rank rule, then one Newtonian (η = 1) solve with the rings
+  stokes::FlowSolution solve(stokes::RigidRings& rr) const {
+    stokes::drop_redundant_points(grid, bc, rr);
+    stokes::StokesSystem sys(grid, linalg::Backend::mumps);
+    const std::vector<double> eta(stokes::n_quad * grid.n_elements(), 1.0);
+    stokes::SolveTimes t;
+    return sys.solve(eta, {}, bc, t, &rr);
+  }
+};
+
+}  // namespace
+
+TEST(RigidRings, RankRuleKeepsAWellResolvedRingWhole) {
+  Box box;
+  stokes::RigidRings rr;
+  add_ring(rr, 1.0, 0.5, 0.3, 16, true);
+  stokes::drop_redundant_points(box.grid, box.bc, rr);
+  EXPECT_EQ(rr.dropped_points, 0);
+  EXPECT_EQ(rr.points_outside, 0);
+  EXPECT_EQ(n_active(rr), 16);
+}
+
+// A point given twice makes its element's rows dependent: the rule drops it — the copy and the
+// original tie on the crowding key, and ties go together (mirror-image set-ups stay mirror
+// images) — and nothing else.
+TEST(RigidRings, RankRuleDropsADuplicatedPoint) {
+  Box box;
+  stokes::RigidRings rr;
+  add_ring(rr, 1.0, 0.5, 0.3, 16, true);
+  rr.points.push_back(rr.points[5]);
+  rr.rings[0].n_points = 17;
+  stokes::drop_redundant_points(box.grid, box.bc, rr);
+  EXPECT_FALSE(rr.points[5].active && rr.points[16].active) << "both copies kept";
+  EXPECT_EQ(rr.dropped_points, 17 - n_active(rr));
+  for (int k = 0; k < 16; ++k)
+    if (k != 5) {
+      EXPECT_TRUE(rr.points[k].active) << "point " << k << " dropped";
+    }
+}
+
+TEST(RigidRings, PointsOutsideTheDomainAreInactiveAndCounted) {
+  Box box;
+  stokes::RigidRings rr;
+  add_ring(rr, 1.0, 0.9, 0.2, 16, false);  // reaches y = 1.1: points 2..6 (sin > 0.5) outside
+  stokes::drop_redundant_points(box.grid, box.bc, rr);
+  int outside = 0;
+  for (const auto& p : rr.points)
+    if (p.y > 1.0) {
+      ++outside;
+      EXPECT_FALSE(p.active);
+    }
+  EXPECT_GT(outside, 0);
+  EXPECT_EQ(rr.points_outside, outside);
+}
+
+// The constraint rows: at every active point the fluid moves with the ring, U + ω k × r.
+TEST(RigidRings, FluidMovesWithAPrescribedRingAtItsPoints) {
+  Box box(1.0);
+  stokes::RigidRings rr;
+  const std::array<double, 3> w = {0.3, -0.1, 0.5};
+  add_ring(rr, 0.8, 0.45, 0.25, 16, false, w);
+  const auto flow = box.solve(rr);
+  ASSERT_EQ(n_active(rr), 16);
+  for (const auto& p : rr.points) {
+    const auto v = stokes::evaluate(box.grid, flow, p.x, p.y);
+    EXPECT_NEAR(v.u, w[0] - w[2] * p.ry, 1e-10);
+    EXPECT_NEAR(v.v, w[1] + w[2] * p.rx, 1e-10);
+  }
+}
+
+// A ring towed at +U through fluid at rest feels F_x < 0; by the symmetry of the box about the
+// ring's centre lines, F_y and the torque vanish. A ring turning at +ω feels a torque < 0.
+TEST(RigidRings, LoadsOpposeAPrescribedMotion) {
+  Box box;
+  {
+    stokes::RigidRings rr;
+    add_ring(rr, 1.0, 0.5, 0.2, 16, false, {1, 0, 0});
+    box.solve(rr);
+    const auto& F = rr.rings[0].load;
+    EXPECT_LT(F[0], -1.0);
+    EXPECT_LT(std::abs(F[1]), 1e-8 * std::abs(F[0]));
+    EXPECT_LT(std::abs(F[2]), 1e-8 * std::abs(F[0]));
+  }
+  {
+    stokes::RigidRings rr;
+    add_ring(rr, 1.0, 0.5, 0.2, 16, false, {0, 0, 1});
+    box.solve(rr);
+    const auto& F = rr.rings[0].load;
+    EXPECT_LT(F[2], -0.01);
+    EXPECT_LT(std::hypot(F[0], F[1]), 1e-8 * std::abs(F[2]));
+  }
+}
+
+// A free ring without external load: its rows Σλ = 0, Σ r × λ = 0 leave no load; it moves with the
+// lid-driven flow (to the right in the upper half).
+TEST(RigidRings, FreeRingCarriesNoLoadAndMovesWithTheFlow) {
+  Box box(1.0);
+  stokes::RigidRings rr;
+  add_ring(rr, 1.0, 0.7, 0.15, 12, true);
+  box.solve(rr);
+  const auto& r = rr.rings[0];
+  EXPECT_LT(std::abs(r.load[0]) + std::abs(r.load[1]) + std::abs(r.load[2]), 1e-10);
+  EXPECT_GT(r.velocity[0], 0.05);
+  EXPECT_LT(r.velocity[0], 1.0);
+}
+
+TEST(RigidRings, PointsKeptAloneByTheClusterRule) {
+  const mesh::Grid grid(20, 10, 2.0, 1.0);
+  std::vector<std::array<double, 2>> offsets;
+  for (int k = 0; k < 8; ++k)
+    offsets.push_back({0.2 * std::cos(2 * pi * k / 8), 0.2 * std::sin(2 * pi * k / 8)});
+  EXPECT_EQ(stokes::points_kept_alone(grid, offsets), 8);
+  for (auto& o : offsets) o[0] *= 10, o[1] *= 10;  // radius 2: does not fit in a height of 1
+  EXPECT_EQ(stokes::points_kept_alone(grid, offsets), -1);
+}
