@@ -12,11 +12,11 @@ namespace moldfill::concentration {
 
 using mesh::Side;
 
-BoundaryInflow filling_inflow() {
-  return {[](Side side, double) { return side == Side::left ? 1.0 : 0.0; }, Side::left};
-}
 BoundaryInflow uniform_inflow(double value) {
-  return {[value](Side, double) { return value; }, std::nullopt};
+  return {[value](Side, double) { return value; }};
+}
+BoundaryInflow side_inflow(std::array<double, 4> per_side) {
+  return {[per_side](Side side, double) { return per_side[static_cast<int>(side)]; }};
 }
 
 namespace {
@@ -54,8 +54,8 @@ const Tables& tables() {
 }  // namespace
 
 DgAdvection::DgAdvection(const mesh::Grid& grid)
-    : phi1(4 * grid.n_elements()),
-      phi2(4 * grid.n_elements()),
+    : stage1(4 * grid.n_elements()),
+      stage2(4 * grid.n_elements()),
       k(4 * grid.n_elements()),
       grid_(grid),
       V_(grid.n_elements()) {
@@ -66,6 +66,15 @@ DgAdvection::DgAdvection(const mesh::Grid& grid)
 
   const int nx = grid.nx(), ny = grid.ny();
   const bool per = grid.periodic_x();
+  auto add_edge = [&](Edge& E) {
+    if (E.m < 0 || E.p < 0) {
+      E.boundary = static_cast<int>(boundary_.size());
+      BoundaryEdge B;
+      B.side = E.vertical ? (E.m < 0 ? Side::left : Side::right) : (E.m < 0 ? Side::bottom : Side::top);
+      boundary_.push_back(B);
+    }
+    edges_.push_back(E);
+  };
   // Vertical edges: column I = 0..nx between (I−1, j) and (I, j); horizontal: row J between
   // (i, J−1) and (i, J).
   for (int j = 0; j < ny; ++j)
@@ -76,7 +85,7 @@ DgAdvection::DgAdvection(const mesh::Grid& grid)
       E.p = I < nx ? grid.element(I, j) : (per ? grid.element(0, j) : -1);
       E.lm = {1, 3};
       E.lp = {0, 2};
-      edges_.push_back(E);
+      add_edge(E);
     }
   for (int J = 0; J <= ny; ++J)
     for (int i = 0; i < nx; ++i) {
@@ -86,19 +95,17 @@ DgAdvection::DgAdvection(const mesh::Grid& grid)
       E.p = J < ny ? grid.element(i, J) : -1;
       E.lm = {2, 3};
       E.lp = {0, 1};
-      edges_.push_back(E);
+      add_edge(E);
     }
 }
 
-void DgAdvection::set_velocity(const stokes::FlowSolution& flow, const BoundaryInflow& inflow) {
+void DgAdvection::set_velocity(std::span<const double> velocity) {
   const auto& T = tables();
   const double hx = grid_.hx(), hy = grid_.hy(), J = 0.25 * hx * hy;
-  if (flow.velocity.size() != 2 * static_cast<size_t>(grid_.n_q2_nodes()))
-    throw std::invalid_argument("concentration: velocity has " + std::to_string(flow.velocity.size()) +
+  if (velocity.size() != 2 * static_cast<size_t>(grid_.n_q2_nodes()))
+    throw std::invalid_argument("transport: velocity has " + std::to_string(velocity.size()) +
                                 " values, the grid needs " + std::to_string(2 * grid_.n_q2_nodes()));
-  if (!inflow.phi_ext) throw std::invalid_argument("concentration: BoundaryInflow without phi_ext");
-  inlet_ = inflow.inlet;
-  const auto& U = flow.velocity;
+  const auto U = velocity;
   double rate = 0;
   auto track = [&](double u, double v) { rate = std::max(rate, std::abs(u) / hx + std::abs(v) / hy); };
 
@@ -133,16 +140,12 @@ void DgAdvection::set_velocity(const stokes::FlowSolution& flow, const BoundaryI
     const int local = (E.vertical ? 0 : 1) + (E.m >= 0 ? 0 : 2);
     const auto nodes = grid_.element_q2_nodes(e);
     const double len = E.vertical ? hy : hx;
-    const bool boundary = E.m < 0 || E.p < 0;
-    Side side{};
-    if (boundary)
-      side = E.vertical ? (E.m < 0 ? Side::left : Side::right) : (E.m < 0 ? Side::bottom : Side::top);
+    BoundaryEdge* B = E.boundary >= 0 ? &boundary_[E.boundary] : nullptr;
     // Position of the edge start along its side's coordinate.
     const auto c0 = grid_.element_center(e);
     const double s0 = E.vertical ? c0[1] - 0.5 * hy : c0[0] - 0.5 * hx;
     for (auto* M : {&E.P, &E.N})
       for (auto& row : *M) row[0] = row[1] = 0;
-    E.ext[0] = E.ext[1] = 0;
     for (int q = 0; q < n_g; ++q) {
       double u = 0, v = 0;
       for (int a = 0; a < 9; ++a) {
@@ -158,37 +161,60 @@ void DgAdvection::set_velocity(const stokes::FlowSolution& flow, const BoundaryI
           E.P[a][b] += up * l[a] * l[b];
           E.N[a][b] += dn * l[a] * l[b];
         }
-      if (boundary) {
-        const double phi_ext = inflow.phi_ext(side, s0 + 0.5 * len * (1 + T.s[q]));
-        for (int a = 0; a < 2; ++a) E.ext[a] += (E.m < 0 ? up : dn) * l[a] * phi_ext;
+      if (B) {
+        B->s[q] = s0 + 0.5 * len * (1 + T.s[q]);
+        for (int a = 0; a < 2; ++a) B->w[q][a] = (E.m < 0 ? up : dn) * l[a];
       }
     }
   }
   cfl_rate_ = rate;
+  ++velocity_version_;
 }
 
-void DgAdvection::rhs(std::span<const double> phi, std::span<double> L, SideFluxes* flux) const {
+InflowFlux DgAdvection::inflow_flux(const BoundaryInflow& inflow) const {
+  if (velocity_version_ < 0) throw std::logic_error("transport: inflow_flux before set_velocity");
+  if (!inflow.value) throw std::invalid_argument("transport: BoundaryInflow without a value function");
+  InflowFlux r;
+  r.velocity_version = velocity_version_;
+  r.edge.assign(boundary_.size(), {0.0, 0.0});
+  for (size_t b = 0; b < boundary_.size(); ++b) {
+    const auto& B = boundary_[b];
+    for (int q = 0; q < n_g; ++q) {
+      const double f_ext = inflow.value(B.side, B.s[q]);
+      for (int a = 0; a < 2; ++a) r.edge[b][a] += B.w[q][a] * f_ext;
+    }
+  }
+  return r;
+}
+
+void DgAdvection::rhs(std::span<const double> field, const InflowFlux& inflow, std::span<double> L,
+                      SideFluxes* flux) const {
   const int n_el = grid_.n_elements();
-  if (phi.size() != static_cast<size_t>(4 * n_el) || L.size() != phi.size())
-    throw std::invalid_argument("concentration: phi has " + std::to_string(phi.size()) +
-                                " values, the grid needs " + std::to_string(4 * n_el));
-  // r = ∫ φ u·∇w (volume) − ∮ F̂ w (edges), then L = M⁻¹ r per element.
+  if (field.size() != static_cast<size_t>(4 * n_el) || L.size() != field.size())
+    throw std::invalid_argument("transport: the field has " + std::to_string(field.size()) + " values (L " +
+                                std::to_string(L.size()) + "), the grid needs " + std::to_string(4 * n_el));
+  if (inflow.velocity_version != velocity_version_ || inflow.edge.size() != boundary_.size())
+    throw std::invalid_argument("transport: the InflowFlux was made for another velocity (version " +
+                                std::to_string(inflow.velocity_version) + ", now " +
+                                std::to_string(velocity_version_) + ")");
+  // r = ∫ f u·∇w (volume) − ∮ F̂ w (edges), then L = M⁻¹ r per element.
   for (int e = 0; e < n_el; ++e) {
     const auto& V = V_[e];
-    const double* f = &phi[4 * e];
+    const double* f = &field[4 * e];
     for (int k1 = 0; k1 < 4; ++k1)
       L[4 * e + k1] = V[4 * k1] * f[0] + V[4 * k1 + 1] * f[1] + V[4 * k1 + 2] * f[2] + V[4 * k1 + 3] * f[3];
   }
   for (const auto& E : edges_) {
-    // F[a] = ∫ (u·n) φ↑ ℓa: the P part takes φ from m, the N part from p (or φ_ext outside).
-    double F[2], Fm[2] = {E.ext[0], E.ext[1]}, Fp[2] = {E.ext[0], E.ext[1]};
+    // F[a] = ∫ (u·n) f↑ ℓa: the P part takes f from m, the N part from p (or f_ext outside).
+    const std::array<double, 2> ext = E.boundary >= 0 ? inflow.edge[E.boundary] : std::array<double, 2>{};
+    double F[2], Fm[2] = {ext[0], ext[1]}, Fp[2] = {ext[0], ext[1]};
     if (E.m >= 0) {
-      const double a0 = phi[4 * E.m + E.lm[0]], a1 = phi[4 * E.m + E.lm[1]];
+      const double a0 = field[4 * E.m + E.lm[0]], a1 = field[4 * E.m + E.lm[1]];
       Fm[0] = E.P[0][0] * a0 + E.P[0][1] * a1;
       Fm[1] = E.P[1][0] * a0 + E.P[1][1] * a1;
     }
     if (E.p >= 0) {
-      const double b0 = phi[4 * E.p + E.lp[0]], b1 = phi[4 * E.p + E.lp[1]];
+      const double b0 = field[4 * E.p + E.lp[0]], b1 = field[4 * E.p + E.lp[1]];
       Fp[0] = E.N[0][0] * b0 + E.N[0][1] * b1;
       Fp[1] = E.N[1][0] * b0 + E.N[1][1] * b1;
     }

@@ -1,23 +1,27 @@
-// Pseudo-concentration transport, SPEC §1–2:
+// Transport of a scalar field f by the frozen Q2 velocity of the step (the pseudo-concentration φ
+// of docs/method.md; any other transported field, e.g. a temperature, uses the same operator):
 //
-//   ∂φ/∂t + ∇·(u φ) = 0        φ: Q1disc per element, u: the frozen Q2 velocity of the step.
+//   ∂f/∂t + ∇·(u f) = 0        f: Q1disc per element, u: the frozen Q2 velocity of the step.
 //
 // Discontinuous Galerkin, conservative form, upwind flux. On each element K and test w ∈ Q1(K):
 //
-//   ∫_K w ∂φ/∂t = ∫_K φ u·∇w − ∮_∂K F̂ w,    F̂ = (u·n) φ↑,  φ↑ = φ_K if u·n > 0 else φ_neighbour,
+//   ∫_K w ∂f/∂t = ∫_K f u·∇w − ∮_∂K F̂ w,    F̂ = (u·n) f↑,  f↑ = f_K if u·n > 0 else f_neighbour,
 //
-// with φ_neighbour = φ_ext(side, s) on an inflow boundary (1 on the inlet, 0 elsewhere: SPEC §1).
-// Summed over all elements with w = 1 the interior fluxes cancel, so d/dt ∫φ = −∮_∂Ω F̂ exactly:
-// the fluid volume changes only by the boundary fluxes, whatever ∇·u_h.
+// with f_neighbour = f_ext(side, s) on an inflow boundary, given per field by the caller (for φ: 1
+// on the inlet, 0 elsewhere). Summed over all elements with w = 1 the interior fluxes
+// cancel, so d/dt ∫f = −∮_∂Ω F̂ exactly: the field's total changes only by the boundary fluxes,
+// whatever ∇·u_h.
 //
-// Quadrature (Gauss 3 per direction, volume and edges): the volume integrand φ u ∂w/∂x has degree
-// 1+2+0 = 3 in x and 1+2+1 = 4 in y, the edge integrand (u·n) φ w degree 2+1+1 = 4; 3-point Gauss is
+// Quadrature (Gauss 3 per direction, volume and edges): the volume integrand f u ∂w/∂x has degree
+// 1+2+0 = 3 in x and 1+2+1 = 4 in y, the edge integrand (u·n) f w degree 2+1+1 = 4; 3-point Gauss is
 // exact to degree 5, so every integral is exact and the discrete operator is the exact Galerkin one.
 // (The upwind switch is applied per edge quadrature point, the only non-polynomial ingredient.)
 //
-// Since u is frozen, L(φ) = M⁻¹ r(φ) is linear in φ: set_velocity() builds, once per step, the 4×4
-// volume matrix of each element and the 2×2 upwind matrices of each edge, which the three RK stages
-// then apply. The element mass matrix is the same on the regular grid and inverted in closed form:
+// Since u is frozen, L(f) = M⁻¹ r(f) is affine in f: set_velocity() builds, once per step, the 4×4
+// volume matrix of each element and the 2×2 upwind matrices of each edge, shared by every field;
+// inflow_flux() turns one field's inflow values into the constant part (an InflowFlux), and the
+// three RK stages then apply both. The element mass matrix is the same on the regular grid and
+// inverted in closed form:
 // M = (hx hy/36) A⊗A with A = [[2,1],[1,2]]  ⇒  M⁻¹ = 4/(hx hy) B⊗B with B = [[2,−1],[−1,2]].
 #pragma once
 
@@ -28,27 +32,40 @@
 #include <vector>
 
 #include "mesh/Grid.h"
-#include "stokes/Solution.h"
 
 namespace moldfill::concentration {
 
-/// φ on the inflow parts of the domain boundary. s is the side's coordinate (x on bottom/top, y on
-/// left/right). `inlet` is the side whose flux is the filling flow rate: it is left out of
-/// fluid_lost (SPEC §1). Left/right are never asked with periodic_x.
+/// A field's value outside the domain on the inflow parts of the boundary: f_ext = value(side, s),
+/// s the side's coordinate (x on bottom/top, y on left/right). Left/right are never asked with
+/// periodic_x.
 struct BoundaryInflow {
-  std::function<double(mesh::Side side, double s)> phi_ext;
-  std::optional<mesh::Side> inlet;
+  std::function<double(mesh::Side side, double s)> value;
 };
-/// The filling problem: φ_ext = 1 on the inlet x = 0, 0 on any other inflow boundary.
-BoundaryInflow filling_inflow();
-/// φ_ext = value on every boundary, no inlet.
+/// f_ext = value on every boundary.
 BoundaryInflow uniform_inflow(double value);
+/// f_ext = per_side[side] (indexed by mesh::Side), constant along each side.
+BoundaryInflow side_inflow(std::array<double, 4> per_side);
 
-/// Boundary fluxes per side (indexed by mesh::Side): in = ∫ φ_ext |u·n| where u·n < 0 (outward n),
-/// out = ∫ φ u·n where u·n > 0. Rates in rhs(), time integrals in a StepResult.
+/// The inflow part of one field for the velocity frozen by DgAdvection::set_velocity: the
+/// ∫ (u·n)^± ℓa f_ext of every boundary edge (DgAdvection::inflow_flux). Valid until the next
+/// set_velocity; rhs() refuses a stale one.
+struct InflowFlux {
+  std::vector<std::array<double, 2>> edge;  // per boundary edge, in DgAdvection's order
+  long velocity_version = -1;
+};
+
+/// Boundary fluxes of a field per side (indexed by mesh::Side): in = ∫ f_ext |u·n| where u·n < 0
+/// (outward n), out = ∫ f u·n where u·n > 0. Rates in rhs(), time integrals in a StepResult.
 struct SideFluxes {
   std::array<double, 4> in{}, out{};
   double net_in() const { return in[0] + in[1] + in[2] + in[3] - out[0] - out[1] - out[2] - out[3]; }
+  /// Σ out over every side but `skip` (for φ with skip = the inlet: the step's fluid_lost).
+  double out_except(std::optional<mesh::Side> skip) const {
+    double sum = 0;
+    for (int s = 0; s < 4; ++s)
+      if (!skip || s != static_cast<int>(*skip)) sum += out[s];
+    return sum;
+  }
 };
 
 class DgAdvection {
@@ -62,39 +79,53 @@ class DgAdvection {
   explicit DgAdvection(const mesh::Grid& grid);
 
   /// Freeze u for the step: velocity at all quadrature points → element and edge matrices.
-  void set_velocity(const stokes::FlowSolution& flow, const BoundaryInflow& inflow);
-  /// dφ/dt = L(φ) for the frozen velocity. Adds the boundary flux rates to *flux when given.
-  /// @param[in] phi  4 values per element, phi[4e + k] (k as in fe::Q1)
+  /// @param velocity  the Q2 velocity, u at node n at [2n], v at [2n + 1] (n a Grid Q2 node index)
+  void set_velocity(std::span<const double> velocity);
+  /// One field's inflow data for the frozen velocity (call after set_velocity).
+  InflowFlux inflow_flux(const BoundaryInflow& inflow) const;
+  /// df/dt = L(f) for the frozen velocity and the field's inflow. Adds the boundary flux rates to
+  /// *flux when given.
+  /// @param[in] f    4 values per element, f[4e + k] (k as in fe::Q1)
   /// @param[out] L   same layout
-  void rhs(std::span<const double> phi, std::span<double> L, SideFluxes* flux = nullptr) const;
+  void rhs(std::span<const double> f, const InflowFlux& inflow, std::span<double> L,
+           SideFluxes* flux = nullptr) const;
 
   /// max over the quadrature points of |u|/hx + |v|/hy.
   double cfl_rate() const { return cfl_rate_; }
   /// C / (3 cfl_rate) with C = cfl_factor (infinite for u = 0).
   double stable_dt() const;
   const mesh::Grid& grid() const { return grid_; }
-  std::optional<mesh::Side> inlet() const { return inlet_; }
   int n_dofs() const { return 4 * grid_.n_elements(); }
 
-  /// RK3 stage storage, sized once (no allocation in the time loop).
-  std::vector<double> phi1, phi2, k;
+  /// RK3 stage storage, sized once (no allocation in the time loop), shared by the fields that are
+  /// advanced one after the other with this velocity.
+  std::vector<double> stage1, stage2, k;
 
  private:
+  static constexpr int n_edge_points = 3;  // Gauss points per edge
   // Edge with normal n = +x (vertical) or +y (horizontal), from element m to element p; −1 marks
   // the outside. lm/lp: the local Q1 nodes of m/p on the edge, ordered along the edge.
   struct Edge {
     int m = -1, p = -1;
     std::array<int, 2> lm{}, lp{};
     bool vertical = true;
+    int boundary = -1;                  // index into boundary_ on the domain boundary
     double P[2][2] = {}, N[2][2] = {};  // ∫ (u·n)⁺ ℓa ℓb, ∫ (u·n)⁻ ℓa ℓb
-    double ext[2] = {};                 // boundary: ∫ (u·n)^± ℓa φ_ext of the missing side
+  };
+  // A boundary edge's inflow quadrature: f_ext is asked at (side, s[q]); w[q][a] is the weight of
+  // f_ext(s[q]) in ∫ (u·n)^± ℓa f_ext, the sign part of the missing (outside) neighbour.
+  struct BoundaryEdge {
+    mesh::Side side{};
+    double s[n_edge_points] = {};
+    double w[n_edge_points][2] = {};
   };
   mesh::Grid grid_;
   std::array<double, 16> Minv_{};
-  std::vector<std::array<double, 16>> V_;  // ∫_K φ_l u·∇w_k, V[4k + l]
+  std::vector<std::array<double, 16>> V_;  // ∫_K f_l u·∇w_k, V[4k + l]
   std::vector<Edge> edges_;
+  std::vector<BoundaryEdge> boundary_;
   double cfl_rate_ = 0;
-  std::optional<mesh::Side> inlet_;
+  long velocity_version_ = -1;  // counts set_velocity calls (-1: none yet)
 };
 
 }  // namespace moldfill::concentration

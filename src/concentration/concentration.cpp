@@ -7,16 +7,19 @@
 
 namespace moldfill::concentration {
 
-void rk3_step(DgAdvection& op, std::span<double> phi, double dt, SideFluxes* flux) {
-  std::span<double> phi1(op.phi1), phi2(op.phi2), k(op.k);
-  const size_t n = phi.size();
+void rk3_step(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt, SideFluxes* flux) {
+  std::span<double> f1(op.stage1), f2(op.stage2), k(op.k);
+  const size_t n = f.size();
+  if (n != f1.size())
+    throw std::invalid_argument("transport: the field has " + std::to_string(n) + " values, the grid needs " +
+                                std::to_string(f1.size()));
   SideFluxes rate[3];
-  op.rhs(phi, k, &rate[0]);
-  for (size_t i = 0; i < n; ++i) phi1[i] = phi[i] + dt * k[i];
-  op.rhs(phi1, k, &rate[1]);
-  for (size_t i = 0; i < n; ++i) phi2[i] = 0.75 * phi[i] + 0.25 * (phi1[i] + dt * k[i]);
-  op.rhs(phi2, k, &rate[2]);
-  for (size_t i = 0; i < n; ++i) phi[i] = (1.0 / 3) * phi[i] + (2.0 / 3) * (phi2[i] + dt * k[i]);
+  op.rhs(f, inflow, k, &rate[0]);
+  for (size_t i = 0; i < n; ++i) f1[i] = f[i] + dt * k[i];
+  op.rhs(f1, inflow, k, &rate[1]);
+  for (size_t i = 0; i < n; ++i) f2[i] = 0.75 * f[i] + 0.25 * (f1[i] + dt * k[i]);
+  op.rhs(f2, inflow, k, &rate[2]);
+  for (size_t i = 0; i < n; ++i) f[i] = (1.0 / 3) * f[i] + (2.0 / 3) * (f2[i] + dt * k[i]);
   if (!flux) return;
   constexpr double b[3] = {1.0 / 6, 1.0 / 6, 2.0 / 3};
   for (int s = 0; s < 4; ++s)
@@ -26,17 +29,15 @@ void rk3_step(DgAdvection& op, std::span<double> phi, double dt, SideFluxes* flu
     }
 }
 
-StepResult advance_concentration(DgAdvection& op, std::span<double> phi, double dt) {
+StepResult advance_field(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt) {
   if (!(dt > 0) || !std::isfinite(dt))
-    throw std::invalid_argument("concentration: time step must be > 0, got " + std::to_string(dt));
+    throw std::invalid_argument("transport: time step must be > 0, got " + std::to_string(dt));
   StepResult r;
   r.dt_stable = op.stable_dt();
   // The 1e-12 keeps dt = 5 dt_stable (up to round-off) at 5 substeps, not 6.
   if (dt > r.dt_stable) r.n_substeps = static_cast<int>(std::ceil(dt / r.dt_stable * (1 - 1e-12)));
   const double h = dt / r.n_substeps;
-  for (int n = 0; n < r.n_substeps; ++n) rk3_step(op, phi, h, &r.flux);
-  for (int s = 0; s < 4; ++s)
-    if (!op.inlet() || s != static_cast<int>(*op.inlet())) r.fluid_lost += r.flux.out[s];
+  for (int n = 0; n < r.n_substeps; ++n) rk3_step(op, inflow, f, h, &r.flux);
   return r;
 }
 

@@ -1,14 +1,17 @@
-// Time stepping of φ (SPEC §2 step 2) and the flow-front diagnostics (SPEC §5, front.csv).
+// Time stepping of a transported field f (φ in step 2 of docs/method.md, and any other field
+// advected by the same velocity) and the flow-front diagnostics of φ (front.csv).
 //
-// SSP/TVD-RK3 of Shu & Osher (1988) on dφ/dt = L(φ), L from DgAdvection (u frozen):
+// SSP/TVD-RK3 of Shu & Osher (1988) on df/dt = L(f), L from DgAdvection (u frozen) with the
+// field's own InflowFlux:
 //
-//   φ¹     = φⁿ + Δt L(φⁿ)
-//   φ²     = 3/4 φⁿ + 1/4 (φ¹ + Δt L(φ¹))
-//   φⁿ⁺¹   = 1/3 φⁿ + 2/3 (φ² + Δt L(φ²))
+//   f¹     = fⁿ + Δt L(fⁿ)
+//   f²     = 3/4 fⁿ + 1/4 (f¹ + Δt L(f¹))
+//   fⁿ⁺¹   = 1/3 fⁿ + 2/3 (f² + Δt L(f²))
 //
 // i.e. the Butcher tableau  c = (0, 1, 1/2),  a21 = 1, a31 = a32 = 1/4,  b = (1/6, 1/6, 2/3).
-// Boundary fluxes are integrated with the same b, so, L being linear and conservative,
-// ∫φⁿ⁺¹ − ∫φⁿ = Σ_sides (in − out) holds to round-off.
+// Boundary fluxes are integrated with the same b, so, L being affine and conservative,
+// ∫fⁿ⁺¹ − ∫fⁿ = Σ_sides (in − out) holds to round-off. What the fluxes mean (φ's fluid_lost: the
+// outflow of every side but the inlet, SideFluxes::out_except) is the caller's bookkeeping.
 #pragma once
 
 #include <span>
@@ -23,16 +26,17 @@ struct StepResult {
   int n_substeps = 1;
   double dt_stable = 0;  ///< the CFL-limited Δt of the frozen velocity
   SideFluxes flux;       ///< time integrals over the step, per side
-  /// ∫∫ φ u·n over u·n > 0 on every side but the inlet (SPEC §1 fluid_lost) over the step.
-  double fluid_lost = 0;
 };
 
-/// One TVD-RK3 step of size dt, no CFL check; adds the time-integrated fluxes to *flux.
-void rk3_step(DgAdvection& op, std::span<double> phi, double dt, SideFluxes* flux = nullptr);
+/// One TVD-RK3 step of size dt, no CFL check; adds the time-integrated fluxes to *flux. Uses op's
+/// stage storage (fields sharing op are advanced one after the other).
+void rk3_step(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt,
+              SideFluxes* flux = nullptr);
 
-/// Advance φ by dt with the velocity frozen in op: n_sub = ⌈dt / dt_stable⌉ equal RK3 substeps.
-/// @param[in,out] phi  4 values per element
-StepResult advance_concentration(DgAdvection& op, std::span<double> phi, double dt);
+/// Advance a field by dt with the velocity frozen in op and its inflow data:
+/// n_sub = ⌈dt / dt_stable⌉ equal RK3 substeps.
+/// @param[in,out] f  4 values per element
+StepResult advance_field(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt);
 
 /// φ = 1 for x < fill_length, 0 elsewhere, L2-projected on Q1disc (exact in uncut elements).
 /// @note In the element cut at x = c, t = (c − x₀)/hx, the projection is φ = 4t − 3t² on its left

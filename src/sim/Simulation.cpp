@@ -30,7 +30,9 @@ Simulation::Simulation(const Case& c)
     state_.phi = concentration::project_initial_fill(grid_, c.filling->fill_length());
     state_.wetted.assign(grid_.n_q2_nodes(), 0);
     dg_ = std::make_unique<concentration::DgAdvection>(grid_);
-    inflow_ = concentration::filling_inflow();
+    std::array<double, 4> phi_ext{};  // φ_ext = 1 on the inlet x = 0, 0 on any other inflow boundary
+    phi_ext[static_cast<int>(mesh::Side::left)] = 1;
+    inflow_ = concentration::side_inflow(phi_ext);
     const double d = c.filling->buffer_length;
     for (int I = 0; I < grid_.n_q2_cols(); ++I) {
       if (grid_.q2_node_position(I, 0)[0] < d - 1e-12 * c.length) continue;
@@ -325,9 +327,9 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
     }
     if (dg_) {  // 2
       const double tc = now();
-      dg_->set_velocity(state_.flow, inflow_);
-      const auto r = concentration::advance_concentration(*dg_, state_.phi, dt);
-      state_.fluid_lost += r.fluid_lost;
+      dg_->set_velocity(state_.flow.velocity);
+      const auto r = concentration::advance_field(*dg_, dg_->inflow_flux(inflow_), state_.phi, dt);
+      state_.fluid_lost += r.flux.out_except(mesh::Side::left);  // the inlet's inflow is Q, not lost
       st.concentration_substeps = r.n_substeps;
       state_.totals.max_concentration_substeps =
           std::max(state_.totals.max_concentration_substeps, r.n_substeps);

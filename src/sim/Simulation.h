@@ -66,7 +66,7 @@ class Simulation {
   int n_steps_ = 0, output_every_ = 0;
   stokes::StokesSystem stokes_;
   std::unique_ptr<concentration::DgAdvection> dg_;
-  concentration::BoundaryInflow inflow_;
+  concentration::BoundaryInflow inflow_;       // φ's inflow values
   std::vector<int> bottom_nodes_, top_nodes_;  // Q2 wall-row nodes with x >= d (mold walls)
   int inject_every_ = 0, checkpoint_every_ = 0;
   std::function<bool()> stop_request_;

@@ -13,21 +13,27 @@ namespace {
 
 using moldfill::mesh::Grid;
 using moldfill::mesh::Side;
-using moldfill::stokes::FlowSolution;
 namespace conc = moldfill::concentration;
+using Velocity = std::vector<double>;  // Q2 nodal velocity, u at [2n], v at [2n + 1]
 
 /// Q2 interpolant of an analytic velocity field.
-FlowSolution interpolate(const Grid& g, const std::function<std::array<double, 2>(double, double)>& u) {
-  FlowSolution s;
-  s.velocity.assign(2 * g.n_q2_nodes(), 0.0);
+Velocity interpolate(const Grid& g, const std::function<std::array<double, 2>(double, double)>& u) {
+  Velocity s(2 * g.n_q2_nodes(), 0.0);
   for (int J = 0; J < g.n_q2_rows(); ++J)
     for (int I = 0; I < g.n_q2_cols(); ++I) {
       const auto x = g.q2_node_position(I, J);
       const auto v = u(x[0], x[1]);
-      s.velocity[2 * g.q2_node(I, J)] = v[0];
-      s.velocity[2 * g.q2_node(I, J) + 1] = v[1];
+      s[2 * g.q2_node(I, J)] = v[0];
+      s[2 * g.q2_node(I, J) + 1] = v[1];
     }
   return s;
+}
+
+/// The filling problem's φ inflow: 1 on the inlet x = 0, 0 on any other inflow boundary.
+conc::BoundaryInflow filling() {
+  std::array<double, 4> v{};
+  v[static_cast<int>(Side::left)] = 1;
+  return conc::side_inflow(v);
 }
 
 /// Q1disc nodal interpolant of a function.
@@ -53,22 +59,21 @@ TEST(Concentration, LinearFieldIsAdvectedExactly) {
   const auto phi_exact = [](double x, double y) { return 1 + 2 * x - 3 * y; };
   conc::DgAdvection op(g);
   conc::BoundaryInflow inflow{[&](Side side, double s) {
-                                switch (side) {
-                                  case Side::left:
-                                    return phi_exact(0, s);
-                                  case Side::right:
-                                    return phi_exact(2, s);
-                                  case Side::bottom:
-                                    return phi_exact(s, 0);
-                                  default:
-                                    return phi_exact(s, 1);
-                                }
-                              },
-                              std::nullopt};
-  op.set_velocity(interpolate(g, [](double, double) { return std::array<double, 2>{0.7, -0.4}; }), inflow);
+    switch (side) {
+      case Side::left:
+        return phi_exact(0, s);
+      case Side::right:
+        return phi_exact(2, s);
+      case Side::bottom:
+        return phi_exact(s, 0);
+      default:
+        return phi_exact(s, 1);
+    }
+  }};
+  op.set_velocity(interpolate(g, [](double, double) { return std::array<double, 2>{0.7, -0.4}; }));
   const auto phi = nodal(g, phi_exact);
   std::vector<double> L(phi.size());
-  op.rhs(phi, L);
+  op.rhs(phi, op.inflow_flux(inflow), L);
   EXPECT_LT(max_abs_diff(L, -(0.7 * 2 + 0.4 * 3)), 1e-12);
 }
 
@@ -84,11 +89,52 @@ TEST(Concentration, ConstantIsPreservedByTranslationAndRotation) {
            [](double x, double y) {
              return std::array<double, 2>{-(y - 0.7), x - 1.1};
            }}) {
-    op.set_velocity(interpolate(g, u), conc::uniform_inflow(1.0));
+    op.set_velocity(interpolate(g, u));
+    const auto in = op.inflow_flux(conc::uniform_inflow(1.0));
     std::vector<double> phi(op.n_dofs(), 1.0);
-    for (int n = 0; n < 20; ++n) conc::advance_concentration(op, phi, 0.05);
+    for (int n = 0; n < 20; ++n) conc::advance_field(op, in, phi, 0.05);
     EXPECT_LT(max_abs_diff(phi, 1.0), 1e-13);
   }
+}
+
+TEST(Concentration, SecondFieldSharesTheOperatorWithItsOwnInflow) {
+  // One frozen velocity, two fields advanced one after the other with the same operator and stage
+  // storage: φ with the filling inflow (1 on the inlet, 0 elsewhere) and θ ≡ 0.7 with inflow 0.7
+  // (and 99 on the outflow sides, where no inflow value may enter). u = (1 − (y − ½)/2, 0.3 + x/2)
+  // is linear and divergence-free, so θ stays 0.7 to round-off and its inflow per side is exact.
+  const Grid g(16, 10, 2.0, 1.0);
+  conc::DgAdvection op(g), op_phi(g);
+  const auto u = interpolate(g, [](double x, double y) {
+    return std::array<double, 2>{1 - 0.5 * (y - 0.5), 0.3 + 0.5 * x};
+  });
+  op.set_velocity(u);
+  op_phi.set_velocity(u);
+  std::array<double, 4> theta_ext{};
+  theta_ext[static_cast<int>(Side::left)] = theta_ext[static_cast<int>(Side::bottom)] = 0.7;
+  theta_ext[static_cast<int>(Side::right)] = theta_ext[static_cast<int>(Side::top)] = 99;
+  const auto in_phi = op.inflow_flux(filling()), in_theta = op.inflow_flux(conc::side_inflow(theta_ext));
+  auto phi = conc::project_initial_fill(g, 0.5), phi_alone = phi;
+  std::vector<double> theta(op.n_dofs(), 0.7);
+  const double dt = 0.05, q_left = 1.0, q_bottom = 1.6;  // ∫ u·n over the inflow sides
+  for (int n = 0; n < 30; ++n) {
+    const auto rp = conc::advance_field(op, in_phi, phi, dt);
+    const auto rt = conc::advance_field(op, in_theta, theta, dt);
+    conc::advance_field(op_phi, op_phi.inflow_flux(filling()), phi_alone, dt);
+    ASSERT_EQ(phi, phi_alone) << "step " << n;  // θ's stages leave φ's step untouched, bit for bit
+    EXPECT_NEAR(rt.flux.in[static_cast<int>(Side::left)], 0.7 * q_left * dt, 1e-14);
+    EXPECT_NEAR(rt.flux.in[static_cast<int>(Side::bottom)], 0.7 * q_bottom * dt, 1e-14);
+    EXPECT_EQ(rt.flux.in[static_cast<int>(Side::right)], 0.0);
+    EXPECT_EQ(rt.flux.in[static_cast<int>(Side::top)], 0.0);
+    EXPECT_NEAR(rt.flux.net_in(), 0.0, 1e-14);
+    EXPECT_NEAR(rp.flux.in[static_cast<int>(Side::left)], q_left * dt, 1e-14);
+    EXPECT_EQ(rp.flux.in[static_cast<int>(Side::bottom)], 0.0);
+  }
+  EXPECT_LT(max_abs_diff(theta, 0.7), 1e-13);
+  EXPECT_GT(max_abs_diff(phi, 0.0), 0.5);  // φ did move
+  // An InflowFlux belongs to the velocity it was made for.
+  op.set_velocity(u);
+  std::vector<double> L(op.n_dofs());
+  EXPECT_THROW(op.rhs(theta, in_theta, L), std::invalid_argument);
 }
 
 TEST(Concentration, RippleOfConstantUnderQ2InterpolatedCellularFlow) {
@@ -98,14 +144,12 @@ TEST(Concentration, RippleOfConstantUnderQ2InterpolatedCellularFlow) {
   for (const int n : {8, 16, 32}) {
     const Grid g(n, n, 1.0, 1.0);
     conc::DgAdvection op(g);
-    op.set_velocity(interpolate(g,
-                                [](double x, double y) {
-                                  return std::array<double, 2>{std::sin(M_PI * x) * std::cos(M_PI * y),
-                                                               -std::cos(M_PI * x) * std::sin(M_PI * y)};
-                                }),
-                    conc::uniform_inflow(1.0));
+    op.set_velocity(interpolate(g, [](double x, double y) {
+      return std::array<double, 2>{std::sin(M_PI * x) * std::cos(M_PI * y),
+                                   -std::cos(M_PI * x) * std::sin(M_PI * y)};
+    }));
     std::vector<double> phi(op.n_dofs(), 1.0);
-    conc::advance_concentration(op, phi, 0.5);
+    conc::advance_field(op, op.inflow_flux(conc::uniform_inflow(1.0)), phi, 0.5);
     ripple.push_back(max_abs_diff(phi, 1.0));
   }
   std::printf("ripple max|phi-1| at t=0.5, h=1/8,1/16,1/32: %.3e %.3e %.3e\n", ripple[0], ripple[1],
@@ -120,20 +164,21 @@ TEST(Concentration, VolumeChangesExactlyByBoundaryFluxes) {
   const Grid g(12, 7, 3.0, 1.0);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> d(-1, 1);
-  FlowSolution flow = interpolate(g, [](double x, double y) {
+  Velocity flow = interpolate(g, [](double x, double y) {
     return std::array<double, 2>{1 + 0.5 * std::sin(3 * y), 0.8 * std::cos(2 * x)};
   });
-  for (auto& v : flow.velocity) v += 0.3 * d(rng);
+  for (auto& v : flow) v += 0.3 * d(rng);
   conc::DgAdvection op(g);
-  op.set_velocity(flow, conc::filling_inflow());
+  op.set_velocity(flow);
+  const auto in = op.inflow_flux(filling());
   auto phi = conc::project_initial_fill(g, 1.3);
   for (auto& f : phi) f += 0.1 * d(rng);
   for (int n = 0; n < 30; ++n) {
     const double v0 = conc::fluid_volume(g, phi);
-    const auto r = conc::advance_concentration(op, phi, 0.02);
+    const auto r = conc::advance_field(op, in, phi, 0.02);
     const double v1 = conc::fluid_volume(g, phi);
     EXPECT_NEAR(v1 - v0, r.flux.net_in(), 1e-13 * v0);
-    EXPECT_DOUBLE_EQ(r.fluid_lost, r.flux.out[0] + r.flux.out[1] + r.flux.out[2]);  // all but left
+    EXPECT_EQ(r.flux.out_except(Side::left), r.flux.out[0] + r.flux.out[1] + r.flux.out[2]);  // all but left
     EXPECT_GT(r.flux.in[3], 0);
     EXPECT_EQ(r.flux.in[0] + r.flux.in[1] + r.flux.in[2], 0.0);  // φ_ext = 0 off the inlet
   }
@@ -144,17 +189,14 @@ TEST(Concentration, FillingVolumeIsInitialPlusQtMinusLost) {
   // before the front reaches x = 4 (t = 3), afterwards V → 4 and all the inflow is lost.
   const Grid g(40, 5, 4.0, 1.0);
   conc::DgAdvection op(g);
-  op.set_velocity(interpolate(g,
-                              [](double, double) {
-                                return std::array<double, 2>{1.0, 0.0};
-                              }),
-                  conc::filling_inflow());
+  op.set_velocity(interpolate(g, [](double, double) { return std::array<double, 2>{1.0, 0.0}; }));
+  const auto in = op.inflow_flux(filling());
   auto phi = conc::project_initial_fill(g, 1.0);
   EXPECT_NEAR(conc::fluid_volume(g, phi), 1.0, 1e-15);
   double lost = 0, t = 0;
   for (int n = 0; n < 200; ++n) {
-    const auto r = conc::advance_concentration(op, phi, 0.025);
-    lost += r.fluid_lost;
+    const auto r = conc::advance_field(op, in, phi, 0.025);
+    lost += r.flux.out_except(Side::left);
     t += 0.025;
     EXPECT_NEAR(conc::fluid_volume(g, phi), 1 + t - lost, 1e-12);
     if (t < 2) {  // front ≥ 1 from the outlet: only the unlimited scheme's tail leaves
@@ -168,11 +210,12 @@ TEST(Concentration, FillingVolumeIsInitialPlusQtMinusLost) {
 /// stability polynomial 1 + z + z²/2 + z³/6.
 double spectral_dt_limit(conc::DgAdvection& op) {
   const int n = op.n_dofs();
+  const auto in = op.inflow_flux(conc::uniform_inflow(0.0));
   Eigen::MatrixXd A(n, n);
   std::vector<double> e(n, 0.0), L(n);
   for (int c = 0; c < n; ++c) {
     e[c] = 1;
-    op.rhs(e, L);
+    op.rhs(e, in, L);
     for (int r = 0; r < n; ++r) A(r, c) = L[r];
     e[c] = 0;
   }
@@ -211,7 +254,7 @@ TEST(Concentration, CflFactorIsBelowTheMeasuredStabilityLimit) {
                              }}}) {
     const Grid g(10, 10, 1.0, 1.0, f.periodic);
     conc::DgAdvection op(g);
-    op.set_velocity(interpolate(g, f.u), conc::uniform_inflow(0.0));
+    op.set_velocity(interpolate(g, f.u));
     const double C = spectral_dt_limit(op) * 3 * op.cfl_rate();
     std::printf("spectral CFL limit C (%s): %.4f\n", f.name, C);
     EXPECT_GT(C, 1.15 * conc::DgAdvection::cfl_factor) << f.name;
@@ -222,16 +265,17 @@ TEST(Concentration, CflFactorIsBelowTheMeasuredStabilityLimit) {
 }
 
 /// max|φ| after n_steps plain RK3 steps of factor × stable_dt (no substepping) from a noisy field.
-double run_at(double factor, const Grid& g, const FlowSolution& flow, int n_steps) {
+double run_at(double factor, const Grid& g, const Velocity& flow, int n_steps) {
   conc::DgAdvection op(g);
-  op.set_velocity(flow, conc::uniform_inflow(0.0));
+  op.set_velocity(flow);
+  const auto in = op.inflow_flux(conc::uniform_inflow(0.0));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> d(-1, 1);
   std::vector<double> phi(op.n_dofs());
   for (auto& f : phi) f = d(rng);
   const double dt = factor * op.stable_dt();
   for (int n = 0; n < n_steps; ++n) {
-    conc::rk3_step(op, phi, dt);
+    conc::rk3_step(op, in, phi, dt);
     if (!(max_abs_diff(phi, 0) < 1e6)) return INFINITY;
   }
   return max_abs_diff(phi, 0);
@@ -260,20 +304,21 @@ TEST(Concentration, SubsteppingKeepsFiveTimesTheLimitStable) {
     return std::array<double, 2>{1.0 + 4 * y * (1 - y), 0.0};
   });
   conc::DgAdvection op(g);
-  op.set_velocity(flow, conc::filling_inflow());
+  op.set_velocity(flow);
+  const auto in = op.inflow_flux(filling());
   const double dt = 5 * op.stable_dt();
   auto phi = conc::project_initial_fill(g, 0.5), phi_raw = phi;
   for (int n = 0; n < 60; ++n) {
-    const auto r = conc::advance_concentration(op, phi, dt);
+    const auto r = conc::advance_field(op, in, phi, dt);
     ASSERT_EQ(r.n_substeps, 5);
-    conc::rk3_step(op, phi_raw, dt);  // the same step without substepping
+    conc::rk3_step(op, in, phi_raw, dt);  // the same step without substepping
   }
   const auto [lo, hi] = conc::phi_range(phi);
   EXPECT_GT(lo, -0.3);
   EXPECT_LT(hi, 1.3);
   EXPECT_GT(max_abs_diff(phi_raw, 0), 1e3);  // the unsplit step does blow up
-  EXPECT_EQ(conc::advance_concentration(op, phi, 0.5 * op.stable_dt()).n_substeps, 1);
-  EXPECT_EQ(conc::advance_concentration(op, phi, 1.01 * op.stable_dt()).n_substeps, 2);
+  EXPECT_EQ(conc::advance_field(op, in, phi, 0.5 * op.stable_dt()).n_substeps, 1);
+  EXPECT_EQ(conc::advance_field(op, in, phi, 1.01 * op.stable_dt()).n_substeps, 2);
 }
 
 TEST(Concentration, InitialFillIsVolumeExact) {

@@ -14,7 +14,6 @@
 namespace {
 
 using moldfill::mesh::Grid;
-using moldfill::stokes::FlowSolution;
 namespace conc = moldfill::concentration;
 
 constexpr double r0 = 0.5, T = M_PI / 2;
@@ -32,16 +31,17 @@ double exact(double x, double y, double t) {
 struct Problem {
   Grid g;
   conc::DgAdvection op;
+  conc::InflowFlux inflow;
   explicit Problem(int n) : g(n, n, 2.0, 2.0), op(g) {
-    FlowSolution s;
-    s.velocity.assign(2 * g.n_q2_nodes(), 0.0);
+    std::vector<double> s(2 * g.n_q2_nodes(), 0.0);
     for (int J = 0; J < g.n_q2_rows(); ++J)
       for (int I = 0; I < g.n_q2_cols(); ++I) {
         const auto x = g.q2_node_position(I, J);
-        s.velocity[2 * g.q2_node(I, J)] = -(x[1] - 1);
-        s.velocity[2 * g.q2_node(I, J) + 1] = x[0] - 1;
+        s[2 * g.q2_node(I, J)] = -(x[1] - 1);
+        s[2 * g.q2_node(I, J) + 1] = x[0] - 1;
       }
-    op.set_velocity(s, conc::uniform_inflow(0.0));
+    op.set_velocity(s);
+    inflow = op.inflow_flux(conc::uniform_inflow(0.0));
   }
   /// L2 projection of φ(·, t), 4×4 Gauss per element.
   std::vector<double> project(double t) const {
@@ -85,7 +85,7 @@ struct Problem {
   std::vector<double> run(int n_steps) {
     auto phi = project(0);
     for (int n = 0; n < n_steps; ++n)
-      EXPECT_EQ(conc::advance_concentration(op, phi, T / n_steps).n_substeps, 1);
+      EXPECT_EQ(conc::advance_field(op, inflow, phi, T / n_steps).n_substeps, 1);
     return phi;
   }
 };
