@@ -272,6 +272,8 @@ int run_case(const sim::Case& c, const RunOptions& options) {
     for (const char* table : {"particles.csv", "front.csv", "probes.csv"})
       io::drop_csv_rows_from((fs::path(outdir) / table).string(), 0, cut);
     io::drop_csv_rows_from((fs::path(outdir) / "log.csv").string(), 1, cut);  // step,t,...
+    for (const char* series : {"fields.pvd", "particles.pvd"})                // and their files from t on
+      io::PvdCollection((fs::path(outdir) / series).string(), true).drop_from(cut);
     sim = std::make_unique<sim::Simulation>(c, std::move(ck.state));
   } else {
     outdir = options.outdir.empty() ? "out/" + c.name : options.outdir;

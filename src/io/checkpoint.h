@@ -71,7 +71,8 @@ std::vector<CheckpointFile> list_checkpoints(const std::string& dir);
 std::string resolve_checkpoint_path(const std::string& arg);
 
 /// Writes OUTDIR/checkpoints/checkpoint_<step>.h5 whenever the simulation calls on_checkpoint (at
-/// the checkpoint times of the case, and once more when a run is stopped by a signal). Keeps the
+/// the checkpoint times of the case, at the start of the last step, so that a finished run can be
+/// continued to a later end, and once more when a run is stopped by a signal). Keeps the
 /// newest `keep` checkpoints, and removes those of a later step than the one just written (left
 /// by an earlier continuation of the same run, which this one redoes). Prints nothing.
 class CheckpointWriter : public sim::Observer {

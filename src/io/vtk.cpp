@@ -1,5 +1,6 @@
 #include "io/vtk.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstdio>
@@ -257,6 +258,20 @@ void PvdCollection::add(double t, const std::string& file) {
   std::erase_if(entries_, [&](const Entry& en) { return en.file == file || en.t > t; });
   entries_.push_back({t, file});
   write();
+}
+
+void PvdCollection::drop_from(double threshold) {
+  const auto n = entries_.size();
+  const auto dir = std::filesystem::path(path_).parent_path();
+  std::erase_if(entries_, [&](const Entry& en) {
+    if (en.t < threshold) return false;
+    const std::filesystem::path f(en.file);
+    std::error_code ec;  // a file already gone is no error; only files below the .pvd's directory
+    if (f.is_relative() && std::find(f.begin(), f.end(), "..") == f.end())
+      std::filesystem::remove(dir / f, ec);
+    return true;
+  });
+  if (entries_.size() != n) write();
 }
 
 void PvdCollection::write() const {

@@ -70,6 +70,9 @@ class PvdCollection {
   /// Adds (or replaces, same file name) an entry, drops entries with a later time, and rewrites
   /// the .pvd through a temporary file renamed into place, so the file is always valid.
   void add(double t, const std::string& file);
+  /// Drops the entries with t >= threshold and deletes their files (a restart redoes them);
+  /// rewrites the .pvd if anything was dropped.
+  void drop_from(double threshold);
   const std::vector<Entry>& entries() const { return entries_; }
 
  private:

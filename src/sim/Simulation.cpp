@@ -302,11 +302,16 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       return;
     }
     // Checkpoint at the start of the step; every reuse of solver state across steps starts anew
-    // here, so a restarted run equals an uninterrupted one bit for bit (SPEC §2).
+    // here, so a restarted run equals an uninterrupted one bit for bit (SPEC §2). The last step's
+    // start is checkpointed too (without the reset: a longer run has none there), so that a
+    // finished run continues to a later end; its continuation's fresh solver state gives the
+    // same bits as the reused one (docs/decisions.md, "Continuing a finished run").
     if (checkpoint_every_ > 0 && n % checkpoint_every_ == 0 && n < n_steps_) {
       stokes_.reset_reuse();
       if (n != first)
         for (auto* o : observers) o->on_checkpoint(state_);
+    } else if (checkpoint_every_ > 0 && n == n_steps_ && n != first) {
+      for (auto* o : observers) o->on_checkpoint(state_);
     }
     StepStats st;
     st.step = n;

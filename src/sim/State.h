@@ -87,7 +87,8 @@ class Observer {
   virtual ~Observer() = default;
   /// Called once before the first step.
   virtual void on_start(const State&) {}
-  /// Called at checkpoint times, at the start of a step (before stage 0): the state to restart from.
+  /// Called at checkpoint times and at the start of the last step, at the start of a step (before
+  /// stage 0): the state to restart from.
   virtual void on_checkpoint(const State&) {}
   /// Called at every output time with a consistent state (φ^n, X^n, u^n at t^n).
   virtual void on_output(const State&) {}

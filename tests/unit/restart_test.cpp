@@ -247,6 +247,71 @@ TEST_F(RestartTest, ContinuesAFinishedRunWithALaterEnd) {
   expect_same_run_files(reference_, dir);
 }
 
+TEST_F(RestartTest, ContinuesAFinishedRunFromItsLastStep) {
+  // A run ends at t = 0.35, neither a checkpoint time (0.2, 0.4) nor an output time (every 0.1):
+  // its last step is checkpointed, so a longer run continues from t = 0.35, not from 0.2, and
+  // equals the uninterrupted run to 0.6 (whose outputs have no row at 0.35).
+  const fs::path dir = root_ / "ended_early", log = root_ / "ended_early.log";
+  fs::remove_all(dir);
+  ASSERT_EQ(
+      run_binary({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=0.35", "--quiet"}, log),
+      0)
+      << read_text(log);
+  const std::string latest = (dir / "checkpoints" / "latest").string();
+  EXPECT_EQ(io::read_checkpoint(io::resolve_checkpoint_path(latest)).state.step, 35);
+  ASSERT_EQ(
+      run_binary({"run", case_file_.string(), "--restart", latest, "--set", "time.end=0.6", "--quiet"}, log),
+      0)
+      << read_text(log);
+  EXPECT_EQ(nlohmann::json::parse(read_text(dir / "summary.json"))["resumed_at_step"], 35);
+  expect_same_run_files(reference_, dir);
+  // the fields written at t = 0.35 are gone with their .pvd entry
+  auto names = [](const fs::path& d) {
+    std::vector<std::string> v;
+    for (const auto& f : fs::directory_iterator(d)) v.push_back(f.path().filename().string());
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  EXPECT_EQ(names(dir / "fields"), names(reference_ / "fields"));
+}
+
+// Without particles the solver's symbolic analysis is reused from step to step (and made anew at
+// checkpoint times); a run continued from t = 0.35 starts with a fresh one where the uninterrupted
+// run still reuses that of t = 0.2: the tables must not tell. Shear-thinning (the Picard loop
+// reuses its first factorization within a step), one process and the two-process solver.
+TEST_F(RestartTest, ContinuationFromALastStepIsByteExactWithSolverReuse) {
+  const fs::path neat = root_ / "neat.yaml";
+  std::ofstream(neat) << R"(name: neat
+domain: {length: 4, height: 1}
+mesh: {nx: 40, ny: 8}
+fluid: {model: carreau-yasuda, eta0: 1, eta_inf: 0.2, lambda: 1.6, n: 0.2, a: 1.25}
+filling: {inlet_velocity: 1, buffer_length: 1}
+time: {dt: 0.01, end: 0.6}
+output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]]}
+)";
+  for (const std::string threads : {"1", "2"}) {
+    const std::vector<std::string> env = {"MOLDFILL_SPLIT_MIN=100"};  // split this small mesh with 2
+    const fs::path ref = root_ / ("neat_whole_" + threads), dir = root_ / ("neat_continued_" + threads);
+    const fs::path log = root_ / ("neat_" + threads + ".log");
+    fs::remove_all(ref), fs::remove_all(dir);
+    ASSERT_EQ(
+        run_binary({"run", neat.string(), "-o", ref.string(), "--quiet", "--threads", threads}, log, env), 0)
+        << read_text(log);
+    ASSERT_EQ(run_binary({"run", neat.string(), "-o", dir.string(), "--set", "time.end=0.35", "--quiet",
+                          "--threads", threads},
+                         log, env),
+              0)
+        << read_text(log);
+    ASSERT_EQ(run_binary({"run", neat.string(), "--restart", (dir / "checkpoints" / "latest").string(),
+                          "--set", "time.end=0.6", "--quiet", "--threads", threads},
+                         log, env),
+              0)
+        << read_text(log);
+    EXPECT_EQ(nlohmann::json::parse(read_text(dir / "summary.json"))["resumed_at_step"], 35) << threads;
+    expect_same_run_files(ref, dir);
+  }
+}
+
 /// Waits for a file to appear; false after timeout_s.
 bool wait_for_file(const fs::path& p, double timeout_s) {
   const auto t0 = std::chrono::steady_clock::now();
