@@ -1,0 +1,203 @@
+// Benchmark: today's moldfill against the body-fitted references of tests/reference/bodyfitted
+// (references.json, FreeFem++ Taylor–Hood P2/P1; README.md there). Not part of ctest.
+//   build/near_wall [references.json [nx ny]]        (default mesh 40 x 40, the paper's h = 0.025)
+// The periodic Couette cell [0, 1]² (x periodic, bottom no-slip, top at (1, 0)), one steady
+// solve per configuration, collocation points M = 16 (the paper) and 8 (one per element crossed):
+//   (a) a free disk of R = 0.025 next to the bottom wall, gaps 2, 1, 0.5, 0.25, 0.1 R, and at
+//       mid-height: relative errors of U and ω;
+//   (b) two free disks on the compressional axis, gaps 0.5, 0.25, 0.1 R: relative velocity along
+//       and across the line of centres, spins;
+//   (c) a disk turned at ω = 1 at the centre, walls at rest: torque at R = h and R = 2h (the mesh
+//       and its double);
+//   (d) 30 free disks: the wall-stress increment (τ − 1) and the errors of the free motions.
+// The top-wall stress τ is the dissipation ∫ 2 D(u):D(u) over the cell (viscosity 1, wall speed
+// 1, free rings do no work), which equals the discrete solution's consistent wall load; the
+// pointwise mean of ∂u/∂y on the wall is printed beside it.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fe/Elements.h"
+#include "io/case_file.h"
+#include "linalg/DirectSolver.h"
+#include "sim/Simulation.h"
+#include "stokes/Solution.h"
+
+using namespace moldfill;
+using nlohmann::json;
+
+namespace {
+
+struct Disk {
+  double x = 0, y = 0;
+  bool free = true;
+  double omega = 0;  // prescribed spin (free = false)
+};
+
+struct Result {
+  std::vector<double> u, v, omega, torque;
+  double tau_dissipation = 0, tau_gradient = 0;
+};
+
+int g_nx = 40, g_ny = 40;
+
+Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disks, bool sheared) {
+  std::string yaml = fmt::format(
+      "name: near-wall\n"
+      "domain: {{length: 1, height: 1, periodic_x: true}}\n"
+      "mesh: {{nx: {}, ny: {}}}\n"
+      "fluid: {{model: newtonian, viscosity: 1}}\n"
+      "boundaries:\n"
+      "  bottom: {{type: no_slip}}\n"
+      "  top: {}\n"
+      "particles:\n"
+      "  radius: {}\n"
+      "  collocation_points: {}\n"
+      "  list:\n",
+      nx, ny, sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}", radius, m);
+  for (const Disk& d : disks)
+    yaml += d.free ? fmt::format("    - {{x: {:.17g}, y: {:.17g}, motion: free}}\n", d.x, d.y)
+                   : fmt::format(
+                         "    - {{x: {:.17g}, y: {:.17g}, motion: prescribed, velocity: [0, 0], "
+                         "omega: {:.17g}}}\n",
+                         d.x, d.y, d.omega);
+  yaml += "time: {dt: 0.01, end: 0}\noutput: {fields: false, figures: false}\n";
+  sim::Simulation s(io::parse_case(yaml, "near_wall"));
+  s.run({});
+  const auto& P = s.state().particles;
+  Result r;
+  r.u = P.u, r.v = P.v, r.omega = P.omega, r.torque = P.torque;
+  const mesh::Grid& g = s.grid();
+  std::vector<double> xg, wg;
+  fe::gauss_legendre(3, xg, wg);
+  const double jac = 0.25 * g.hx() * g.hy();
+  for (int j = 0; j < g.ny(); ++j)
+    for (int i = 0; i < g.nx(); ++i)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          const stokes::PointValue pv = stokes::evaluate(g, s.state().flow, i, j, xg[a], xg[b]);
+          const double exy = 0.5 * (pv.dudy + pv.dvdx);
+          r.tau_dissipation +=
+              wg[a] * wg[b] * jac * 2 * (pv.dudx * pv.dudx + 2 * exy * exy + pv.dvdy * pv.dvdy);
+        }
+  for (int i = 0; i < g.nx(); ++i)
+    for (int a = 0; a < 3; ++a)
+      r.tau_gradient +=
+          0.5 * g.hx() * wg[a] * stokes::evaluate(g, s.state().flow, i, g.ny() - 1, xg[a], 1.0).dudy;
+  return r;
+}
+
+// Relative to the reference in its own direction, as in the issue: < 0 is too slow (or reversed).
+double rel(double v, double ref) { return 100 * (v - ref) / ref; }
+double val(const json& q) { return q.at("value").get<double>(); }
+
+void single_disk(const json& refs) {
+  std::printf("\n(a) free disk next to the bottom wall, R = 0.025, mesh %d x %d\n", g_nx, g_ny);
+  std::printf("%4s %7s %10s %10s %10s %8s %10s %10s %8s %9s\n", "M", "gap/R", "y", "U ref", "U", "err U %",
+              "w ref", "w", "err w %", "V");
+  std::vector<json> cases = refs.at("single_disk_wall").get<std::vector<json>>();
+  if (refs.contains("single_disk_mid")) cases.push_back(refs.at("single_disk_mid"));
+  for (int m : {16, 8})
+    for (const json& c : cases) {
+      const double R = c.at("R"), y = c.at("y"), x = c.at("x");
+      const Result r = solve(g_nx, g_ny, m, R, {{x, y}}, true);
+      const double U = val(c.at("U")), w = val(c.at("omega"));
+      const double gap = c.at("gap_over_R");
+      std::printf("%4d %7s %10.5f %10.6f %10.6f %8.1f %10.6f %10.6f %8.1f %9.1e\n", m,
+                  gap < 5 ? fmt::format("{:g}", gap).c_str() : "mid", y, U, r.u[0], rel(r.u[0], U), w,
+                  r.omega[0], rel(r.omega[0], w), r.v[0]);
+    }
+}
+
+void pair(const json& refs) {
+  std::printf("\n(b) two free disks on the compressional axis, R = 0.025, mesh %d x %d\n", g_nx, g_ny);
+  std::printf("%4s %7s %11s %11s %8s %11s %11s %8s %10s %10s %8s\n", "M", "gap/R", "along ref", "along",
+              "err %", "across ref", "across", "err %", "w ref", "w0", "err w %");
+  for (int m : {16, 8})
+    for (const json& c : refs.at("pair_compressional")) {
+      const double R = c.at("R");
+      const auto& d = c.at("disks");
+      const Result r = solve(g_nx, g_ny, m, R, {{d[0][0], d[0][1]}, {d[1][0], d[1][1]}}, true);
+      const double du = r.u[1] - r.u[0], dv = r.v[1] - r.v[0];
+      const double along = (du - dv) / std::sqrt(2.0), across = (du + dv) / std::sqrt(2.0);
+      const double a = val(c.at("rel_along")), b = val(c.at("rel_across")), w = val(c.at("omega")[0]);
+      std::printf("%4d %7.3g %11.6f %11.6f %8.1f %11.6f %11.6f %8.1f %10.6f %10.6f %8.1f\n", m,
+                  c.at("gap_over_R").get<double>(), a, along, rel(along, a), b, across, rel(across, b), w,
+                  r.omega[0], rel(r.omega[0], w));
+    }
+}
+
+void rotating(const json& refs) {
+  const json& c = refs.at("rotating_disk");
+  const double R = c.at("R"), T = val(c.at("torque"));
+  std::printf(
+      "\n(c) disk turned at omega = 1 at the centre, walls at rest, R = %g: torque ref %.7f"
+      " (unbounded -4 pi R^2 = %.7f)\n",
+      R, T, c.at("unbounded").get<double>());
+  const double T0 = c.at("unbounded");
+  std::printf("%4s %9s %7s %11s %8s %15s\n", "M", "mesh", "R/h_x", "torque", "err %", "vs unbounded %");
+  for (int k : {1, 2})
+    for (int m : {16, 8}) {
+      const Result r = solve(k * g_nx, k * g_ny, m, R, {{0.5, 0.5, false, 1.0}}, false);
+      std::printf("%4d %4dx%-4d %7.2f %11.7f %8.2f %15.2f\n", m, k * g_nx, k * g_ny, R * k * g_nx,
+                  r.torque[0], rel(r.torque[0], T), rel(r.torque[0], T0));
+    }
+}
+
+void many(const json& refs) {
+  const json& c = refs.at("many_disks");
+  const double R = c.at("R"), inc = val(c.at("wall_stress_increment"));
+  std::vector<Disk> disks;
+  for (const json& d : c.at("disks")) disks.push_back({d.at("x"), d.at("y")});
+  std::printf("\n(d) %zu free disks, R = %g, mesh %d x %d: wall-stress increment ref %.6f\n", disks.size(), R,
+              g_nx, g_ny, inc);
+  const Result r0 = solve(g_nx, g_ny, 8, R, {}, true);
+  std::printf("     particle-free: tau (dissipation) - 1 = %.1e, tau (du/dy on the wall) - 1 = %.1e\n",
+              r0.tau_dissipation - 1, r0.tau_gradient - 1);
+  std::printf("%4s %12s %8s %14s %8s %12s %12s %12s\n", "M", "tau-1 diss.", "err %", "tau-1 du/dy", "err %",
+              "rms dU,dV", "rms dw", "rms U-y ref");
+  for (int m : {16, 8}) {
+    const Result r = solve(g_nx, g_ny, m, R, disks, true);
+    double eu = 0, ew = 0, su = 0;
+    int n = 0;
+    for (const json& d : c.at("disks")) {
+      const double U = val(d.at("U")), V = val(d.at("V")), w = val(d.at("omega"));
+      eu += std::pow(r.u[n] - U, 2) + std::pow(r.v[n] - V, 2);
+      ew += std::pow(r.omega[n] - w, 2);
+      su += std::pow(U - d.at("y").get<double>(), 2) + V * V;
+      ++n;
+    }
+    std::printf("%4d %12.6f %8.1f %14.6f %8.1f %12.2e %12.2e %12.2e\n", m, r.tau_dissipation - 1,
+                rel(r.tau_dissipation - 1, inc), r.tau_gradient - 1, rel(r.tau_gradient - 1, inc),
+                std::sqrt(eu / n), std::sqrt(ew / n), std::sqrt(su / n));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string path = argc > 1 ? argv[1] : NEAR_WALL_REFERENCES;
+    if (argc > 3) g_nx = std::stoi(argv[2]), g_ny = std::stoi(argv[3]);
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read the references " + path);
+    const json refs = json::parse(in);
+    linalg::set_thread_count(1);
+    std::printf("references: %s (FreeFem++ body-fitted P2/P1); errors are (moldfill - ref) / ref\n",
+                path.c_str());
+    if (refs.contains("single_disk_wall")) single_disk(refs);
+    if (refs.contains("pair_compressional")) pair(refs);
+    if (refs.contains("rotating_disk")) rotating(refs);
+    if (refs.contains("many_disks")) many(refs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "near_wall: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
