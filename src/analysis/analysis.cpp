@@ -5,27 +5,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <set>
 #include <stdexcept>
 
-#include "io/vtk.h"
-
 namespace moldfill::analysis {
 
-namespace fs = std::filesystem;
-using io::ParticleRow;
-using io::RunData;
+using rundata::ParticleRow;
+using rundata::same_time;
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
 
 std::vector<double> ranks(const std::vector<double>& v) {
   std::vector<std::size_t> idx(v.size());
@@ -62,8 +55,6 @@ std::vector<ParticleRow> particles_at(const RunData& d, double t) {
 double wall_distance(const ParticleRow& p, double h) { return std::min(p.y, h - p.y); }
 
 std::string wall_of(const ParticleRow& p, double h) { return p.y <= h - p.y ? "bottom" : "top"; }
-
-nlohmann::json num_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 }  // namespace
 
@@ -183,6 +174,14 @@ WallOrder wall_order(const RunData& d, double t) {
     }
   }
   w.rank_corr_both = spearman(xs_all, sets_all);
+  std::map<std::string, std::vector<double>> widths;
+  for (const auto& b : w.bands)
+    if (b.n >= 3) widths[b.wall].push_back(b.width());
+  auto mean = [](const std::vector<double>& v) {
+    return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  };
+  w.mean_band_width_bottom = mean(widths["bottom"]);
+  w.mean_band_width_top = mean(widths["top"]);
   w.discordant_pairs = concordant + discordant > 0
                            ? static_cast<double>(discordant) / static_cast<double>(concordant + discordant)
                            : kNaN;
@@ -273,7 +272,7 @@ std::vector<Arrival> wall_arrivals(const RunData& d) {
   return out;
 }
 
-double lattice_value(const io::FieldSnapshot& s, const std::vector<double>& f, double x, double y) {
+double lattice_value(const FieldSnapshot& s, const std::vector<double>& f, double x, double y) {
   const double dx = s.length / (s.n_cols - 1), dy = s.height / (s.n_rows - 1);
   const double gx = std::clamp(x / dx, 0.0, s.n_cols - 1.0), gy = std::clamp(y / dy, 0.0, s.n_rows - 1.0);
   const int i = std::min(static_cast<int>(gx), s.n_cols - 2),
@@ -289,11 +288,10 @@ namespace {
 /// True when the lattice point (x, y) lies in the analysed fluid: φ ≥ 0.5, past the buffer zone,
 /// outside every particle.
 struct FluidMask {
-  const io::FieldSnapshot& s;
+  const FieldSnapshot& s;
   double buffer;
   std::vector<char> inside_particle;
-  FluidMask(const io::FieldSnapshot& snap, const io::FigureRunInfo& info)
-      : s(snap), buffer(info.buffer_length) {
+  FluidMask(const FieldSnapshot& snap, const RunInfo& info) : s(snap), buffer(info.buffer_length) {
     inside_particle.assign(static_cast<std::size_t>(s.n_points()), 0);
     const double dx = s.length / (s.n_cols - 1), dy = s.height / (s.n_rows - 1);
     for (const auto& p : s.particles) {
@@ -316,7 +314,7 @@ struct FluidMask {
 
 }  // namespace
 
-ShearStats shear_stats(const io::FieldSnapshot& s, const io::FigureRunInfo& info) {
+ShearStats shear_stats(const FieldSnapshot& s, const RunInfo& info) {
   ShearStats st;
   st.t = s.t;
   const FluidMask mask(s, info);
@@ -344,8 +342,8 @@ ShearStats shear_stats(const io::FieldSnapshot& s, const io::FigureRunInfo& info
   return st;
 }
 
-RingMaxima shear_maxima_around_particles(const io::FieldSnapshot& s, const io::FigureRunInfo& info,
-                                         double median, bool low_shear) {
+RingMaxima shear_maxima_around_particles(const FieldSnapshot& s, const RunInfo& info, double median,
+                                         bool low_shear) {
   RingMaxima rm;
   if (s.particles.empty()) return rm;
   constexpr int n = 72, kRingModes = 4;
@@ -422,101 +420,35 @@ double resolve_time(const std::vector<double>& times, std::optional<double> at) 
 
 }  // namespace
 
-nlohmann::json analyze(const RunData& d, const Options& opt) {
-  using nlohmann::json;
+std::vector<double> RingMaxima::angle_histogram_10deg() const {
+  std::vector<double> hist(36, 0.0);
+  for (const double a : angles) hist[static_cast<std::size_t>(std::min(35.0, a / 10.0))] += 1;
+  return hist;
+}
+
+RunAnalysis analyze(const RunData& d, const Options& opt) {
   const auto times = particle_times(d);
-  json j;
-  j["case_name"] = d.info.name;
-  j["label"] = d.info.label;
-  j["has_particles"] = !times.empty();
-  j["particle_radius"] = d.info.particle_radius;
-  j["definitions"] = {
-      {"near_front", "first-set particle with x >= front_x_center(t) - H"},
-      {"near_wall",
-       "particle centre within one diameter (2R) of the wall (wall order: past the buffer zone, x >= d)"},
-      {"wall_order",
-       "Spearman rank correlation of x against set number over near-wall particles "
-       "(-1: older sets further from the gate)"},
-      {"band", "x from the 10th to the 90th percentile of one set's near-wall particles"},
-      {"newer_in_core",
-       "Spearman correlation of |y - H/2| against set number per cross-section, "
-       "count-weighted mean (negative: newer sets nearer the centre line)"},
-      {"shear_rate", "nodal shear rate over fluid (phi >= 0.5), outside particles, x >= buffer length"},
-      {"maxima_angles",
-       "local maxima of the shear rate on the ring r = 1.5R around particles in low-shear "
-       "regions (mean on r = 3R below the fluid median), degrees from +x"}};
-
+  RunAnalysis r;
+  r.case_name = d.info.name;
+  r.label = d.info.label;
+  r.particle_radius = d.info.particle_radius;
   if (!times.empty()) {  // the particle findings (a run without particles has only its shear rate)
+    ParticleFindings pf;
     const double t = resolve_time(times, opt.at);
-    j["analysis_time"] = t;
-    j["last_output_time"] = times.back();
+    pf.analysis_time = t;
+    pf.last_output_time = times.back();
     // first set near the front
-    const auto nf = first_set_near_front(d);
-    json nfj = json::array();
+    pf.near_front = first_set_near_front(d);
     for (const double ft : opt.front_times) {
-      json e = {{"t", ft}};
-      const auto it =
-          std::find_if(nf.begin(), nf.end(), [&](const NearFront& n) { return same_time(n.t, ft); });
-      if (it == nf.end()) {
-        e["reached"] = false;
-      } else {
-        e["reached"] = true;
-        e["front_x_center"] = it->front_x_center;
-        e["n_first_set"] = it->n_first_set;
-        e["n_near_front"] = it->n_near;
-        e["fraction"] = it->fraction;
-      }
-      nfj.push_back(e);
+      NearFrontAt e{ft, std::nullopt};
+      const auto it = std::find_if(pf.near_front.begin(), pf.near_front.end(),
+                                   [&](const NearFront& n) { return same_time(n.t, ft); });
+      if (it != pf.near_front.end()) e.value = *it;
+      pf.near_front_at.push_back(e);
     }
-    json series = json::array();
-    for (const auto& n : nf) series.push_back({n.t, n.n_near, n.n_first_set});
-    j["first_set_near_front"] = {{"at", nfj}, {"series_t_near_total", series}};
-
-    // wall order
-    const WallOrder w = wall_order(d, t);
-    json bands = json::array();
-    std::map<std::string, std::vector<double>> widths;
-    for (const auto& b : w.bands) {
-      bands.push_back({{"set", b.set},
-                       {"wall", b.wall},
-                       {"n", b.n},
-                       {"x_min", b.x_min},
-                       {"x_p10", b.x_p10},
-                       {"x_median", b.x_median},
-                       {"x_p90", b.x_p90},
-                       {"x_max", b.x_max},
-                       {"width", b.width()}});
-      if (b.n >= 3) widths[b.wall].push_back(b.width());
-    }
-    auto mean = [](const std::vector<double>& v) {
-      return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-    };
-    j["wall_order"] = {{"t", t},
-                       {"n_near_wall", {{"bottom", w.n_bottom}, {"top", w.n_top}}},
-                       {"rank_correlation",
-                        {{"bottom", num_or_null(w.rank_corr_bottom)},
-                         {"top", num_or_null(w.rank_corr_top)},
-                         {"both", num_or_null(w.rank_corr_both)}}},
-                       {"discordant_pair_fraction", num_or_null(w.discordant_pairs)},
-                       {"n_left_out_started_near_wall", w.n_started_near_wall},
-                       {"mean_band_width",
-                        {{"bottom", num_or_null(mean(widths["bottom"]))},
-                         {"top", num_or_null(mean(widths["top"]))},
-                         {"note", "sets with at least 3 near-wall particles"}}},
-                       {"bands", bands}};
-
-    // newer in the core
-    const CoreOrder c = newer_in_core(d, t, opt.slice_width);
-    json slices = json::array();
-    for (const auto& s : c.slices)
-      slices.push_back(
-          {{"x0", s.x0}, {"x1", s.x1}, {"n", s.n}, {"rank_correlation", num_or_null(s.rank_corr)}});
-    j["newer_in_core"] = {{"t", t},
-                          {"slice_width", opt.slice_width},
-                          {"mean_rank_correlation", num_or_null(c.mean_rank_corr)},
-                          {"n_slices_used", c.n_slices_used},
-                          {"n_slices_negative", c.n_slices_negative},
-                          {"slices", slices}};
+    pf.wall_order = wall_order(d, t);
+    pf.core = newer_in_core(d, t, opt.slice_width);
+    pf.slice_width = opt.slice_width;
 
     // concentration profiles
     std::vector<double> xs = opt.profile_x;
@@ -527,16 +459,8 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
       for (const double x : {2.0, 4.0, 6.0, 8.0})
         if (x + 0.5 * opt.profile_window <= front) xs.push_back(x);
     }
-    json profiles = json::array();
-    for (const double x : xs) {
-      const Profile p = concentration_profile(d, t, x, opt.profile_window, opt.profile_bins);
-      profiles.push_back({{"x", p.x},
-                          {"window", p.window},
-                          {"n_particles", p.n_particles},
-                          {"y", p.y},
-                          {"area_fraction", p.area_fraction}});
-    }
-    j["concentration_profiles"] = {{"t", t}, {"profiles", profiles}};
+    for (const double x : xs)
+      pf.profiles.push_back(concentration_profile(d, t, x, opt.profile_window, opt.profile_bins));
 
     // wall arrivals up to the analysis time (the events file has them all)
     std::vector<Arrival> arr = wall_arrivals(d);
@@ -548,163 +472,33 @@ nlohmann::json analyze(const RunData& d, const Options& opt) {
       if (p.t <= t + 1e-9) ids_of_set[p.set].insert(p.id);
     for (const auto& a : arr)
       if (!a.started_near_wall) by_set[a.set].push_back(&a);
-    json per_set = json::array();
+    pf.arrivals.up_to_t = t;
+    pf.arrivals.n_events = static_cast<int>(arr.size());
     for (const auto& [set, ids] : ids_of_set) {
       std::vector<double> ta, xa;
       for (const auto* a : by_set[set]) ta.push_back(a->t - a->t_first), xa.push_back(a->x);
-      int started = 0;
-      for (const auto& a : arr) started += a.set == set && a.started_near_wall;
-      per_set.push_back({{"set", set},
-                         {"n_particles", ids.size()},
-                         {"n_arrived", ta.size()},
-                         {"n_started_near_wall", started},
-                         {"median_time_after_injection", num_or_null(quantile(ta, 0.5))},
-                         {"first_time_after_injection", num_or_null(quantile(ta, 0.0))},
-                         {"median_x", num_or_null(quantile(xa, 0.5))}});
+      SetArrivals s;
+      s.set = set;
+      s.n_particles = static_cast<int>(ids.size());
+      s.n_arrived = static_cast<int>(ta.size());
+      for (const auto& a : arr) s.n_started_near_wall += a.set == set && a.started_near_wall;
+      s.median_time_after_injection = quantile(ta, 0.5);
+      s.first_time_after_injection = quantile(ta, 0.0);
+      s.median_x = quantile(xa, 0.5);
+      pf.arrivals.per_set.push_back(s);
     }
-    j["wall_arrivals"] = {
-        {"up_to_t", t}, {"n_events", arr.size()}, {"per_set", per_set}, {"events_file", "wall_arrivals.csv"}};
+    r.particles = std::move(pf);
   }
 
   // shear rate
   if (d.last && d.last->n_cols >= 2 && d.last->n_rows >= 2) {
-    const ShearStats st = shear_stats(*d.last, d.info);
-    auto maxima_json = [&](bool low) {
-      const RingMaxima rm = shear_maxima_around_particles(*d.last, d.info, st.p50, low);
-      std::vector<double> hist(36, 0.0);
-      for (const double a : rm.angles) hist[static_cast<std::size_t>(std::min(35.0, a / 10.0))] += 1;
-      return json{
-          {"selection", low ? "3R-ring mean below the fluid median" : "3R-ring mean at or above the median"},
-          {"n_particles_used", rm.n_particles_used},
-          {"n_maxima", rm.n_maxima},
-          {"ring_radius", rm.ring_radius},
-          {"mean_distance_to_diagonal_deg", rm.n_maxima ? json(rm.mean_distance_to_diagonal) : json()},
-          {"fraction_within_15deg_of_diagonal", rm.n_maxima ? json(rm.fraction_within_15) : json()},
-          {"uniform_expectation", {{"mean_distance_deg", 22.5}, {"fraction_within_15deg", 1.0 / 3.0}}},
-          {"angle_histogram_10deg", hist}};
-    };
-    j["shear_rate"] = {{"t", st.t},
-                       {"n_points", st.n_points},
-                       {"mean", st.mean},
-                       {"p10", st.p10},
-                       {"p50", st.p50},
-                       {"p90", st.p90},
-                       {"p99", st.p99},
-                       {"max", st.max},
-                       {"histogram", {{"log10_edges", st.log10_edges}, {"fraction", st.fraction}}},
-                       {"maxima_around_particles", maxima_json(true)},
-                       {"maxima_around_particles_high_shear", maxima_json(false)}};
+    ShearFindings sf;
+    sf.stats = shear_stats(*d.last, d.info);
+    sf.low_shear = shear_maxima_around_particles(*d.last, d.info, sf.stats.p50, true);
+    sf.high_shear = shear_maxima_around_particles(*d.last, d.info, sf.stats.p50, false);
+    r.shear = std::move(sf);
   }
-  return j;
-}
-
-namespace {
-
-void write_arrivals_csv(const std::string& path, const std::vector<Arrival>& arr) {
-  std::string text = "id,set,t_first,t,x,y,wall,started_near_wall\n";
-  for (const auto& a : arr)
-    text += fmt::format("{},{},{},{},{:.10g},{:.10g},{},{}\n", a.id, a.set, a.t_first, a.t, a.x, a.y, a.wall,
-                        a.started_near_wall ? 1 : 0);
-  io::write_file_atomically(path, text);
-}
-
-std::string fmt_num(const nlohmann::json& v, const char* spec = "{:.3g}") {
-  return v.is_number() ? fmt::format(fmt::runtime(spec), v.get<double>()) : std::string("n/a");
-}
-
-void print_headline(const nlohmann::json& j) {
-  if (!j["has_particles"].get<bool>()) {
-    std::printf("%s (no particles)\n", j["label"].get<std::string>().c_str());
-  } else {
-    std::printf("%s (analysis at t = %g)\n", j["label"].get<std::string>().c_str(),
-                j["analysis_time"].get<double>());
-    for (const auto& e : j["first_set_near_front"]["at"]) {
-      if (e["reached"].get<bool>())
-        std::printf("  first set within H behind the front at t = %g: %d of %d\n", e["t"].get<double>(),
-                    e["n_near_front"].get<int>(), e["n_first_set"].get<int>());
-    }
-    const auto& w = j["wall_order"];
-    std::printf(
-        "  wall order (rank corr. of x with set; +1 = chronological from the gate): bottom %s, top %s, both "
-        "%s; "
-        "mean band width bottom %s, top %s\n",
-        fmt_num(w["rank_correlation"]["bottom"]).c_str(), fmt_num(w["rank_correlation"]["top"]).c_str(),
-        fmt_num(w["rank_correlation"]["both"]).c_str(), fmt_num(w["mean_band_width"]["bottom"]).c_str(),
-        fmt_num(w["mean_band_width"]["top"]).c_str());
-    std::printf("  newer in the core (rank corr. of |y - H/2| with set): %s over %d sections (%d negative)\n",
-                fmt_num(j["newer_in_core"]["mean_rank_correlation"]).c_str(),
-                j["newer_in_core"]["n_slices_used"].get<int>(),
-                j["newer_in_core"]["n_slices_negative"].get<int>());
-  }
-  if (j.contains("shear_rate")) {
-    const auto& s = j["shear_rate"];
-    std::printf("  shear rate at t = %g: mean %s, median %s, p99 %s\n", s["t"].get<double>(),
-                fmt_num(s["mean"]).c_str(), fmt_num(s["p50"]).c_str(), fmt_num(s["p99"]).c_str());
-    if (j["has_particles"].get<bool>()) {
-      const auto& m = s["maxima_around_particles"];
-      const auto& mh = s["maxima_around_particles_high_shear"];
-      std::printf(
-          "  gamma-dot maxima on r = 1.5R, mean distance to +-45/+-135 deg (uniform 22.5): low-shear "
-          "regions %s deg (%d maxima, %d particles), sheared regions %s deg (%d maxima, %d particles)\n",
-          fmt_num(m["mean_distance_to_diagonal_deg"]).c_str(), m["n_maxima"].get<int>(),
-          m["n_particles_used"].get<int>(), fmt_num(mh["mean_distance_to_diagonal_deg"]).c_str(),
-          mh["n_maxima"].get<int>(), mh["n_particles_used"].get<int>());
-    }
-  }
-}
-
-}  // namespace
-
-int analyze_command(const std::string& outdir, const std::optional<std::string>& compare,
-                    const Options& opt) {
-  std::vector<RunData> runs;
-  runs.push_back(io::load_run(outdir));
-  if (compare) runs.push_back(io::load_run(*compare));
-  std::vector<nlohmann::json> results;
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    if (k == 0 && runs[k].particles.empty())
-      throw std::invalid_argument("analyze: '" + (k ? *compare : outdir) +
-                                  "' has no particles (particles.csv missing or empty): the analysis is of "
-                                  "particle-laden filling runs (a neat run can be the --compare run)");
-    Options o = opt;
-    if (k > 0 && opt.at) {
-      // the other run may end earlier: analyse it at the same time if it has that output
-      const auto times = particle_times(runs[k]);
-      if (std::none_of(times.begin(), times.end(), [&](double t) { return same_time(t, *opt.at); }))
-        o.at.reset();
-    }
-    if (k > 0 && opt.profile_x.empty()) {
-      // the same cross-sections in both runs
-      for (const auto& p : results[0]["concentration_profiles"]["profiles"]) o.profile_x.push_back(p["x"]);
-    }
-    results.push_back(analyze(runs[k], o));
-  }
-  nlohmann::json out = results[0];
-  out["run"] = outdir;
-  if (compare) {
-    nlohmann::json c = results[1];
-    c["run"] = *compare;
-    out["compare"] = c;
-    if (results[0].contains("shear_rate") && results[1].contains("shear_rate")) {
-      const double a = results[0]["shear_rate"]["mean"], b = results[1]["shear_rate"]["mean"];
-      const double ma = results[0]["shear_rate"]["p50"], mb = results[1]["shear_rate"]["p50"];
-      out["shear_rate_ratio_to_compare"] = {{"mean", b > 0 ? nlohmann::json(a / b) : nlohmann::json()},
-                                            {"median", mb > 0 ? nlohmann::json(ma / mb) : nlohmann::json()}};
-    }
-  }
-  const fs::path dir(opt.write_to.empty() ? outdir : opt.write_to);
-  fs::create_directories(dir);
-  io::write_file_atomically((dir / "analysis.json").string(), out.dump(2) + "\n");
-  write_arrivals_csv((dir / "wall_arrivals.csv").string(), wall_arrivals(runs[0]));
-  std::vector<std::string> written = {(dir / "analysis.json").string(), (dir / "wall_arrivals.csv").string()};
-  const auto figs = draw_analysis_figures((dir / "figures").string(), runs, results);
-  written.insert(written.end(), figs.begin(), figs.end());
-  for (const auto& r : results) print_headline(r);
-  if (out.contains("shear_rate_ratio_to_compare") && out["shear_rate_ratio_to_compare"]["mean"].is_number())
-    std::printf("  shear rate mean / compare's: %.3g\n",
-                out["shear_rate_ratio_to_compare"]["mean"].get<double>());
-  for (const auto& w : written) std::printf("%s\n", w.c_str());
-  return 0;
+  return r;
 }
 
 }  // namespace moldfill::analysis

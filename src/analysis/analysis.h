@@ -1,6 +1,8 @@
-// The paper's findings in numbers (SPEC §3, `moldfill analyze OUTDIR [--compare OTHER]`), computed
-// from the files of a finished filling run (io::load_run: particles.csv, front.csv,
+// The paper's findings in numbers (`moldfill analyze OUTDIR [--compare OTHER]`, docs/method.md),
+// computed from the files of a finished filling run (rundata::load_run: particles.csv, front.csv,
 // figures/last_state.bin, summary.json) so that users get the same numbers for their own runs.
+// analyze() returns them typed (RunAnalysis); analysis.json (analysis_json) and the figures
+// (figures/analysis_figures.h) are both made from that.
 //
 // Definitions (D = 2R the particle diameter, H the gap height, d the buffer length):
 //   near the front     a first-set particle with x ≥ front_x_center(t) − H (one gap height behind
@@ -37,9 +39,13 @@
 #include <string>
 #include <vector>
 
-#include "io/figures.h"
+#include "rundata/RunData.h"
 
 namespace moldfill::analysis {
+
+using rundata::FieldSnapshot;
+using rundata::RunData;
+using rundata::RunInfo;
 
 struct Options {
   std::optional<double> at;                  ///< analysis time (default: the last output time)
@@ -67,7 +73,7 @@ struct NearFront {
   double fraction = 0;
 };
 /// At every output time of the run that has both a front row and particle rows.
-std::vector<NearFront> first_set_near_front(const io::RunData& d);
+std::vector<NearFront> first_set_near_front(const RunData& d);
 
 struct WallBand {
   int set = 0;
@@ -85,8 +91,10 @@ struct WallOrder {
   /// Fraction of pairs of near-wall particles (same wall, different sets) whose x order is against
   /// the set order (0: perfectly chronological, older nearer the gate; 0.5: no order).
   double discordant_pairs = 0;
+  /// Mean band width() along each wall over the sets with at least 3 near-wall particles (NaN: none).
+  double mean_band_width_bottom = 0, mean_band_width_top = 0;
 };
-WallOrder wall_order(const io::RunData& d, double t);
+WallOrder wall_order(const RunData& d, double t);
 
 struct CoreSlice {
   double x0 = 0, x1 = 0;
@@ -99,14 +107,14 @@ struct CoreOrder {
   double mean_rank_corr = 0;  ///< count-weighted over slices with a correlation
   int n_slices_used = 0, n_slices_negative = 0;
 };
-CoreOrder newer_in_core(const io::RunData& d, double t, double slice_width);
+CoreOrder newer_in_core(const RunData& d, double t, double slice_width);
 
 struct Profile {
   double x = 0, window = 0;
   int n_particles = 0;
   std::vector<double> y, area_fraction;  ///< strip centres and fractions
 };
-Profile concentration_profile(const io::RunData& d, double t, double x, double window, int bins);
+Profile concentration_profile(const RunData& d, double t, double x, double window, int bins);
 
 struct Arrival {
   int id = 0, set = 0;
@@ -116,7 +124,7 @@ struct Arrival {
   bool started_near_wall = false;
 };
 /// Every particle that comes near a wall, in the order of arrival (t, then id).
-std::vector<Arrival> wall_arrivals(const io::RunData& d);
+std::vector<Arrival> wall_arrivals(const RunData& d);
 
 struct ShearStats {
   double t = 0;
@@ -124,7 +132,7 @@ struct ShearStats {
   double mean = 0, p10 = 0, p50 = 0, p90 = 0, p99 = 0, max = 0;
   std::vector<double> log10_edges, fraction;  ///< histogram of log10 γ̇ (fractions of n_points)
 };
-ShearStats shear_stats(const io::FieldSnapshot& s, const io::FigureRunInfo& info);
+ShearStats shear_stats(const FieldSnapshot& s, const RunInfo& info);
 
 struct RingMaxima {
   int n_particles_used = 0, n_maxima = 0;
@@ -132,30 +140,77 @@ struct RingMaxima {
   double mean_distance_to_diagonal = 0;  ///< degrees, uniform: 22.5
   double fraction_within_15 = 0;         ///< uniform: 1/3
   std::vector<double> angles;            ///< degrees in [0, 360)
+  /// Counts of angles in the 36 bins [10 k, 10 (k + 1)) degrees.
+  std::vector<double> angle_histogram_10deg() const;
 };
 /// @param median     the fluid's median γ̇ (ShearStats::p50): the low-shear threshold
 /// @param low_shear  particles whose 3R ring mean is below the median (true, the issue's
 ///                   "low-shear regions") or at or above it (false: sheared particles, as in the
 ///                   paper's "like the suspended particle subject to the simple shear flow")
-RingMaxima shear_maxima_around_particles(const io::FieldSnapshot& s, const io::FigureRunInfo& info,
-                                         double median, bool low_shear = true);
+RingMaxima shear_maxima_around_particles(const FieldSnapshot& s, const RunInfo& info, double median,
+                                         bool low_shear = true);
 
 /// Bilinear interpolation of a lattice field of s at (x, y) (clamped to the domain).
-double lattice_value(const io::FieldSnapshot& s, const std::vector<double>& f, double x, double y);
+double lattice_value(const FieldSnapshot& s, const std::vector<double>& f, double x, double y);
 
-/// Everything above for one run, as analysis.json holds it.
-nlohmann::json analyze(const io::RunData& d, const Options& opt);
+/// first_set_near_front at one of Options::front_times; value empty when the run has no output then.
+struct NearFrontAt {
+  double t = 0;
+  std::optional<NearFront> value;
+};
 
-/// `moldfill analyze OUTDIR [--compare OTHER]`: writes OUTDIR/analysis.json,
-/// OUTDIR/wall_arrivals.csv and OUTDIR/figures/analysis_*.png (with compare: OTHER's numbers beside
-/// OUTDIR's in analysis.json "compare" and overlaid in the figures). Prints the files and headline
-/// numbers; returns 0.
-/// @throws std::invalid_argument when OUTDIR (or OTHER) holds no finished run or no particles.
-int analyze_command(const std::string& outdir, const std::optional<std::string>& compare, const Options& opt);
+struct SetArrivals {
+  int set = 0;
+  int n_particles = 0, n_arrived = 0, n_started_near_wall = 0;  ///< arrived: not counting those started there
+  double median_time_after_injection = 0, first_time_after_injection = 0, median_x = 0;  ///< NaN: none
+};
 
-/// The figures (figures/analysis_*.png); runs[0] is OUTDIR's, runs[1] (if any) OTHER's.
-std::vector<std::string> draw_analysis_figures(const std::string& figdir,
-                                               const std::vector<io::RunData>& runs,
-                                               const std::vector<nlohmann::json>& results);
+/// The wall arrivals up to the analysis time.
+struct ArrivalSummary {
+  double up_to_t = 0;
+  int n_events = 0;
+  std::vector<SetArrivals> per_set;
+};
+
+/// The findings about the particles at the analysis time.
+struct ParticleFindings {
+  double analysis_time = 0, last_output_time = 0;
+  std::vector<NearFrontAt> near_front_at;  ///< at Options::front_times
+  std::vector<NearFront> near_front;       ///< at every output time
+  WallOrder wall_order;
+  CoreOrder core;
+  double slice_width = 0;
+  std::vector<Profile> profiles;
+  ArrivalSummary arrivals;
+};
+
+/// The shear rate of the last state and its maxima around the particles.
+struct ShearFindings {
+  ShearStats stats;
+  RingMaxima low_shear, high_shear;  ///< particles whose 3R ring mean is below / at or above the median
+};
+
+/// Everything above for one run.
+struct RunAnalysis {
+  std::string case_name, label;
+  double particle_radius = 0;
+  std::optional<ParticleFindings> particles;  ///< empty for a run without particles
+  std::optional<ShearFindings> shear;         ///< empty without a last state
+  bool has_particles() const { return particles.has_value(); }
+};
+
+/// The analysis of one run.
+/// @throws std::invalid_argument when opt.at is not an output time of the run.
+RunAnalysis analyze(const RunData& d, const Options& opt);
+
+/// analysis.json: runs[0]'s results with "run": dirs[0]; with a second run, its results under
+/// "compare" and the ratios of the shear-rate mean and median.
+nlohmann::json analysis_json(const std::vector<RunAnalysis>& runs, const std::vector<std::string>& dirs);
+
+/// One run's results as analysis.json holds them.
+nlohmann::json to_json(const RunAnalysis& a);
+
+/// wall_arrivals.csv: every event of wall_arrivals(d).
+void write_wall_arrivals_csv(const std::string& path, const std::vector<Arrival>& arrivals);
 
 }  // namespace moldfill::analysis

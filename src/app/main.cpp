@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "analysis/analysis.h"
+#include "app/analyze.h"
 #include "app/run.h"
+#include "figures/run_figures.h"
 #include "io/case_file.h"
 #include "io/case_warnings.h"
-#include "io/figures.h"
 #include "moldfill/version.h"
 #include "sim/Simulation.h"
 
@@ -111,10 +111,10 @@ int run_main(int argc, char** argv) {
     return 0;
   }
   if (*figures)
-    return moldfill::io::figures_command(
+    return moldfill::figures::figures_command(
         outdir, compare.empty() ? std::nullopt : std::optional<std::string>(compare));
   if (*at_opt) aopt.at = at;
-  return moldfill::analysis::analyze_command(
+  return moldfill::app::analyze_command(
       outdir, compare.empty() ? std::nullopt : std::optional<std::string>(compare), aopt);
 }
 

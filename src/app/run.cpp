@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 
+#include "figures/run_figures.h"
 #include "io/case_file.h"
 #include "io/checkpoint.h"
 #include "io/output_writer.h"
@@ -284,6 +285,7 @@ int run_case(const sim::Case& c, const RunOptions& options) {
   io::write_file_atomically(case_file, resolved);
   io::OutputWriter writer(c, sim->grid(), outdir, to_json(YAML::Load(resolved)), options.restart.has_value());
   io::CheckpointWriter checkpoints(outdir, resolved, options.threads);
+  figures::FiguresAtFinish figures(c, outdir);  // after the writer: drawn from its files
   SummaryFiller filler(*sim, writer);
   filler.threads_ = options.threads;
   const bool progress_line = !options.quiet && isatty(STDERR_FILENO);
@@ -292,7 +294,7 @@ int run_case(const sim::Case& c, const RunOptions& options) {
   {
     StopSignals signals;
     sim->set_stop_request([] { return stop_signal.load() != 0; });
-    sim->run({&progress, &checkpoints, &filler, &writer});
+    sim->run({&progress, &checkpoints, &filler, &writer, &figures});
   }
   if (sim->stopped()) {
     const int sig = stop_signal.load();

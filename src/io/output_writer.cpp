@@ -10,7 +10,8 @@
 #include <stdexcept>
 
 #include "fe/Elements.h"
-#include "io/figures.h"
+#include "io/front_contour.h"
+#include "io/last_state.h"
 #include "io/particles_output.h"
 #include "rheology/Viscosity.h"
 #include "stokes/Solution.h"
@@ -233,7 +234,6 @@ void OutputWriter::on_finish(const sim::State& s, const std::vector<sim::StepSta
   write_summary((fs::path(outdir_) / "summary.json").string(), summary_);
   particles_csv_.flush();
   if (contours_csv_) contours_csv_->flush();
-  if (case_.output.figures) draw_figures();
 }
 
 // --- particles and figures -------------------------------------------------------------------
@@ -266,17 +266,6 @@ void OutputWriter::write_particles_and_figure_data(const sim::State& s) {
   const double U = case_.filling ? case_.filling->inlet_velocity : 0.0;
   write_field_snapshot((figdir / "last_state.bin").string(),
                        field_snapshot(f, s.t, s.step, grid_.length(), grid_.height(), U, s.particles));
-}
-
-void OutputWriter::draw_figures() noexcept {
-  // the figures are drawn from the files just written, as `moldfill figures` does; a failure here
-  // must not fail a finished run
-  try {
-    const RunData d = load_run(outdir_, figure_run_info(case_));
-    draw_run_figures(d, (fs::path(outdir_) / "figures").string());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "warning: figures of %s not drawn: %s\n", outdir_.c_str(), e.what());
-  }
 }
 
 }  // namespace moldfill::io

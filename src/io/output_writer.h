@@ -84,12 +84,11 @@ class OutputWriter : public sim::Observer {
   std::vector<sim::StepStats> previous_steps_;  // a restart: the steps before it, from log.csv
   std::chrono::steady_clock::time_point started_;
 
-  // --- particles and figures (io/particles_output.h, io/figures.h) ----------------------------
+  // --- particles and the figures' data (io/particles_output.h, io/front_contour.h, io/last_state.h)
   // particles.csv at every output; particles.pvd + particles/*.vtp with output.fields when the
-  // case has particles; figures/front_contours.csv and figures/last_state.bin (the figures' data)
-  // at every output; figures/*.png at the end when output.figures is true.
+  // case has particles; figures/front_contours.csv and figures/last_state.bin at every output
+  // (figures/*.png are drawn from them at the end by figures::FiguresAtFinish).
   void write_particles_and_figure_data(const sim::State& s);
-  void draw_figures() noexcept;
   bool append_ = false;
   CsvWriter particles_csv_;
   PvdCollection particles_pvd_;

@@ -83,6 +83,9 @@ class PvdCollection {
 
 /// Writes text to path via path + ".tmp" and a rename (atomic on POSIX).
 void write_file_atomically(const std::string& path, const std::string& text);
+/// The whole file at path.
+/// @throws std::runtime_error when it cannot be opened.
+std::string read_file(const std::string& path);
 
 /// The XML of a .vtu or .vtp in the layout above: a VTKFile holding one dataset (UnstructuredGrid,
 /// PolyData) with the field data TimeValue, CYCLE and CaseName and one Piece, whose data arrays are

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 #include <variant>
 
 namespace moldfill::rheology {
 
 /// η = η0.
 struct Newtonian {
+  /// The model's name in the case file (fluid.model), the outputs and the figures.
+  static constexpr std::string_view name() { return "newtonian"; }
   double viscosity = 1;
   double operator()(double) const { return viscosity; }
   /// dη/dγ̇
@@ -18,6 +21,8 @@ struct Newtonian {
 
 /// Carreau–Yasuda: (η − η∞)/(η0 − η∞) = [1 + (λγ̇)^a]^((n−1)/a).
 struct CarreauYasuda {
+  /// The model's name in the case file (fluid.model), the outputs and the figures.
+  static constexpr std::string_view name() { return "carreau-yasuda"; }
   double eta0 = 1, eta_inf = 0, lambda = 1, n = 1, a = 2;
   double operator()(double g) const {
     return eta_inf + (eta0 - eta_inf) * std::pow(1 + std::pow(lambda * g, a), (n - 1) / a);
@@ -31,6 +36,8 @@ struct CarreauYasuda {
 
 /// Cross: (η − η∞)/(η0 − η∞) = 1/[1 + (λγ̇)^(1−n)].
 struct Cross {
+  /// The model's name in the case file (fluid.model), the outputs and the figures.
+  static constexpr std::string_view name() { return "cross"; }
   double eta0 = 1, eta_inf = 0, lambda = 1, n = 1;
   double operator()(double g) const { return eta_inf + (eta0 - eta_inf) / (1 + std::pow(lambda * g, 1 - n)); }
   double derivative(double g) const {
@@ -42,6 +49,8 @@ struct Cross {
 
 /// Power law with a lower cut-off: η = k · max(γ̇, γ̇_min)^(n−1).
 struct PowerLaw {
+  /// The model's name in the case file (fluid.model), the outputs and the figures.
+  static constexpr std::string_view name() { return "power-law"; }
   double k = 1, n = 1, shear_rate_min = 1e-3;
   double operator()(double g) const { return k * std::pow(std::max(g, shear_rate_min), n - 1); }
   double derivative(double g) const { return g < shear_rate_min ? 0.0 : k * (n - 1) * std::pow(g, n - 2); }
@@ -51,6 +60,10 @@ using FluidModel = std::variant<Newtonian, CarreauYasuda, Cross, PowerLaw>;
 
 inline double fluid_viscosity(const FluidModel& m, double shear_rate) {
   return std::visit([&](const auto& law) { return law(shear_rate); }, m);
+}
+/// The name() of the law m holds.
+inline std::string_view model_name(const FluidModel& m) {
+  return std::visit([](const auto& law) { return law.name(); }, m);
 }
 inline bool is_newtonian(const FluidModel& m) { return std::holds_alternative<Newtonian>(m); }
 

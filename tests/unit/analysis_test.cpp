@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "../common/test_util.h"
+#include "app/analyze.h"
 
 namespace fs = std::filesystem;
 using namespace moldfill;
@@ -18,8 +19,8 @@ using namespace moldfill::test;
 
 namespace {
 
-io::RunData synthetic_run() {
-  io::RunData d;
+rundata::RunData synthetic_run() {
+  rundata::RunData d;
   d.info.name = "synthetic";
   d.info.label = "synthetic (newtonian)";
   d.info.length = 10;
@@ -32,15 +33,15 @@ io::RunData synthetic_run() {
   // t = 4: bottom wall (y = 0.03 ≤ D): x 8.5, 7.5 (set 1), 5.5 (set 2, at the wall since t = 3:
   // injected there), 4.5 (set 2), 2.0 (set 3) and one in the buffer zone (x = 0.5, set 3); top wall
   // (y = 0.96): x 3.2, 3.6, 3.4 for sets 1, 2, 3; the core section [6, 7): five particles
-  const std::vector<io::ParticleRow> t4 = {{4, 0, 1, 8.5, 0.03},  {4, 1, 1, 7.5, 0.03},  {4, 2, 1, 6.2, 0.9},
-                                           {4, 3, 2, 5.5, 0.03},  {4, 4, 2, 4.5, 0.03},  {4, 5, 3, 2.0, 0.03},
-                                           {4, 6, 3, 0.5, 0.03},  {4, 7, 1, 3.2, 0.96},  {4, 8, 2, 3.6, 0.96},
-                                           {4, 9, 3, 3.4, 0.96},  {4, 10, 2, 6.4, 0.25}, {4, 11, 3, 6.5, 0.6},
-                                           {4, 12, 3, 6.6, 0.45}, {4, 13, 2, 6.8, 0.2}};
+  const std::vector<rundata::ParticleRow> t4 = {
+      {4, 0, 1, 8.5, 0.03},  {4, 1, 1, 7.5, 0.03}, {4, 2, 1, 6.2, 0.9},   {4, 3, 2, 5.5, 0.03},
+      {4, 4, 2, 4.5, 0.03},  {4, 5, 3, 2.0, 0.03}, {4, 6, 3, 0.5, 0.03},  {4, 7, 1, 3.2, 0.96},
+      {4, 8, 2, 3.6, 0.96},  {4, 9, 3, 3.4, 0.96}, {4, 10, 2, 6.4, 0.25}, {4, 11, 3, 6.5, 0.6},
+      {4, 12, 3, 6.6, 0.45}, {4, 13, 2, 6.8, 0.2}};
   // t = 3: every particle in the core one unit upstream, but ids 3 and 6 already at the wall
   for (const auto& p : t4)
-    d.particles.push_back(p.id == 3 || p.id == 6 ? io::ParticleRow{3, p.id, p.set, p.x - 1, 0.03}
-                                                 : io::ParticleRow{3, p.id, p.set, p.x - 1, 0.5});
+    d.particles.push_back(p.id == 3 || p.id == 6 ? rundata::ParticleRow{3, p.id, p.set, p.x - 1, 0.03}
+                                                 : rundata::ParticleRow{3, p.id, p.set, p.x - 1, 0.5});
   // the set-1 x at t = 3 are 7.5, 6.5, 5.2, 2.2
   d.particles.insert(d.particles.end(), t4.begin(), t4.end());
   d.front = {{3, 4, 7.0, 3.5}, {4, 5, 9.0, 8.6}};
@@ -146,7 +147,7 @@ TEST(Analysis, WallArrivals) {
 
 TEST(Analysis, ShearStatisticsOverTheFluid) {
   // γ̇ = x on an 11 × 3 lattice of [0, 1]²; air (φ = 0) for x > 0.75, no buffer zone
-  io::FieldSnapshot s;
+  rundata::FieldSnapshot s;
   s.length = s.height = 1;
   s.n_cols = 11, s.n_rows = 3;
   for (int j = 0; j < 3; ++j)
@@ -156,7 +157,7 @@ TEST(Analysis, ShearStatisticsOverTheFluid) {
       s.u.push_back(0);
       s.v.push_back(0);
     }
-  io::FigureRunInfo info;
+  rundata::RunInfo info;
   info.buffer_length = 0;
   const auto st = analysis::shear_stats(s, info);
   EXPECT_EQ(st.n_points, 24);
@@ -171,7 +172,7 @@ TEST(Analysis, ShearStatisticsOverTheFluid) {
 TEST(Analysis, ShearMaximaAtTheDiagonals) {
   // a particle at (0.5, 0.5) in a low-shear patch whose γ̇ has four lobes at 45°, 135°, 225°, 315°
   // (−cos 4θ), in a unit square of γ̇ = 1 elsewhere; lattice spacing 0.005
-  io::FieldSnapshot s;
+  rundata::FieldSnapshot s;
   s.length = s.height = 1;
   s.n_cols = s.n_rows = 201;
   const double r = 0.025;
@@ -185,7 +186,7 @@ TEST(Analysis, ShearMaximaAtTheDiagonals) {
       s.v.push_back(0);
     }
   s.particles.push_back({0, 1, 0.5, 0.5, r});
-  io::FigureRunInfo info;
+  rundata::RunInfo info;
   info.buffer_length = 0;
   const auto st = analysis::shear_stats(s, info);
   const auto m = analysis::shear_maxima_around_particles(s, info, st.p50);
@@ -211,7 +212,7 @@ TEST(Analysis, ShearMaximaAtTheDiagonals) {
 
 TEST(Analysis, CommandWritesJsonCsvAndFigures) {
   TempDir tmp;
-  const io::RunData d = synthetic_run();
+  const rundata::RunData d = synthetic_run();
   {
     std::ofstream s(tmp.path() / "summary.json");
     s << R"({"case_name": "synthetic", "resolved_case": {"name": "synthetic", "domain": {"length": 10, "height": 1},
@@ -227,7 +228,7 @@ TEST(Analysis, CommandWritesJsonCsvAndFigures) {
       f << r.t << "," << r.fluid_volume << "," << r.front_x_center << "," << r.front_x_wall << "\n";
   }
   const std::string dir = tmp.path().string();
-  ASSERT_EQ(analysis::analyze_command(dir, dir, analysis::Options{}), 0);
+  ASSERT_EQ(app::analyze_command(dir, dir, analysis::Options{}), 0);
   std::ifstream in(tmp.path() / "analysis.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_DOUBLE_EQ(j["analysis_time"].get<double>(), 4);
@@ -248,7 +249,7 @@ TEST(Analysis, CommandWritesJsonCsvAndFigures) {
   analysis::Options at;
   at.at = 3.5;
   try {
-    analysis::analyze_command(dir, std::nullopt, at);
+    app::analyze_command(dir, std::nullopt, at);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--at 3.5"), std::string::npos) << e.what();
@@ -277,7 +278,7 @@ TEST(Analysis, FreeParticleInSimpleShearHasItsMaximaAtTheDiagonals) {
   const std::string cmd = std::string(MOLDFILL_BINARY) + " run " + (tmp.path() / "shear.yaml").string() +
                           " -o " + out + " --threads 1 --quiet";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  const io::RunData d = io::load_run(out);
+  const rundata::RunData d = rundata::load_run(out);
   ASSERT_TRUE(d.last.has_value());
   const auto st = analysis::shear_stats(*d.last, d.info);
   EXPECT_NEAR(st.p50, 1.0, 0.05);  // the undisturbed shear rate U/H = 1 over most of the channel

@@ -1,4 +1,4 @@
-#include "io/figures.h"
+#include "figures/run_figures.h"
 
 #include <cairo.h>
 #include <fmt/format.h>
@@ -7,353 +7,21 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
-#include "io/plot.h"
+#include "figures/plot.h"
 
-namespace moldfill::io {
+namespace moldfill::figures {
 
 namespace fs = std::filesystem;
 
+using rundata::same_time;
+
 // =============================================================================================
-// Data: run info, marching squares, the last-state file, the run's tables
+// The data of the pictures
 // =============================================================================================
-
-namespace {
-
-const char* model_name(const rheology::FluidModel& m) {
-  switch (m.index()) {
-    case 0:
-      return "newtonian";
-    case 1:
-      return "carreau-yasuda";
-    case 2:
-      return "cross";
-    default:
-      return "power-law";
-  }
-}
-
-double number_at(const nlohmann::json& j, std::initializer_list<const char*> path, double fallback) {
-  const nlohmann::json* p = &j;
-  for (const char* key : path) {
-    if (!p->is_object() || !p->contains(key)) return fallback;
-    p = &(*p)[key];
-  }
-  return p->is_number() ? p->get<double>() : fallback;
-}
-
-}  // namespace
-
-FigureRunInfo figure_run_info(const sim::Case& c) {
-  FigureRunInfo r;
-  r.name = c.name;
-  r.label = c.name + " (" + model_name(c.fluid) + ")";
-  r.length = c.length;
-  r.height = c.height;
-  r.filling = c.filling.has_value();
-  if (c.filling) {
-    r.inlet_velocity = c.filling->inlet_velocity;
-    r.buffer_length = c.filling->buffer_length;
-  }
-  if (c.particles.injection) r.injection_interval = c.particles.injection->interval;
-  r.particle_radius = c.particles.radius;
-  return r;
-}
-
-FigureRunInfo figure_run_info(const nlohmann::json& j) {
-  FigureRunInfo r;
-  if (j.contains("name") && j["name"].is_string()) r.name = j["name"].get<std::string>();
-  std::string model = "newtonian";
-  if (j.contains("fluid") && j["fluid"].is_object() && j["fluid"].contains("model") &&
-      j["fluid"]["model"].is_string())
-    model = j["fluid"]["model"].get<std::string>();
-  r.label = r.name + " (" + model + ")";
-  r.length = number_at(j, {"domain", "length"}, 1);
-  r.height = number_at(j, {"domain", "height"}, 1);
-  r.filling = j.contains("filling") && j["filling"].is_object();
-  if (r.filling) {
-    r.inlet_velocity = number_at(j, {"filling", "inlet_velocity"}, 1);
-    r.buffer_length = number_at(j, {"filling", "buffer_length"}, 1);
-  }
-  if (j.contains("particles") && j["particles"].is_object()) {
-    const auto& p = j["particles"];
-    r.particle_radius = number_at(p, {"radius"}, 0.025);
-    if (p.contains("injection") && p["injection"].is_object())
-      r.injection_interval = number_at(p, {"injection", "interval"}, 1);
-  }
-  return r;
-}
-
-std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, int n_rows, double dx, double dy,
-                                   double level) {
-  std::vector<Segment> r;
-  if (n_cols < 2 || n_rows < 2 || f.size() < static_cast<std::size_t>(n_cols) * n_rows) return r;
-  for (int J = 0; J + 1 < n_rows; ++J)
-    for (int I = 0; I + 1 < n_cols; ++I) {
-      // corners counter-clockwise from (I, J): c0 (0,0), c1 (1,0), c2 (1,1), c3 (0,1)
-      const double c[4] = {f[I + n_cols * J], f[I + 1 + n_cols * J], f[I + 1 + n_cols * (J + 1)],
-                           f[I + n_cols * (J + 1)]};
-      const int code = (c[0] >= level) | (c[1] >= level) << 1 | (c[2] >= level) << 2 | (c[3] >= level) << 3;
-      if (code == 0 || code == 15) continue;
-      const double x0 = I * dx, y0 = J * dy;
-      // the crossing on edge k (edge k joins corner k and corner k+1)
-      auto crossing = [&](int k) -> std::array<double, 2> {
-        static constexpr double cx[4] = {0, 1, 1, 0}, cy[4] = {0, 0, 1, 1};
-        const int a = k, b = (k + 1) % 4;
-        const double s = (level - c[a]) / (c[b] - c[a]);
-        return {x0 + dx * (cx[a] + s * (cx[b] - cx[a])), y0 + dy * (cy[a] + s * (cy[b] - cy[a]))};
-      };
-      auto add = [&](int ea, int eb) {
-        const auto p = crossing(ea), q = crossing(eb);
-        r.push_back({p[0], p[1], q[0], q[1]});
-      };
-      std::vector<int> edges;
-      for (int k = 0; k < 4; ++k)
-        if ((c[k] >= level) != (c[(k + 1) % 4] >= level)) edges.push_back(k);
-      if (edges.size() == 2) {
-        add(edges[0], edges[1]);
-      } else {
-        // saddle: the cell mean decides which diagonal pair is connected
-        const bool centre_high = 0.25 * (c[0] + c[1] + c[2] + c[3]) >= level;
-        const bool even_high = code == 5;  // corners 0 and 2 high
-        if (centre_high == even_high) {
-          add(0, 1), add(2, 3);  // around corners 1 and 3
-        } else {
-          add(3, 0), add(1, 2);  // around corners 0 and 2
-        }
-      }
-    }
-  return r;
-}
-
-FieldSnapshot field_snapshot(const NodalFields& f, double t, int step, double length, double height,
-                             double inlet_velocity, const particles::ParticleSet& p) {
-  FieldSnapshot s;
-  s.t = t;
-  s.step = step;
-  s.length = length;
-  s.height = height;
-  s.inlet_velocity = inlet_velocity;
-  s.n_cols = f.n_cols;
-  s.n_rows = f.n_rows;
-  s.u = f.u;
-  s.v = f.v;
-  s.shear_rate = f.shear_rate;
-  s.phi = f.phi.empty() ? std::vector<double>(f.n_points(), 1.0) : f.phi;
-  for (int i = 0; i < p.size(); ++i) s.particles.push_back({p.id[i], p.set[i], p.x[i], p.y[i], p.radius[i]});
-  return s;
-}
-
-namespace {
-constexpr char kSnapshotMagic[9] = "MFSTATE1";
-
-template <class T>
-void put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-}
-template <class T>
-void put_all(std::string& out, const std::vector<T>& v) {
-  if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-}
-
-class Reader {
- public:
-  Reader(std::string bytes, std::string path) : b_(std::move(bytes)), path_(std::move(path)) {}
-  template <class T>
-  T get() {
-    T v;
-    take(&v, sizeof v);
-    return v;
-  }
-  template <class T>
-  std::vector<T> get_all(std::size_t n) {
-    std::vector<T> v(n);
-    if (n) take(v.data(), n * sizeof(T));
-    return v;
-  }
-  void take(void* dst, std::size_t n) {
-    if (at_ + n > b_.size()) throw std::runtime_error("'" + path_ + "' is truncated");
-    std::memcpy(dst, b_.data() + at_, n);
-    at_ += n;
-  }
-
- private:
-  std::string b_, path_;
-  std::size_t at_ = 0;
-};
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-}  // namespace
-
-void write_field_snapshot(const std::string& path, const FieldSnapshot& s) {
-  const std::size_t n = s.n_points();
-  if (s.u.size() != n || s.v.size() != n || s.shear_rate.size() != n || s.phi.size() != n)
-    throw std::invalid_argument("last state: the fields do not have " + std::to_string(n) + " points");
-  std::string out;
-  out.append(kSnapshotMagic, 8);
-  put(out, static_cast<std::int32_t>(s.step));
-  put(out, static_cast<std::int32_t>(s.n_cols));
-  put(out, static_cast<std::int32_t>(s.n_rows));
-  put(out, static_cast<std::int32_t>(s.particles.size()));
-  put(out, s.t), put(out, s.length), put(out, s.height), put(out, s.inlet_velocity);
-  put_all(out, s.u), put_all(out, s.v), put_all(out, s.shear_rate), put_all(out, s.phi);
-  for (const auto& d : s.particles) put(out, static_cast<std::int32_t>(d.id));
-  for (const auto& d : s.particles) put(out, static_cast<std::int32_t>(d.set));
-  for (const auto& d : s.particles) put(out, d.x);
-  for (const auto& d : s.particles) put(out, d.y);
-  for (const auto& d : s.particles) put(out, d.r);
-  write_file_atomically(path, out);
-}
-
-FieldSnapshot read_field_snapshot(const std::string& path) {
-  Reader r(read_all(path), path);
-  char magic[8];
-  r.take(magic, 8);
-  if (std::memcmp(magic, kSnapshotMagic, 8) != 0)
-    throw std::runtime_error("'" + path + "' is not a moldfill last-state file");
-  FieldSnapshot s;
-  s.step = r.get<std::int32_t>();
-  s.n_cols = r.get<std::int32_t>();
-  s.n_rows = r.get<std::int32_t>();
-  const int n_particles = r.get<std::int32_t>();
-  if (s.n_cols < 0 || s.n_rows < 0 || n_particles < 0) throw std::runtime_error("'" + path + "' is corrupt");
-  s.t = r.get<double>();
-  s.length = r.get<double>();
-  s.height = r.get<double>();
-  s.inlet_velocity = r.get<double>();
-  const std::size_t n = s.n_points();
-  s.u = r.get_all<double>(n);
-  s.v = r.get_all<double>(n);
-  s.shear_rate = r.get_all<double>(n);
-  s.phi = r.get_all<double>(n);
-  const auto id = r.get_all<std::int32_t>(n_particles), set = r.get_all<std::int32_t>(n_particles);
-  const auto x = r.get_all<double>(n_particles), y = r.get_all<double>(n_particles),
-             rad = r.get_all<double>(n_particles);
-  for (int i = 0; i < n_particles; ++i) s.particles.push_back({id[i], set[i], x[i], y[i], rad[i]});
-  return s;
-}
-
-namespace {
-
-/// A CSV file as a header → column index map and rows of numbers.
-struct Table {
-  std::map<std::string, int> column;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& name, const std::string& path) const {
-    const auto it = column.find(name);
-    if (it == column.end()) throw std::runtime_error("'" + path + "' has no column '" + name + "'");
-    return it->second;
-  }
-};
-
-Table read_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
-  Table t;
-  std::string line;
-  if (!std::getline(in, line)) return t;
-  {
-    int k = 0;
-    std::string name;
-    std::stringstream ss(line);
-    while (std::getline(ss, name, ',')) t.column[name] = k++;
-  }
-  const std::size_t n = t.column.size();
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    row.reserve(n);
-    const char* p = line.c_str();
-    while (*p) {
-      char* end = nullptr;
-      row.push_back(std::strtod(p, &end));
-      p = end;
-      if (*p == ',')
-        ++p;
-      else
-        break;
-    }
-    if (row.size() == n) t.rows.push_back(std::move(row));  // a torn last line is skipped
-  }
-  return t;
-}
-
-bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
-
-}  // namespace
-
-RunData load_run(const std::string& outdir, std::optional<FigureRunInfo> info) {
-  const fs::path dir(outdir);
-  if (!fs::is_directory(dir)) throw std::invalid_argument("'" + outdir + "' is not a directory");
-  const bool has_summary = fs::exists(dir / "summary.json");
-  if (!has_summary && !fs::exists(dir / "front.csv") && !fs::exists(dir / "particles.csv"))
-    throw std::invalid_argument("'" + outdir +
-                                "' holds no run (no summary.json, front.csv or particles.csv); give the "
-                                "output directory of `moldfill run`");
-  RunData d;
-  if (info) {
-    d.info = *info;
-  } else {
-    if (!has_summary)
-      throw std::invalid_argument("'" + outdir +
-                                  "' has no summary.json (the run did not finish); rerun it or wait");
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(read_all((dir / "summary.json").string()));
-    } catch (const nlohmann::json::exception& e) {
-      throw std::invalid_argument("'" + (dir / "summary.json").string() + "' is not valid JSON: " + e.what());
-    }
-    d.info = figure_run_info(j.contains("resolved_case") ? j["resolved_case"] : nlohmann::json::object());
-    if (d.info.name == "run" && j.contains("case_name") && j["case_name"].is_string()) {
-      d.info.name = j["case_name"].get<std::string>();
-      d.info.label = d.info.name;
-    }
-  }
-  if (const auto p = dir / "particles.csv"; fs::exists(p)) {
-    const Table t = read_table(p.string());
-    if (!t.column.empty()) {
-      const int ct = t.col("t", p), ci = t.col("id", p), cs = t.col("set", p), cx = t.col("x", p),
-                cy = t.col("y", p);
-      d.particles.reserve(t.rows.size());
-      for (const auto& r : t.rows)
-        d.particles.push_back({r[ct], static_cast<int>(r[ci]), static_cast<int>(r[cs]), r[cx], r[cy]});
-    }
-  }
-  if (const auto p = dir / "front.csv"; fs::exists(p)) {
-    const Table t = read_table(p.string());
-    if (!t.column.empty()) {
-      const int ct = t.col("t", p), cv = t.col("fluid_volume", p), cc = t.col("front_x_center", p),
-                cw = t.col("front_x_wall", p);
-      for (const auto& r : t.rows) d.front.push_back({r[ct], r[cv], r[cc], r[cw]});
-    }
-  }
-  if (const auto p = dir / "figures" / "front_contours.csv"; fs::exists(p)) {
-    const Table t = read_table(p.string());
-    if (!t.column.empty()) {
-      const int ct = t.col("t", p), a = t.col("x0", p), b = t.col("y0", p), c = t.col("x1", p),
-                e = t.col("y1", p);
-      for (const auto& r : t.rows) {
-        if (d.contours.empty() || !same_time(d.contours.back().t, r[ct])) d.contours.push_back({r[ct], {}});
-        d.contours.back().segments.push_back({r[a], r[b], r[c], r[e]});
-      }
-    }
-  }
-  if (const auto p = dir / "figures" / "last_state.bin"; fs::exists(p))
-    d.last = read_field_snapshot(p.string());
-  return d;
-}
 
 std::vector<ParticlePanel> particle_panels(const RunData& d, int max_panels) {
   // the output times: front.csv has a row at every one; particles.csv or the contours otherwise
@@ -422,7 +90,7 @@ TrajectorySet first_set_trajectories(const RunData& d, std::array<double, 3> col
 }
 
 std::array<double, 3> set_colour(int set) {
-  // 1 red, 2 green, 3 blue (SPEC §4), then a fixed palette, cycled
+  // 1 red, 2 green, 3 blue (the paper's colours), then a fixed palette, cycled
   static constexpr std::array<double, 3> palette[] = {
       {0.86, 0.08, 0.08}, {0.10, 0.62, 0.10}, {0.10, 0.25, 0.90}, {1.00, 0.55, 0.00}, {0.55, 0.20, 0.75},
       {0.00, 0.70, 0.75}, {0.90, 0.20, 0.65}, {0.55, 0.35, 0.15}, {0.70, 0.70, 0.00}, {0.45, 0.45, 0.45}};
@@ -454,7 +122,7 @@ Strip strip(double xrange, double height, double max_ph) {
 
 constexpr double kPbsTop = 150, kPbsGap = 80, kPbsBottom = 160;  // the legend goes below the panels
 
-std::vector<Axes> pbs_layout(const FigureRunInfo& info, int n_panels) {
+std::vector<Axes> pbs_layout(const RunInfo& info, int n_panels) {
   const Strip st = strip(info.length, info.height, std::max(150.0, 2400.0 / std::max(1, n_panels)));
   std::vector<Axes> r;
   for (int k = 0; k < n_panels; ++k) {
@@ -471,13 +139,12 @@ std::vector<Axes> pbs_layout(const FigureRunInfo& info, int n_panels) {
 
 }  // namespace
 
-std::array<double, 2> particles_by_set_pixel(const FigureRunInfo& info, int n_panels, int k, double x,
-                                             double y) {
+std::array<double, 2> particles_by_set_pixel(const RunInfo& info, int n_panels, int k, double x, double y) {
   const auto a = pbs_layout(info, n_panels).at(k);
   return {a.X(x), a.Y(y)};
 }
 
-void draw_particles_by_set(const std::string& png, const FigureRunInfo& info,
+void draw_particles_by_set(const std::string& png, const RunInfo& info,
                            const std::vector<ParticlePanel>& panels) {
   const int n = std::max<int>(1, panels.size());
   const auto axes = pbs_layout(info, n);
@@ -532,8 +199,8 @@ void draw_particles_by_set(const std::string& png, const FigureRunInfo& info,
 
 // --- trajectories ----------------------------------------------------------------------------
 
-void draw_trajectories(const std::string& png, const FigureRunInfo& info,
-                       const std::vector<TrajectorySet>& runs, const std::string& title_text) {
+void draw_trajectories(const std::string& png, const RunInfo& info, const std::vector<TrajectorySet>& runs,
+                       const std::string& title_text) {
   // x range: up to the furthest point, rounded up to a whole unit of H, at most L
   double x_max = info.filling ? info.buffer_length + info.height : 0;
   for (const auto& r : runs)
@@ -655,8 +322,7 @@ double nice_below(double v) {
 
 }  // namespace
 
-void draw_shear_rate(const std::string& png, const FigureRunInfo& info, const FieldSnapshot& s,
-                     double percentile) {
+void draw_shear_rate(const std::string& png, const RunInfo& info, const FieldSnapshot& s, double percentile) {
   if (s.n_cols < 2 || s.n_rows < 2) throw std::invalid_argument("shear-rate figure: the lattice is empty");
   const Lattice lat(s);
   const double U = s.inlet_velocity;
@@ -849,7 +515,7 @@ void draw_shear_rate(const std::string& png, const FigureRunInfo& info, const Fi
 
 // --- front -----------------------------------------------------------------------------------
 
-void draw_front(const std::string& png, const std::vector<FigureRunInfo>& infos,
+void draw_front(const std::string& png, const std::vector<RunInfo>& infos,
                 const std::vector<std::vector<FrontRow>>& fronts) {
   static constexpr std::array<double, 3> run_colour[] = {
       {0.86, 0.08, 0.08}, {0.10, 0.55, 0.10}, {0.10, 0.25, 0.90}};
@@ -999,13 +665,26 @@ std::vector<std::string> draw_run_figures(const RunData& d, const std::string& f
   return written;
 }
 
+FiguresAtFinish::FiguresAtFinish(const sim::Case& c, std::string outdir)
+    : info_(rundata::run_info(c)), enabled_(c.output.figures), outdir_(std::move(outdir)) {}
+
+void FiguresAtFinish::on_finish(const sim::State&, const std::vector<sim::StepStats>&) {
+  if (!enabled_) return;
+  // drawn from the files just written, as `moldfill figures` does
+  try {
+    draw_run_figures(rundata::load_run(outdir_, info_), (fs::path(outdir_) / "figures").string());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "warning: figures of %s not drawn: %s\n", outdir_.c_str(), e.what());
+  }
+}
+
 int figures_command(const std::string& outdir, const std::optional<std::string>& compare) {
-  const RunData d = load_run(outdir);
+  const RunData d = rundata::load_run(outdir);
   const std::string figdir = (fs::path(outdir) / "figures").string();
   std::vector<std::string> written = draw_run_figures(d, figdir);
   if (compare) {
-    const RunData o = load_run(*compare);
-    FigureRunInfo both = d.info;
+    const RunData o = rundata::load_run(*compare);
+    RunInfo both = d.info;
     both.length = std::max(d.info.length, o.info.length);
     std::vector<TrajectorySet> runs = {first_set_trajectories(d, {0.86, 0.08, 0.08}),
                                        first_set_trajectories(o, {0.10, 0.60, 0.10})};
@@ -1023,4 +702,4 @@ int figures_command(const std::string& outdir, const std::optional<std::string>&
   return 0;
 }
 
-}  // namespace moldfill::io
+}  // namespace moldfill::figures

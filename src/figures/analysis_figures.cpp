@@ -1,5 +1,7 @@
 // The figures of `moldfill analyze` (figures/analysis_*.png), drawn with the plot primitives of
-// io/plot.h from the numbers of analysis.json, so the pictures and the numbers cannot disagree.
+// figures/plot.h from the typed results of analysis::analyze.
+#include "figures/analysis_figures.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -7,15 +9,16 @@
 #include <memory>
 #include <set>
 
-#include "analysis/analysis.h"
-#include "io/plot.h"
+#include "figures/plot.h"
+#include "figures/run_figures.h"
 
-namespace moldfill::analysis {
+namespace moldfill::figures {
 
 namespace {
 
-using namespace io::plot;
-using nlohmann::json;
+using namespace plot;
+using analysis::RunAnalysis;
+using rundata::RunData;
 
 constexpr std::array<double, 3> kRunColour[] = {{0.86, 0.08, 0.08}, {0.10, 0.45, 0.90}};
 
@@ -87,11 +90,14 @@ void vline(cairo_t* cr, const Axes& a, double x, double grey = 0.6) {
   cairo_set_dash(cr, nullptr, 0, 0);
 }
 
-std::string short_num(const json& v) {
-  return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : "n/a";
+std::string short_num(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : "n/a"; }
+
+/// The mean distance of the maxima to the diagonals ("n/a" without maxima).
+std::string distance_text(const analysis::RingMaxima& m) {
+  return m.n_maxima ? short_num(m.mean_distance_to_diagonal) : "n/a";
 }
 
-int max_set(const io::RunData& d) {
+int max_set(const RunData& d) {
   int m = 1;
   for (const auto& p : d.particles) m = std::max(m, p.set);
   return m;
@@ -99,9 +105,8 @@ int max_set(const io::RunData& d) {
 
 }  // namespace
 
-std::vector<std::string> draw_analysis_figures(const std::string& figdir,
-                                               const std::vector<io::RunData>& runs,
-                                               const std::vector<json>& results) {
+std::vector<std::string> draw_analysis_figures(const std::string& figdir, const std::vector<RunData>& runs,
+                                               const std::vector<RunAnalysis>& results) {
   fs::create_directories(figdir);
   const fs::path dir(figdir);
   std::vector<std::string> written;
@@ -114,9 +119,8 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     double t_max = 0;
     std::vector<LegendItem> legend;
     for (std::size_t r = 0; r < n; ++r) {
-      if (!results[r].contains("first_set_near_front")) continue;
-      for (const auto& e : results[r]["first_set_near_front"]["series_t_near_total"])
-        t_max = std::max(t_max, e[0].get<double>());
+      if (!results[r].particles) continue;
+      for (const auto& e : results[r].particles->near_front) t_max = std::max(t_max, e.t);
       legend.push_back({runs[r].info.label, kRunColour[r], 1});
     }
     PanelSpec p{"fraction of the first set within one gap height H behind the centre-line front",
@@ -131,11 +135,10 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     p.draw = [&](cairo_t* cr, const Axes& a) {
       for (const double t : {3.0, 4.0, 7.0}) vline(cr, a, t);
       for (std::size_t r = 0; r < n; ++r) {
-        if (!results[r].contains("first_set_near_front")) continue;
+        if (!results[r].particles) continue;
         std::vector<std::array<double, 2>> pts;
-        for (const auto& e : results[r]["first_set_near_front"]["series_t_near_total"])
-          if (e[2].get<int>() > 0)
-            pts.push_back({e[0].get<double>(), e[1].get<double>() / e[2].get<double>()});
+        for (const auto& e : results[r].particles->near_front)
+          if (e.n_first_set > 0) pts.push_back({e.t, static_cast<double>(e.n_near) / e.n_first_set});
         polyline(cr, a, pts, kRunColour[r], 5);
         for (const auto& q : pts) dot(cr, a, q[0], q[1], 7, kRunColour[r]);
       }
@@ -149,25 +152,26 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
   {
     std::vector<PanelSpec> panels;
     for (std::size_t r = 0; r < n; ++r) {
-      if (!results[r].contains("wall_order")) continue;
+      if (!results[r].particles) continue;
       const int ns = max_set(runs[r]);
-      const json& w = results[r]["wall_order"];
-      const double t = w["t"].get<double>();
+      const analysis::WallOrder& w = results[r].particles->wall_order;
+      const double t = w.t;
       for (const char* wall : {"bottom", "top"}) {
+        const bool bottom_wall = std::string(wall) == "bottom";
         PanelSpec p;
-        p.title =
-            fmt::format("{} at t = {:g}, {} wall: rank correlation of x with set {}, mean band width {}",
-                        runs[r].info.name, t, wall, short_num(w["rank_correlation"][wall]),
-                        short_num(w["mean_band_width"][wall]));
+        p.title = fmt::format(
+            "{} at t = {:g}, {} wall: rank correlation of x with set {}, mean band width {}",
+            runs[r].info.name, t, wall, short_num(bottom_wall ? w.rank_corr_bottom : w.rank_corr_top),
+            short_num(bottom_wall ? w.mean_band_width_bottom : w.mean_band_width_top));
         p.xlabel = "x (along the wall)";
         p.ylabel = "set";
         p.x0 = 0, p.x1 = runs[r].info.length, p.y0 = 0.3, p.y1 = ns + 0.7;
-        const io::RunData* d = &runs[r];
+        const RunData* d = &runs[r];
         const std::string wall_s = wall;
         auto started = std::make_shared<std::set<int>>();
-        for (const auto& e : wall_arrivals(runs[r]))
+        for (const auto& e : analysis::wall_arrivals(runs[r]))
           if (e.started_near_wall) started->insert(e.id);
-        p.draw = [d, w, t, wall_s, started](cairo_t* cr, const Axes& a) {
+        p.draw = [d, &w, t, wall_s, started](cairo_t* cr, const Axes& a) {
           const double h = d->info.height, dia = 2 * d->info.particle_radius;
           for (const auto& q : d->particles) {
             if (std::abs(q.t - t) > 1e-9 * std::max(1.0, t)) continue;
@@ -177,21 +181,21 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
             // spread the dots of one set by their wall distance so that neighbours stay visible
             const double y = q.set - 0.3 + 0.6 * dist / dia;
             if (started->count(q.id)) {  // injected at the wall: left out of the order, hollow
-              rgb(cr, io::set_colour(q.set));
+              rgb(cr, set_colour(q.set));
               cairo_set_line_width(cr, 2.5);
               cairo_arc(cr, a.X(q.x), a.Y(y), 7, 0, 2 * M_PI);
               cairo_stroke(cr);
             } else {
-              dot(cr, a, q.x, y, 7, io::set_colour(q.set));
+              dot(cr, a, q.x, y, 7, set_colour(q.set));
             }
           }
-          for (const auto& b : w["bands"]) {
-            if (b["wall"].get<std::string>() != wall_s) continue;
-            const double s = b["set"].get<double>();
+          for (const auto& b : w.bands) {
+            if (b.wall != wall_s) continue;
+            const double s = b.set;
             cairo_set_source_rgb(cr, 0, 0, 0);
             cairo_set_line_width(cr, 4);
-            cairo_move_to(cr, a.X(b["x_p10"].get<double>()), a.Y(s + 0.42));
-            cairo_line_to(cr, a.X(b["x_p90"].get<double>()), a.Y(s + 0.42));
+            cairo_move_to(cr, a.X(b.x_p10), a.Y(s + 0.42));
+            cairo_line_to(cr, a.X(b.x_p90), a.Y(s + 0.42));
             cairo_stroke(cr);
           }
         };
@@ -206,37 +210,36 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
   // 3. gap-wise concentration profiles
   {
     std::vector<PanelSpec> panels;
-    const json& prof0 = results[0]["concentration_profiles"]["profiles"];
+    static const std::vector<analysis::Profile> none;
+    const auto& prof0 = results[0].particles ? results[0].particles->profiles : none;
     for (std::size_t k = 0; k < prof0.size(); ++k) {
       double fmax = 0.05;
       for (std::size_t r = 0; r < n; ++r) {
-        if (!results[r].contains("concentration_profiles")) continue;
-        const json& pr = results[r]["concentration_profiles"]["profiles"];
+        if (!results[r].particles) continue;
+        const auto& pr = results[r].particles->profiles;
         if (k < pr.size())
-          for (const auto& v : pr[k]["area_fraction"]) fmax = std::max(fmax, v.get<double>());
+          for (const double v : pr[k].area_fraction) fmax = std::max(fmax, v);
       }
       PanelSpec p;
-      p.title = fmt::format("x = {:g} \xC2\xB1 {:g} at t = {:g}", prof0[k]["x"].get<double>(),
-                            0.5 * prof0[k]["window"].get<double>(),
-                            results[0]["concentration_profiles"]["t"].get<double>());
+      p.title = fmt::format("x = {:g} \xC2\xB1 {:g} at t = {:g}", prof0[k].x, 0.5 * prof0[k].window,
+                            results[0].particles->analysis_time);
       p.xlabel = "y (across the gap)";
       p.ylabel = "area fraction";
       p.x0 = 0, p.x1 = runs[0].info.height, p.y0 = 0, p.y1 = 1.1 * fmax;
       for (std::size_t r = 0; r < n; ++r)
-        if (results[r].contains("concentration_profiles"))
-          p.legend.push_back({runs[r].info.name, kRunColour[r], 1});
+        if (results[r].particles) p.legend.push_back({runs[r].info.name, kRunColour[r], 1});
       p.draw = [&results, n, k](cairo_t* cr, const Axes& a) {
         for (std::size_t r = 0; r < n; ++r) {
-          if (!results[r].contains("concentration_profiles")) continue;
-          const json& pr = results[r]["concentration_profiles"]["profiles"];
+          if (!results[r].particles) continue;
+          const auto& pr = results[r].particles->profiles;
           if (k >= pr.size()) continue;
-          const auto& y = pr[k]["y"];
-          const auto& f = pr[k]["area_fraction"];
-          const double dy = y.size() > 1 ? y[1].get<double>() - y[0].get<double>() : 1;
+          const auto& y = pr[k].y;
+          const auto& f = pr[k].area_fraction;
+          const double dy = y.size() > 1 ? y[1] - y[0] : 1;
           std::vector<std::array<double, 2>> pts;
           for (std::size_t i = 0; i < y.size(); ++i) {
-            pts.push_back({y[i].get<double>() - 0.5 * dy, f[i].get<double>()});
-            pts.push_back({y[i].get<double>() + 0.5 * dy, f[i].get<double>()});
+            pts.push_back({y[i] - 0.5 * dy, f[i]});
+            pts.push_back({y[i] + 0.5 * dy, f[i]});
           }
           polyline(cr, a, pts, kRunColour[r], 5);
         }
@@ -255,7 +258,7 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     std::vector<PanelSpec> panels;
     for (std::size_t r = 0; r < n; ++r) {
       if (runs[r].particles.empty()) continue;
-      const auto arr = std::make_shared<std::vector<Arrival>>(wall_arrivals(runs[r]));
+      const auto arr = std::make_shared<std::vector<analysis::Arrival>>(analysis::wall_arrivals(runs[r]));
       double t_max = 1;
       for (const auto& p : runs[r].particles) t_max = std::max(t_max, p.t);
       // brace-initialized: assigning the short labels trips g++ 12's false -Wrestrict
@@ -272,12 +275,12 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
       p.draw = [arr](cairo_t* cr, const Axes& a) {
         for (const auto& e : *arr) {
           if (e.started_near_wall) {
-            rgb(cr, io::set_colour(e.set));
+            rgb(cr, set_colour(e.set));
             cairo_set_line_width(cr, 2);
             cairo_arc(cr, a.X(e.t), a.Y(e.x), 7, 0, 2 * M_PI);
             cairo_stroke(cr);
           } else {
-            dot(cr, a, e.t, e.x, 8, io::set_colour(e.set));
+            dot(cr, a, e.t, e.x, 8, set_colour(e.set));
           }
         }
       };
@@ -290,22 +293,20 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
 
   // 5. shear rate: distribution and the angles of the maxima around particles
   if (std::any_of(results.begin(), results.begin() + static_cast<long>(n),
-                  [](const json& j) { return j.contains("shear_rate"); })) {
+                  [](const RunAnalysis& a) { return a.shear.has_value(); })) {
     double fmax = 0.01, amax = 0.01;
     std::vector<LegendItem> legend;
     for (std::size_t r = 0; r < n; ++r) {
-      if (!results[r].contains("shear_rate")) continue;
-      for (const auto& v : results[r]["shear_rate"]["histogram"]["fraction"])
-        fmax = std::max(fmax, v.get<double>());
-      for (const char* key : {"maxima_around_particles", "maxima_around_particles_high_shear"}) {
-        const auto& m = results[r]["shear_rate"][key];
-        const double nm = std::max(1, m["n_maxima"].get<int>());
-        for (const auto& v : m["angle_histogram_10deg"]) amax = std::max(amax, v.get<double>() / nm);
+      if (!results[r].shear) continue;
+      const auto& sh = *results[r].shear;
+      for (const double v : sh.stats.fraction) fmax = std::max(fmax, v);
+      for (const auto* m : {&sh.low_shear, &sh.high_shear}) {
+        const double nm = std::max(1, m->n_maxima);
+        for (const double v : m->angle_histogram_10deg()) amax = std::max(amax, v / nm);
       }
-      legend.push_back({fmt::format("{} (mean {:.3g}, median {:.3g})", runs[r].info.name,
-                                    results[r]["shear_rate"]["mean"].get<double>(),
-                                    results[r]["shear_rate"]["p50"].get<double>()),
-                        kRunColour[r], 1});
+      legend.push_back(
+          {fmt::format("{} (mean {:.3g}, median {:.3g})", runs[r].info.name, sh.stats.mean, sh.stats.p50),
+           kRunColour[r], 1});
     }
     PanelSpec h{"distribution of the shear rate over the fluid past the buffer zone, outside the particles",
                 "log10 shear rate",
@@ -318,29 +319,27 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
                 legend};
     h.draw = [&results, n](cairo_t* cr, const Axes& a) {
       for (std::size_t r = 0; r < n; ++r) {
-        if (!results[r].contains("shear_rate")) continue;
-        const auto& e = results[r]["shear_rate"]["histogram"]["log10_edges"];
-        const auto& f = results[r]["shear_rate"]["histogram"]["fraction"];
+        if (!results[r].shear) continue;
+        const auto& e = results[r].shear->stats.log10_edges;
+        const auto& f = results[r].shear->stats.fraction;
         std::vector<std::array<double, 2>> pts;
         for (std::size_t i = 0; i < f.size(); ++i) {
-          pts.push_back({e[i].get<double>(), f[i].get<double>()});
-          pts.push_back({e[i + 1].get<double>(), f[i].get<double>()});
+          pts.push_back({e[i], f[i]});
+          pts.push_back({e[i + 1], f[i]});
         }
         polyline(cr, a, pts, kRunColour[r], 5);
       }
     };
     std::vector<LegendItem> alegend;
     for (std::size_t r = 0; r < n; ++r) {
-      if (!results[r].contains("shear_rate") || !results[r]["has_particles"].get<bool>()) continue;
-      const auto& m = results[r]["shear_rate"]["maxima_around_particles"];
-      const auto& mh = results[r]["shear_rate"]["maxima_around_particles_high_shear"];
+      if (!results[r].shear || !results[r].has_particles()) continue;
+      const auto& m = results[r].shear->low_shear;
+      const auto& mh = results[r].shear->high_shear;
       alegend.push_back({fmt::format("{}, low-shear regions: {} particles, mean distance to diagonal {} deg",
-                                     runs[r].info.name, m["n_particles_used"].get<int>(),
-                                     short_num(m["mean_distance_to_diagonal_deg"])),
+                                     runs[r].info.name, m.n_particles_used, distance_text(m)),
                          kRunColour[r], 1});
       alegend.push_back(
-          {fmt::format("sheared regions: {} particles, {} deg", mh["n_particles_used"].get<int>(),
-                       short_num(mh["mean_distance_to_diagonal_deg"])),
+          {fmt::format("sheared regions: {} particles, {} deg", mh.n_particles_used, distance_text(mh)),
            kRunColour[r], 2});
     }
     PanelSpec g{
@@ -357,17 +356,16 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
     g.draw = [&results, n](cairo_t* cr, const Axes& a) {
       for (const double t : {45.0, 135.0, 225.0, 315.0}) vline(cr, a, t, 0.4);
       for (std::size_t r = 0; r < n; ++r) {
-        if (!results[r].contains("shear_rate") || !results[r]["has_particles"].get<bool>()) continue;
-        for (const char* key : {"maxima_around_particles", "maxima_around_particles_high_shear"}) {
-          const auto& m = results[r]["shear_rate"][key];
-          const double nm = std::max(1, m["n_maxima"].get<int>());
-          const auto& hist = m["angle_histogram_10deg"];
+        if (!results[r].shear || !results[r].has_particles()) continue;
+        for (const auto* m : {&results[r].shear->low_shear, &results[r].shear->high_shear}) {
+          const double nm = std::max(1, m->n_maxima);
+          const auto hist = m->angle_histogram_10deg();
           std::vector<std::array<double, 2>> pts;
           for (std::size_t i = 0; i < hist.size(); ++i) {
-            pts.push_back({10.0 * i, hist[i].get<double>() / nm});
-            pts.push_back({10.0 * (i + 1), hist[i].get<double>() / nm});
+            pts.push_back({10.0 * i, hist[i] / nm});
+            pts.push_back({10.0 * (i + 1), hist[i] / nm});
           }
-          polyline(cr, a, pts, kRunColour[r], 5, std::string(key) != "maxima_around_particles");
+          polyline(cr, a, pts, kRunColour[r], 5, m == &results[r].shear->high_shear);
         }
       }
     };
@@ -378,4 +376,4 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir,
   return written;
 }
 
-}  // namespace moldfill::analysis
+}  // namespace moldfill::figures

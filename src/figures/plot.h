@@ -1,5 +1,5 @@
-// Plot primitives shared by the figures (io/figures.cpp) and the analysis figures
-// (analysis/analysis_figures.cpp): a cairo canvas saved atomically as PNG, data-to-pixel axes,
+// Plot primitives shared by the run's figures (figures/run_figures.cpp) and the analysis figures
+// (figures/analysis_figures.cpp): a cairo canvas saved atomically as PNG, data-to-pixel axes,
 // text, ticks, frames and legend rows, with the sizes and font every picture uses.
 #pragma once
 
@@ -13,7 +13,12 @@
 #include <string>
 #include <vector>
 
-namespace moldfill::io::plot {
+#include "rundata/RunData.h"
+
+namespace moldfill::figures::plot {
+
+using rundata::RunInfo;
+using rundata::Segment;
 
 namespace fs = std::filesystem;
 
@@ -160,7 +165,7 @@ inline void clip_to(cairo_t* cr, const Axes& a) {
 }
 
 /// The buffer zone [0, d] shaded light grey with a dashed line at x = d.
-inline void draw_buffer_zone(cairo_t* cr, const Axes& a, const FigureRunInfo& info) {
+inline void draw_buffer_zone(cairo_t* cr, const Axes& a, const RunInfo& info) {
   if (!info.filling || info.buffer_length <= 0) return;
   clip_to(cr, a);
   cairo_set_source_rgb(cr, 0.93, 0.93, 0.93);
@@ -267,4 +272,4 @@ inline double legend_row(cairo_t* cr, double x, double y, const std::vector<Lege
   return y;
 }
 
-}  // namespace moldfill::io::plot
+}  // namespace moldfill::figures::plot

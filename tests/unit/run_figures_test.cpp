@@ -1,7 +1,7 @@
-// io/figures: marching squares, the last-state file, the PNGs (signature, size, colours, a red
-// pixel where a set-1 particle is drawn), and the end-of-run and `moldfill figures` paths
-// giving the same pictures.
-#include "io/figures.h"
+// figures/run_figures (with io/front_contour and io/last_state, the figures' data): marching
+// squares, the last-state file, the PNGs (signature, size, colours, a red pixel where a set-1
+// particle is drawn), and the end-of-run and `moldfill figures` paths giving the same pictures.
+#include "figures/run_figures.h"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -72,8 +72,8 @@ void expect_png(const fs::path& p, std::uintmax_t min_bytes) {
   EXPECT_GT(png.n_colours(), 4u) << p << ": looks uniform";
 }
 
-io::FigureRunInfo mold_info() {
-  io::FigureRunInfo info;
+figures::RunInfo mold_info() {
+  figures::RunInfo info;
   info.name = info.label = "synthetic";
   info.length = 10;
   info.height = 1;
@@ -86,8 +86,8 @@ io::FigureRunInfo mold_info() {
 }
 
 /// Fields of a filling mold on a 401 × 41 lattice: Poiseuille flow with fluid for x < front.
-io::FieldSnapshot poiseuille_snapshot(double front) {
-  io::FieldSnapshot s;
+figures::FieldSnapshot poiseuille_snapshot(double front) {
+  figures::FieldSnapshot s;
   s.t = 3;
   s.step = 1200;
   s.length = 10, s.height = 1, s.inlet_velocity = 1;
@@ -147,7 +147,7 @@ TEST(Figures, LastStateFileRoundTrips) {
 TEST(Figures, ParticlesBySetIsRedWhereTheFirstSetIs) {
   TempDir tmp;
   const auto info = mold_info();
-  std::vector<io::ParticlePanel> panels(3);
+  std::vector<figures::ParticlePanel> panels(3);
   for (int k = 0; k < 3; ++k) {
     panels[k].t = k;
     panels[k].discs.push_back({0, 1, 1.5 + k, 0.5, 0.025});
@@ -155,31 +155,31 @@ TEST(Figures, ParticlesBySetIsRedWhereTheFirstSetIs) {
     panels[k].front = {{2.0 + k, 0, 2.2 + k, 0.5}, {2.2 + k, 0.5, 2.0 + k, 1}};
   }
   const fs::path png = tmp.path() / "particles_by_set.png";
-  io::draw_particles_by_set(png.string(), info, panels);
+  figures::draw_particles_by_set(png.string(), info, panels);
   expect_png(png, 20000);
   const Png img(png);
   for (int k = 0; k < 3; ++k) {
-    const auto red = io::particles_by_set_pixel(info, 3, k, 1.5 + k, 0.5);
+    const auto red = figures::particles_by_set_pixel(info, 3, k, 1.5 + k, 0.5);
     EXPECT_TRUE(is_red(img.rgb(int(red[0]), int(red[1])))) << "panel " << k;
     // nothing drawn half-way between the particle and the front
-    const auto empty = io::particles_by_set_pixel(info, 3, k, 1.5 + k + 0.25, 0.75);
+    const auto empty = figures::particles_by_set_pixel(info, 3, k, 1.5 + k + 0.25, 0.75);
     EXPECT_TRUE(is_white(img.rgb(int(empty[0]), int(empty[1])))) << "panel " << k;
   }
-  const auto green = io::particles_by_set_pixel(info, 3, 2, 0.5, 0.25);
+  const auto green = figures::particles_by_set_pixel(info, 3, 2, 0.5, 0.25);
   EXPECT_TRUE(is_green(img.rgb(int(green[0]), int(green[1]))));
-  const auto no_green = io::particles_by_set_pixel(info, 3, 0, 0.5, 0.25);
+  const auto no_green = figures::particles_by_set_pixel(info, 3, 0, 0.5, 0.25);
   EXPECT_FALSE(is_green(img.rgb(int(no_green[0]), int(no_green[1]))));
 }
 
 TEST(Figures, SetColoursFollowTheConvention) {
-  const auto r = io::set_colour(1), g = io::set_colour(2), b = io::set_colour(3);
+  const auto r = figures::set_colour(1), g = figures::set_colour(2), b = figures::set_colour(3);
   EXPECT_GT(r[0], 0.8);
   EXPECT_LT(r[1], 0.2);
   EXPECT_GT(g[1], 0.5);
   EXPECT_LT(g[0], 0.2);
   EXPECT_GT(b[2], 0.8);
   EXPECT_LT(b[0], 0.2);
-  EXPECT_NE(io::set_colour(4), io::set_colour(5));
+  EXPECT_NE(figures::set_colour(4), figures::set_colour(5));
 }
 
 TEST(Figures, ShearRateTrajectoriesAndFrontAreDrawn) {
@@ -187,7 +187,7 @@ TEST(Figures, ShearRateTrajectoriesAndFrontAreDrawn) {
   const auto info = mold_info();
   const auto snap = poiseuille_snapshot(4.5);
   const fs::path sr = tmp.path() / "shear_rate.png";
-  io::draw_shear_rate(sr.string(), info, snap, 99);
+  figures::draw_shear_rate(sr.string(), info, snap, 99);
   expect_png(sr, 50000);
   {
     const Png img(sr);
@@ -195,10 +195,10 @@ TEST(Figures, ShearRateTrajectoriesAndFrontAreDrawn) {
     EXPECT_GT(img.count(is_white), 100000u);  // the air beyond x = 4.5
   }
 
-  io::TrajectorySet a{"newtonian", {0.86, 0.08, 0.08}, 0.025, {{{0.5, 0.5}, {2, 0.5}, {3, 0.2}}}};
-  io::TrajectorySet b{"shear-thinning", {0.1, 0.6, 0.1}, 0.025, {{{0.5, 0.5}, {2, 0.6}, {3.5, 0.8}}}};
+  figures::TrajectorySet a{"newtonian", {0.86, 0.08, 0.08}, 0.025, {{{0.5, 0.5}, {2, 0.5}, {3, 0.2}}}};
+  figures::TrajectorySet b{"shear-thinning", {0.1, 0.6, 0.1}, 0.025, {{{0.5, 0.5}, {2, 0.6}, {3.5, 0.8}}}};
   const fs::path tr = tmp.path() / "trajectories.png";
-  io::draw_trajectories(tr.string(), info, {a, b}, "two runs");
+  figures::draw_trajectories(tr.string(), info, {a, b}, "two runs");
   expect_png(tr, 10000);
   {
     const Png img(tr);
@@ -206,10 +206,10 @@ TEST(Figures, ShearRateTrajectoriesAndFrontAreDrawn) {
     EXPECT_GT(img.count(is_green), 500u);
   }
 
-  std::vector<io::FrontRow> rows;
+  std::vector<figures::FrontRow> rows;
   for (int k = 0; k <= 8; ++k) rows.push_back({0.5 * k, 1 + 0.5 * k, 1 + 0.6 * k, 1 + 0.4 * k});
   const fs::path fr = tmp.path() / "front.png";
-  io::draw_front(fr.string(), {info}, {rows});
+  figures::draw_front(fr.string(), {info}, {rows});
   expect_png(fr, 10000);
   EXPECT_GT(Png(fr).count(is_red), 500u);
 }
@@ -255,6 +255,7 @@ TEST(Figures, RunAndCommandDrawTheSameFigures) {
       w.on_output(s);
     }
     w.on_finish(s, {});
+    figures::FiguresAtFinish(c, out).on_finish(s, {});
   }
   const fs::path figs = fs::path(out) / "figures";
   for (const char* name : {"particles_by_set.png", "trajectories_set1.png", "shear_rate.png", "front.png"})
@@ -262,8 +263,8 @@ TEST(Figures, RunAndCommandDrawTheSameFigures) {
   // three panels (t = 0, 1, 2), the set-1 particle red in the last one
   {
     const Png img(figs / "particles_by_set.png");
-    const auto info = io::figure_run_info(c);
-    const auto px = io::particles_by_set_pixel(info, 3, 2, 0.5 + 5 * 0.4, 0.5 + 0.1 * std::sin(2.0));
+    const auto info = rundata::run_info(c);
+    const auto px = figures::particles_by_set_pixel(info, 3, 2, 0.5 + 5 * 0.4, 0.5 + 0.1 * std::sin(2.0));
     EXPECT_TRUE(is_red(img.rgb(int(px[0]), int(px[1]))));
   }
   std::map<std::string, std::string> first;
@@ -271,24 +272,25 @@ TEST(Figures, RunAndCommandDrawTheSameFigures) {
     if (e.path().extension() == ".png") first[e.path().filename().string()] = read_text(e.path());
   for (const auto& [name, bytes] : first) fs::remove(figs / name);
 
-  EXPECT_EQ(io::figures_command(out, std::nullopt), 0);
+  EXPECT_EQ(figures::figures_command(out, std::nullopt), 0);
   for (const auto& [name, bytes] : first) {
     ASSERT_TRUE(fs::exists(figs / name)) << name;
     EXPECT_TRUE(read_text(figs / name) == bytes) << name << " differs between the run and `figures`";
   }
-  EXPECT_EQ(io::figures_command(out, out), 0);
+  EXPECT_EQ(figures::figures_command(out, out), 0);
   expect_png(figs / "compare_trajectories_set1.png", 5000);
   expect_png(figs / "compare_front.png", 5000);
 }
 
 TEST(Figures, CommandRejectsADirectoryWithoutARun) {
   TempDir tmp;
-  EXPECT_THROW(io::figures_command(tmp.path().string(), std::nullopt), std::invalid_argument);
-  EXPECT_THROW(io::figures_command((tmp.path() / "missing").string(), std::nullopt), std::invalid_argument);
+  EXPECT_THROW(figures::figures_command(tmp.path().string(), std::nullopt), std::invalid_argument);
+  EXPECT_THROW(figures::figures_command((tmp.path() / "missing").string(), std::nullopt),
+               std::invalid_argument);
   // a run in progress (front.csv, no summary.json) is refused with a message naming summary.json
   std::ofstream(tmp.path() / "front.csv") << "t,fluid_volume,front_x_center,front_x_wall\n";
   try {
-    io::figures_command(tmp.path().string(), std::nullopt);
+    figures::figures_command(tmp.path().string(), std::nullopt);
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("summary.json"), std::string::npos) << e.what();

@@ -1,0 +1,182 @@
+// analysis.json and wall_arrivals.csv from the typed results of analyze().
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "analysis/analysis.h"
+#include "io/vtk.h"
+
+namespace moldfill::analysis {
+
+namespace {
+
+using nlohmann::json;
+
+json num_or_null(double v) { return std::isfinite(v) ? json(v) : json(); }
+
+json definitions() {
+  return {{"near_front", "first-set particle with x >= front_x_center(t) - H"},
+          {"near_wall",
+           "particle centre within one diameter (2R) of the wall (wall order: past the buffer zone, x >= d)"},
+          {"wall_order",
+           "Spearman rank correlation of x against set number over near-wall particles "
+           "(-1: older sets further from the gate)"},
+          {"band", "x from the 10th to the 90th percentile of one set's near-wall particles"},
+          {"newer_in_core",
+           "Spearman correlation of |y - H/2| against set number per cross-section, "
+           "count-weighted mean (negative: newer sets nearer the centre line)"},
+          {"shear_rate", "nodal shear rate over fluid (phi >= 0.5), outside particles, x >= buffer length"},
+          {"maxima_angles",
+           "local maxima of the shear rate on the ring r = 1.5R around particles in low-shear "
+           "regions (mean on r = 3R below the fluid median), degrees from +x"}};
+}
+
+void add_particle_findings(json& j, const ParticleFindings& pf) {
+  const double t = pf.analysis_time;
+  j["analysis_time"] = t;
+  j["last_output_time"] = pf.last_output_time;
+  json nfj = json::array();
+  for (const auto& at : pf.near_front_at) {
+    json e = {{"t", at.t}};
+    if (!at.value) {
+      e["reached"] = false;
+    } else {
+      e["reached"] = true;
+      e["front_x_center"] = at.value->front_x_center;
+      e["n_first_set"] = at.value->n_first_set;
+      e["n_near_front"] = at.value->n_near;
+      e["fraction"] = at.value->fraction;
+    }
+    nfj.push_back(e);
+  }
+  json series = json::array();
+  for (const auto& n : pf.near_front) series.push_back({n.t, n.n_near, n.n_first_set});
+  j["first_set_near_front"] = {{"at", nfj}, {"series_t_near_total", series}};
+
+  const WallOrder& w = pf.wall_order;
+  json bands = json::array();
+  for (const auto& b : w.bands)
+    bands.push_back({{"set", b.set},
+                     {"wall", b.wall},
+                     {"n", b.n},
+                     {"x_min", b.x_min},
+                     {"x_p10", b.x_p10},
+                     {"x_median", b.x_median},
+                     {"x_p90", b.x_p90},
+                     {"x_max", b.x_max},
+                     {"width", b.width()}});
+  j["wall_order"] = {{"t", t},
+                     {"n_near_wall", {{"bottom", w.n_bottom}, {"top", w.n_top}}},
+                     {"rank_correlation",
+                      {{"bottom", num_or_null(w.rank_corr_bottom)},
+                       {"top", num_or_null(w.rank_corr_top)},
+                       {"both", num_or_null(w.rank_corr_both)}}},
+                     {"discordant_pair_fraction", num_or_null(w.discordant_pairs)},
+                     {"n_left_out_started_near_wall", w.n_started_near_wall},
+                     {"mean_band_width",
+                      {{"bottom", num_or_null(w.mean_band_width_bottom)},
+                       {"top", num_or_null(w.mean_band_width_top)},
+                       {"note", "sets with at least 3 near-wall particles"}}},
+                     {"bands", bands}};
+
+  const CoreOrder& c = pf.core;
+  json slices = json::array();
+  for (const auto& s : c.slices)
+    slices.push_back(
+        {{"x0", s.x0}, {"x1", s.x1}, {"n", s.n}, {"rank_correlation", num_or_null(s.rank_corr)}});
+  j["newer_in_core"] = {{"t", t},
+                        {"slice_width", pf.slice_width},
+                        {"mean_rank_correlation", num_or_null(c.mean_rank_corr)},
+                        {"n_slices_used", c.n_slices_used},
+                        {"n_slices_negative", c.n_slices_negative},
+                        {"slices", slices}};
+
+  json profiles = json::array();
+  for (const auto& p : pf.profiles)
+    profiles.push_back({{"x", p.x},
+                        {"window", p.window},
+                        {"n_particles", p.n_particles},
+                        {"y", p.y},
+                        {"area_fraction", p.area_fraction}});
+  j["concentration_profiles"] = {{"t", t}, {"profiles", profiles}};
+
+  json per_set = json::array();
+  for (const auto& s : pf.arrivals.per_set)
+    per_set.push_back({{"set", s.set},
+                       {"n_particles", s.n_particles},
+                       {"n_arrived", s.n_arrived},
+                       {"n_started_near_wall", s.n_started_near_wall},
+                       {"median_time_after_injection", num_or_null(s.median_time_after_injection)},
+                       {"first_time_after_injection", num_or_null(s.first_time_after_injection)},
+                       {"median_x", num_or_null(s.median_x)}});
+  j["wall_arrivals"] = {{"up_to_t", pf.arrivals.up_to_t},
+                        {"n_events", pf.arrivals.n_events},
+                        {"per_set", per_set},
+                        {"events_file", "wall_arrivals.csv"}};
+}
+
+json maxima_json(const RingMaxima& rm, bool low) {
+  return json{
+      {"selection", low ? "3R-ring mean below the fluid median" : "3R-ring mean at or above the median"},
+      {"n_particles_used", rm.n_particles_used},
+      {"n_maxima", rm.n_maxima},
+      {"ring_radius", rm.ring_radius},
+      {"mean_distance_to_diagonal_deg", rm.n_maxima ? json(rm.mean_distance_to_diagonal) : json()},
+      {"fraction_within_15deg_of_diagonal", rm.n_maxima ? json(rm.fraction_within_15) : json()},
+      {"uniform_expectation", {{"mean_distance_deg", 22.5}, {"fraction_within_15deg", 1.0 / 3.0}}},
+      {"angle_histogram_10deg", rm.angle_histogram_10deg()}};
+}
+
+}  // namespace
+
+json to_json(const RunAnalysis& a) {
+  json j;
+  j["case_name"] = a.case_name;
+  j["label"] = a.label;
+  j["has_particles"] = a.has_particles();
+  j["particle_radius"] = a.particle_radius;
+  j["definitions"] = definitions();
+  if (a.particles) add_particle_findings(j, *a.particles);
+  if (a.shear) {
+    const ShearStats& st = a.shear->stats;
+    j["shear_rate"] = {{"t", st.t},
+                       {"n_points", st.n_points},
+                       {"mean", st.mean},
+                       {"p10", st.p10},
+                       {"p50", st.p50},
+                       {"p90", st.p90},
+                       {"p99", st.p99},
+                       {"max", st.max},
+                       {"histogram", {{"log10_edges", st.log10_edges}, {"fraction", st.fraction}}},
+                       {"maxima_around_particles", maxima_json(a.shear->low_shear, true)},
+                       {"maxima_around_particles_high_shear", maxima_json(a.shear->high_shear, false)}};
+  }
+  return j;
+}
+
+json analysis_json(const std::vector<RunAnalysis>& runs, const std::vector<std::string>& dirs) {
+  json out = to_json(runs.at(0));
+  out["run"] = dirs.at(0);
+  if (runs.size() > 1) {
+    json c = to_json(runs[1]);
+    c["run"] = dirs.at(1);
+    out["compare"] = c;
+    if (runs[0].shear && runs[1].shear) {
+      const double a = runs[0].shear->stats.mean, b = runs[1].shear->stats.mean;
+      const double ma = runs[0].shear->stats.p50, mb = runs[1].shear->stats.p50;
+      out["shear_rate_ratio_to_compare"] = {{"mean", b > 0 ? json(a / b) : json()},
+                                            {"median", mb > 0 ? json(ma / mb) : json()}};
+    }
+  }
+  return out;
+}
+
+void write_wall_arrivals_csv(const std::string& path, const std::vector<Arrival>& arr) {
+  std::string text = "id,set,t_first,t,x,y,wall,started_near_wall\n";
+  for (const auto& a : arr)
+    text += fmt::format("{},{},{},{},{:.10g},{:.10g},{},{}\n", a.id, a.set, a.t_first, a.t, a.x, a.y, a.wall,
+                        a.started_near_wall ? 1 : 0);
+  io::write_file_atomically(path, text);
+}
+
+}  // namespace moldfill::analysis

@@ -1,0 +1,19 @@
+// `moldfill analyze OUTDIR [--compare OTHER]`: the analysis (analysis/analysis.h) of one or two
+// runs, its files (analysis.json, wall_arrivals.csv) and its figures (figures/analysis_figures.h).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "analysis/analysis.h"
+
+namespace moldfill::app {
+
+/// Writes OUTDIR/analysis.json, OUTDIR/wall_arrivals.csv and OUTDIR/figures/analysis_*.png (or
+/// under opt.write_to; with compare: OTHER's numbers beside OUTDIR's in analysis.json "compare" and
+/// overlaid in the figures). Prints the files and headline numbers; returns 0.
+/// @throws std::invalid_argument when OUTDIR (or OTHER) holds no finished run or no particles.
+int analyze_command(const std::string& outdir, const std::optional<std::string>& compare,
+                    const analysis::Options& opt);
+
+}  // namespace moldfill::app

@@ -1,0 +1,115 @@
+#include "io/last_state.h"
+
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+
+namespace moldfill::io {
+
+FieldSnapshot field_snapshot(const NodalFields& f, double t, int step, double length, double height,
+                             double inlet_velocity, const particles::ParticleSet& p) {
+  FieldSnapshot s;
+  s.t = t;
+  s.step = step;
+  s.length = length;
+  s.height = height;
+  s.inlet_velocity = inlet_velocity;
+  s.n_cols = f.n_cols;
+  s.n_rows = f.n_rows;
+  s.u = f.u;
+  s.v = f.v;
+  s.shear_rate = f.shear_rate;
+  s.phi = f.phi.empty() ? std::vector<double>(f.n_points(), 1.0) : f.phi;
+  for (int i = 0; i < p.size(); ++i) s.particles.push_back({p.id[i], p.set[i], p.x[i], p.y[i], p.radius[i]});
+  return s;
+}
+
+namespace {
+constexpr char kSnapshotMagic[9] = "MFSTATE1";
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+void put_all(std::string& out, const std::vector<T>& v) {
+  if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+class Reader {
+ public:
+  Reader(std::string bytes, std::string path) : b_(std::move(bytes)), path_(std::move(path)) {}
+  template <class T>
+  T get() {
+    T v;
+    take(&v, sizeof v);
+    return v;
+  }
+  template <class T>
+  std::vector<T> get_all(std::size_t n) {
+    std::vector<T> v(n);
+    if (n) take(v.data(), n * sizeof(T));
+    return v;
+  }
+  void take(void* dst, std::size_t n) {
+    if (at_ + n > b_.size()) throw std::runtime_error("'" + path_ + "' is truncated");
+    std::memcpy(dst, b_.data() + at_, n);
+    at_ += n;
+  }
+
+ private:
+  std::string b_, path_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+void write_field_snapshot(const std::string& path, const FieldSnapshot& s) {
+  const std::size_t n = s.n_points();
+  if (s.u.size() != n || s.v.size() != n || s.shear_rate.size() != n || s.phi.size() != n)
+    throw std::invalid_argument("last state: the fields do not have " + std::to_string(n) + " points");
+  std::string out;
+  out.append(kSnapshotMagic, 8);
+  put(out, static_cast<std::int32_t>(s.step));
+  put(out, static_cast<std::int32_t>(s.n_cols));
+  put(out, static_cast<std::int32_t>(s.n_rows));
+  put(out, static_cast<std::int32_t>(s.particles.size()));
+  put(out, s.t), put(out, s.length), put(out, s.height), put(out, s.inlet_velocity);
+  put_all(out, s.u), put_all(out, s.v), put_all(out, s.shear_rate), put_all(out, s.phi);
+  for (const auto& d : s.particles) put(out, static_cast<std::int32_t>(d.id));
+  for (const auto& d : s.particles) put(out, static_cast<std::int32_t>(d.set));
+  for (const auto& d : s.particles) put(out, d.x);
+  for (const auto& d : s.particles) put(out, d.y);
+  for (const auto& d : s.particles) put(out, d.r);
+  write_file_atomically(path, out);
+}
+
+FieldSnapshot read_field_snapshot(const std::string& path) {
+  Reader r(read_file(path), path);
+  char magic[8];
+  r.take(magic, 8);
+  if (std::memcmp(magic, kSnapshotMagic, 8) != 0)
+    throw std::runtime_error("'" + path + "' is not a moldfill last-state file");
+  FieldSnapshot s;
+  s.step = r.get<std::int32_t>();
+  s.n_cols = r.get<std::int32_t>();
+  s.n_rows = r.get<std::int32_t>();
+  const int n_particles = r.get<std::int32_t>();
+  if (s.n_cols < 0 || s.n_rows < 0 || n_particles < 0) throw std::runtime_error("'" + path + "' is corrupt");
+  s.t = r.get<double>();
+  s.length = r.get<double>();
+  s.height = r.get<double>();
+  s.inlet_velocity = r.get<double>();
+  const std::size_t n = s.n_points();
+  s.u = r.get_all<double>(n);
+  s.v = r.get_all<double>(n);
+  s.shear_rate = r.get_all<double>(n);
+  s.phi = r.get_all<double>(n);
+  const auto id = r.get_all<std::int32_t>(n_particles), set = r.get_all<std::int32_t>(n_particles);
+  const auto x = r.get_all<double>(n_particles), y = r.get_all<double>(n_particles),
+             rad = r.get_all<double>(n_particles);
+  for (int i = 0; i < n_particles; ++i) s.particles.push_back({id[i], set[i], x[i], y[i], rad[i]});
+  return s;
+}
+
+}  // namespace moldfill::io

@@ -1,0 +1,46 @@
+// figures/last_state.bin: the nodal fields and the particles of the last output time, written by
+// OutputWriter at every output (overwritten) and read back by rundata::load_run (the shear-rate
+// figure and the shear statistics of `moldfill analyze`). One format, its writer and its reader.
+//
+// Layout (host byte order): "MFSTATE1", int32 step, n_cols, n_rows, n_particles, float64 t,
+// length, height, inlet_velocity; float64 u, v, shear_rate, phi [n_cols·n_rows each, point
+// I + n_cols·J at (I·L/(n_cols−1), J·H/(n_rows−1))]; int32 id, set [n_particles]; float64 x, y,
+// radius [n_particles].
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/vtk.h"
+#include "particles/ParticleSet.h"
+
+namespace moldfill::io {
+
+/// A particle as the pictures see it.
+struct Disc {
+  int id = 0, set = 0;
+  double x = 0, y = 0, r = 0;
+};
+
+/// Nodal fields on the regular lattice of n_cols × n_rows points covering [0, L] × [0, H].
+struct FieldSnapshot {
+  double t = 0;
+  int step = 0;
+  double length = 1, height = 1, inlet_velocity = 0;
+  int n_cols = 0, n_rows = 0;
+  std::vector<double> u, v, shear_rate, phi;  ///< phi ≡ 1 without filling
+  std::vector<Disc> particles;
+  int n_points() const { return n_cols * n_rows; }
+};
+
+/// The snapshot of nodal fields (from nodal_fields) and particles at one output time.
+FieldSnapshot field_snapshot(const NodalFields& f, double t, int step, double length, double height,
+                             double inlet_velocity, const particles::ParticleSet& p);
+
+/// Writes s to path (write_file_atomically).
+/// @throws std::invalid_argument when a field does not have n_cols·n_rows values.
+void write_field_snapshot(const std::string& path, const FieldSnapshot& s);
+/// @throws std::runtime_error for a missing, truncated or foreign file.
+FieldSnapshot read_field_snapshot(const std::string& path);
+
+}  // namespace moldfill::io

@@ -1,0 +1,80 @@
+// A finished (or running) run read back from its output directory as typed data, for `moldfill
+// figures` and `moldfill analyze` and the figures drawn at the end of a run:
+//   particles.csv                  positions and sets at every output time
+//   front.csv                      the front diagnostics
+//   figures/front_contours.csv     the φ = 0.5 contour segments at every output time (io/front_contour.h)
+//   figures/last_state.bin         the nodal fields and particles of the last output (io/last_state.h)
+//   summary.json (resolved_case)   L, H, U, d, the injection interval, the particle radius (only
+//                                  without a Case: the end of a run passes its own)
+// Reading only: the files are written by io::OutputWriter. Folder order: sim → io → rundata →
+// analysis → figures → app.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/front_contour.h"
+#include "io/last_state.h"
+#include "sim/Case.h"
+
+namespace moldfill::rundata {
+
+using io::Disc;
+using io::FieldSnapshot;
+using io::Segment;
+
+/// What the readers of a run need to know about its case.
+struct RunInfo {
+  std::string name = "run";   ///< case name
+  std::string label = "run";  ///< legend label, e.g. "paper-newtonian (newtonian)"
+  double length = 1, height = 1;
+  bool filling = false;
+  double inlet_velocity = 0;  ///< U (0 without filling)
+  double buffer_length = 0;   ///< d (0 without filling)
+  std::optional<double> injection_interval;
+  double particle_radius = 0.025;  ///< for particles that are not in the last state
+};
+
+/// One row of particles.csv (the columns the readers use).
+struct ParticleRow {
+  double t = 0;
+  int id = 0, set = 0;
+  double x = 0, y = 0;
+};
+
+/// The φ = 0.5 contour at one output time.
+struct FrontContour {
+  double t = 0;
+  std::vector<Segment> segments;
+};
+
+/// One row of front.csv.
+struct FrontRow {
+  double t = 0, fluid_volume = 0, front_x_center = 0, front_x_wall = 0;
+};
+
+/// Everything read from one run's directory.
+struct RunData {
+  RunInfo info;
+  std::vector<ParticleRow> particles;  ///< particles.csv in file order
+  std::vector<FrontContour> contours;  ///< by time
+  std::vector<FrontRow> front;
+  std::optional<FieldSnapshot> last;
+};
+
+/// The same output time (1e-9 relative): times read back from the CSV tables.
+bool same_time(double a, double b);
+
+/// The info of a case (U, d, interval, radius, label).
+RunInfo run_info(const sim::Case& c);
+/// The same from summary.json's resolved_case (the case dumped as JSON).
+RunInfo run_info(const nlohmann::json& resolved_case);
+
+/// Reads the data of a run in outdir (summary.json needed unless info is given).
+/// @throws std::invalid_argument when outdir holds no run (neither summary.json nor particles.csv
+///         nor front.csv), or without info and summary.json.
+RunData load_run(const std::string& outdir, std::optional<RunInfo> info = std::nullopt);
+
+}  // namespace moldfill::rundata
