@@ -55,12 +55,10 @@ Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disk
       "fluid: {{model: newtonian, viscosity: 1}}\n"
       "boundaries:\n"
       "  bottom: {{type: no_slip}}\n"
-      "  top: {}\n"
-      "particles:\n"
-      "  radius: {}\n"
-      "  collocation_points: {}\n"
-      "  list:\n",
-      nx, ny, sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}", radius, m);
+      "  top: {}\n",
+      nx, ny, sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}");
+  if (!disks.empty())
+    yaml += fmt::format("particles:\n  radius: {}\n  collocation_points: {}\n  list:\n", radius, m);
   for (const Disk& d : disks)
     yaml += d.free ? fmt::format("    - {{x: {:.17g}, y: {:.17g}, motion: free}}\n", d.x, d.y)
                    : fmt::format(

@@ -136,8 +136,20 @@ if pair:
     out["pair_compressional"] = pair
     tables += [hdr] + rows + [""]
 
-# (d) many disks
+# (d) many disks (with fewer than 3 levels: provisional, the finest level without an estimate)
 runs = levels("d")
+provisional = False
+if not runs:
+    runs = [r for r in (read(f"d_L{L}.txt") for L in LEVELS) if r]
+    provisional = bool(runs)
+    if provisional:
+        def quantity(runs, f):
+            vals = [f(r) for r in runs]
+            return {"value": vals[-1], "error": None, "extrapolated": None, "levels": vals,
+                    "ratio": None, "provisional": True}
+
+        def fmt(q, digits=6):
+            return f"{q['value']:.{digits}g} (level {len(q['levels'])}, not converged)"
 if runs:
     n = int(runs[0]["nd"])
     disks = []
@@ -152,10 +164,12 @@ if runs:
                          "tau_wall_free": quantity(runs, lambda r: r["tau_wall_free"]),
                          "tau_wall_fixed": quantity(runs, lambda r: r["tau_wall_fixed"]),
                          "wall_stress_increment": inc, "mesh": mesh_info(runs)}
-    dmax = [max(max(abs(r[f"{c}{j}"] - runs[2][f"{c}{j}"]) for j in range(n))
+    dmax = [max(max(abs(r[f"{c}{j}"] - runs[-1][f"{c}{j}"]) for j in range(n))
                 for c in ("U", "V", "omega")) for r in runs]
     tables.append("| level | triangles | τ_wall (free) − 1 | τ (disks held) − 1 | "
-                  "max |ΔU|, |ΔV|, |Δω| to level 3 |\n|---|---|---|---|---|")
+                  "max |ΔU|, |ΔV|, |Δω| to the finest |\n|---|---|---|---|---|")
+    if provisional:
+        out["many_disks"]["provisional"] = "levels " + ", ".join(str(L) for L in LEVELS[:len(runs)])
     for L, r, d in zip(LEVELS, runs, dmax):
         tables.append(f"| {L} | {int(r['triangles'])} | {r['tau_wall_free'] - 1:.7f} | "
                       f"{r['tau_wall_fixed'] - 1:.6f} | {d:.1e} |")
