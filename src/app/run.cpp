@@ -99,7 +99,7 @@ class Progress final : public sim::Observer {
 class SummaryFiller final : public sim::Observer {
  public:
   SummaryFiller(const sim::Simulation& s, io::OutputWriter& w) : sim_(s), writer_(w) {}
-  void on_finish(const sim::State& st, const std::vector<sim::StepStats>&) override {
+  void on_finish(const sim::State& st, const std::vector<sim::StepStats>& steps) override {
     auto& d = writer_.summary();
     const auto& tot = sim_.totals();
     d.final_fluid_volume = st.front.fluid_volume;
@@ -112,6 +112,16 @@ class SummaryFiller final : public sim::Observer {
         st.front.fluid_volume - (st.initial_volume + sim_.flow_rate() * st.t - st.fluid_lost);
     d.extra["initial_fluid_volume"] = st.initial_volume;
     d.extra["max_concentration_substeps"] = tot.max_concentration_substeps;
+    // The RK3 substeps taken, those the linear-stability bound alone would take, and the elements
+    // the φ limiter scaled (all stages), over the steps this process ran (docs/limiter.md).
+    long substeps = 0, substeps_cfl = 0, limited = 0;
+    for (const auto& s : steps) {
+      substeps += s.concentration_substeps;
+      substeps_cfl += s.concentration_substeps_cfl;
+      limited += s.limited_elements;
+    }
+    d.extra["concentration_substeps"] = {
+        {"total", substeps}, {"linear_bound_only", substeps_cfl}, {"limited_elements", limited}};
     d.extra["symbolic_analyses"] = tot.analyses;
     d.extra["threads"] = threads_;
     d.extra["particles_removed_at_outlet"] = tot.particles_removed;

@@ -24,9 +24,10 @@ namespace {
 constexpr int n_g = 3;  // Gauss points per direction (exact to degree 5, see the header)
 
 struct Tables {
-  std::vector<double> s, w;                         // 1D Gauss points and weights on [-1, 1]
-  std::array<std::array<double, 9>, 9> q2_vol;      // Q2 values at the 3×3 volume points
-  std::array<std::array<double, 4>, 9> n1, gx, gy;  // Q1 values and reference gradients there
+  std::vector<double> s, w;                           // 1D Gauss points and weights on [-1, 1]
+  std::array<std::array<double, 9>, 9> q2_vol;        // Q2 values at the 3×3 volume points
+  std::array<std::array<double, 4>, 9> n1, gx, gy;    // Q1 values and reference gradients there
+  std::array<std::array<double, 9>, 9> q2_gx, q2_gy;  // Q2 reference gradients there
   // Q2 values at the edge points of the local edges: 0 right (ξ=1), 1 top (η=1), 2 left, 3 bottom.
   std::array<std::array<std::array<double, 9>, n_g>, 4> q2_edge;
   Tables() {
@@ -37,6 +38,7 @@ struct Tables {
         q2_vol[q] = fe::Q2::values(s[a], s[b]);
         n1[q] = fe::Q1::values(s[a], s[b]);
         fe::Q1::gradients(s[a], s[b], gx[q], gy[q]);
+        fe::Q2::gradients(s[a], s[b], q2_gx[q], q2_gy[q]);
       }
     for (int q = 0; q < n_g; ++q) {
       q2_edge[0][q] = fe::Q2::values(1, s[q]);
@@ -53,12 +55,15 @@ const Tables& tables() {
 
 }  // namespace
 
-DgAdvection::DgAdvection(const mesh::Grid& grid)
+DgAdvection::DgAdvection(const mesh::Grid& grid, Form form)
     : stage1(4 * grid.n_elements()),
       stage2(4 * grid.n_elements()),
       k(4 * grid.n_elements()),
       grid_(grid),
-      V_(grid.n_elements()) {
+      V_(grid.n_elements()),
+      edge_u_(grid.n_elements()),
+      edge_v_(grid.n_elements()),
+      form_(form) {
   constexpr double B[2][2] = {{2, -1}, {-1, 2}};
   const double c = 4 / (grid.hx() * grid.hy());
   for (int k1 = 0; k1 < 4; ++k1)
@@ -109,8 +114,11 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
   double rate = 0;
   auto track = [&](double u, double v) { rate = std::max(rate, std::abs(u) / hx + std::abs(v) / hy); };
 
-  // Volume: V[k][l] = Σ_q ω_q J φ_l (u ∂x w_k + v ∂y w_k) at the 3×3 points.
+  // Volume: V[k][l] = Σ_q ω_q J f_l (u ∂x w_k + v ∂y w_k) at the 3×3 points; with
+  // Form::mean_conservative also + Σ_q ω_q J (w_k − 1/4) f_l ∇·u (w̄_k = 1/4 for every Q1 node).
+  // The extra integrand has degree 1+1+1 = 3 in each direction: 3-point Gauss is exact.
   const double cx = 2 / hx, cy = 2 / hy;
+  const bool advective = form_ == Form::mean_conservative;
   for (int e = 0; e < grid_.n_elements(); ++e) {
     const auto nodes = grid_.element_q2_nodes(e);
     double ua[9], va[9], V[16] = {};
@@ -126,8 +134,12 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
       }
       track(u, v);
       const double wq = T.w[q % n_g] * T.w[q / n_g] * J;
+      double div = 0;
+      if (advective)
+        for (int a = 0; a < 9; ++a) div += cx * T.q2_gx[q][a] * ua[a] + cy * T.q2_gy[q][a] * va[a];
       for (int k1 = 0; k1 < 4; ++k1) {
-        const double uw = wq * (u * cx * T.gx[q][k1] + v * cy * T.gy[q][k1]);
+        double uw = wq * (u * cx * T.gx[q][k1] + v * cy * T.gy[q][k1]);
+        if (advective) uw += wq * (T.n1[q][k1] - 0.25) * div;
         for (int l = 0; l < 4; ++l) V[4 * k1 + l] += uw * T.n1[q][l];
       }
     }
@@ -135,6 +147,8 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
   }
 
   // Edges: u·n at the 3 Gauss points, evaluated in whichever neighbour exists (u is continuous).
+  std::fill(edge_u_.begin(), edge_u_.end(), 0.0);
+  std::fill(edge_v_.begin(), edge_v_.end(), 0.0);
   for (auto& E : edges_) {
     const int e = E.m >= 0 ? E.m : E.p;
     const int local = (E.vertical ? 0 : 1) + (E.m >= 0 ? 0 : 2);
@@ -154,6 +168,9 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
       }
       track(u, v);
       const double un = E.vertical ? u : v, wq = 0.5 * len * T.w[q];
+      auto& edge_max = E.vertical ? edge_u_ : edge_v_;
+      for (const int side_el : {E.m, E.p})
+        if (side_el >= 0) edge_max[side_el] = std::max(edge_max[side_el], std::abs(un));
       const double l[2] = {0.5 * (1 - T.s[q]), 0.5 * (1 + T.s[q])};
       const double up = std::max(un, 0.0) * wq, dn = std::min(un, 0.0) * wq;
       for (int a = 0; a < 2; ++a)
@@ -168,6 +185,9 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
     }
   }
   cfl_rate_ = rate;
+  bound_rate_ = 0;
+  for (int e = 0; e < grid_.n_elements(); ++e)
+    bound_rate_ = std::max(bound_rate_, edge_u_[e] / hx + edge_v_[e] / hy);
   ++velocity_version_;
 }
 
@@ -248,6 +268,10 @@ void DgAdvection::rhs(std::span<const double> field, const InflowFlux& inflow, s
 
 double DgAdvection::stable_dt() const {
   return cfl_rate_ > 0 ? cfl_factor / (3 * cfl_rate_) : std::numeric_limits<double>::infinity();
+}
+
+double DgAdvection::bound_dt() const {
+  return bound_rate_ > 0 ? 1 / (2 * bound_rate_) : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace moldfill::concentration

@@ -70,13 +70,19 @@ struct SideFluxes {
 
 class DgAdvection {
  public:
+  /// Weak form of the zero-mean test functions (docs/limiter.md §3). `conservative`: every test
+  /// function w takes ∫ f u·∇w − ∮ F̂ w (the scheme above). `mean_conservative`: the constant test
+  /// function keeps it (so ∫f is exact), the zero-mean ones w − w̄ take the advective form, i.e. add
+  /// ∫_K (w − w̄) f ∇·u_h: a constant f then stays constant wherever ∫_K ∇·u_h = 0.
+  enum class Form { conservative, mean_conservative };
+
   /// CFL factor C in Δt ≤ C / ((2p+1) max(|u|/hx + |v|/hy)), p = 1. Measured stability limit of
   /// Q1disc + upwind + SSP-RK3 (3000-step runs from random data, and the spectrum): C = 1.23 for a
   /// translation along a grid line (the 1D P1 value, CFL 0.409), 1.31–1.94 for diagonal, channel,
   /// cellular and rotating flows (tests/unit/concentration_test.cpp). 1.0 leaves a 19 % margin.
   static constexpr double cfl_factor = 1.0;
 
-  explicit DgAdvection(const mesh::Grid& grid);
+  explicit DgAdvection(const mesh::Grid& grid, Form form = Form::conservative);
 
   /// Freeze u for the step: velocity at all quadrature points → element and edge matrices.
   /// @param velocity  the Q2 velocity, u at node n at [2n], v at [2n + 1] (n a Grid Q2 node index)
@@ -94,6 +100,14 @@ class DgAdvection {
   double cfl_rate() const { return cfl_rate_; }
   /// C / (3 cfl_rate) with C = cfl_factor (infinite for u = 0).
   double stable_dt() const;
+  /// max over the elements K of max|u| on K's vertical edges / hx + max|v| on its horizontal edges
+  /// / hy, at the edge quadrature points (the points the fluxes use).
+  double bound_rate() const { return bound_rate_; }
+  /// 1 / (2 bound_rate): the forward-Euler (RK stage) step under which the cell means of the next
+  /// stage are convex combinations of traces and inflow values (docs/limiter.md §2), infinite for
+  /// u = 0.
+  double bound_dt() const;
+  Form form() const { return form_; }
   const mesh::Grid& grid() const { return grid_; }
   int n_dofs() const { return 4 * grid_.n_elements(); }
 
@@ -124,7 +138,9 @@ class DgAdvection {
   std::vector<std::array<double, 16>> V_;  // ∫_K f_l u·∇w_k, V[4k + l]
   std::vector<Edge> edges_;
   std::vector<BoundaryEdge> boundary_;
-  double cfl_rate_ = 0;
+  double cfl_rate_ = 0, bound_rate_ = 0;
+  std::vector<double> edge_u_, edge_v_;  // per element: max|u| on vertical, |v| on horizontal edges
+  Form form_;
   long velocity_version_ = -1;  // counts set_velocity calls (-1: none yet)
 };
 

@@ -7,37 +7,52 @@
 
 namespace moldfill::concentration {
 
-void rk3_step(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt, SideFluxes* flux) {
+long rk3_step(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt, SideFluxes* flux,
+              std::optional<Bounds> bounds) {
   std::span<double> f1(op.stage1), f2(op.stage2), k(op.k);
   const size_t n = f.size();
   if (n != f1.size())
     throw std::invalid_argument("transport: the field has " + std::to_string(n) + " values, the grid needs " +
                                 std::to_string(f1.size()));
   SideFluxes rate[3];
+  long n_limited = 0;
+  auto limit = [&](std::span<double> g) {
+    if (bounds) n_limited += scale_to_bounds(g, *bounds);
+  };
   op.rhs(f, inflow, k, &rate[0]);
   for (size_t i = 0; i < n; ++i) f1[i] = f[i] + dt * k[i];
+  limit(f1);
   op.rhs(f1, inflow, k, &rate[1]);
   for (size_t i = 0; i < n; ++i) f2[i] = 0.75 * f[i] + 0.25 * (f1[i] + dt * k[i]);
+  limit(f2);
   op.rhs(f2, inflow, k, &rate[2]);
   for (size_t i = 0; i < n; ++i) f[i] = (1.0 / 3) * f[i] + (2.0 / 3) * (f2[i] + dt * k[i]);
-  if (!flux) return;
+  limit(f);
+  if (!flux) return n_limited;
   constexpr double b[3] = {1.0 / 6, 1.0 / 6, 2.0 / 3};
   for (int s = 0; s < 4; ++s)
     for (int i = 0; i < 3; ++i) {
       flux->in[s] += dt * b[i] * rate[i].in[s];
       flux->out[s] += dt * b[i] * rate[i].out[s];
     }
+  return n_limited;
 }
 
-StepResult advance_field(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt) {
+StepResult advance_field(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt,
+                         std::optional<Bounds> bounds) {
   if (!(dt > 0) || !std::isfinite(dt))
     throw std::invalid_argument("transport: time step must be > 0, got " + std::to_string(dt));
   StepResult r;
-  r.dt_stable = op.stable_dt();
   // The 1e-12 keeps dt = 5 dt_stable (up to round-off) at 5 substeps, not 6.
-  if (dt > r.dt_stable) r.n_substeps = static_cast<int>(std::ceil(dt / r.dt_stable * (1 - 1e-12)));
+  auto substeps = [dt](double dt_max) {
+    return dt > dt_max ? static_cast<int>(std::ceil(dt / dt_max * (1 - 1e-12))) : 1;
+  };
+  r.dt_stable = bounds ? std::min(op.stable_dt(), op.bound_dt()) : op.stable_dt();
+  r.n_substeps = substeps(r.dt_stable);
+  r.n_substeps_cfl = substeps(op.stable_dt());
   const double h = dt / r.n_substeps;
-  for (int n = 0; n < r.n_substeps; ++n) rk3_step(op, inflow, f, h, &r.flux);
+  if (bounds) r.n_limited += scale_to_bounds(f, *bounds);  // fⁿ (the initial or a restarted field)
+  for (int n = 0; n < r.n_substeps; ++n) r.n_limited += rk3_step(op, inflow, f, h, &r.flux, bounds);
   return r;
 }
 

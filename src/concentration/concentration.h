@@ -12,31 +12,48 @@
 // Boundary fluxes are integrated with the same b, so, L being affine and conservative,
 // ∫fⁿ⁺¹ − ∫fⁿ = Σ_sides (in − out) holds to round-off. What the fluxes mean (φ's fluid_lost: the
 // outflow of every side but the inlet, SideFluxes::out_except) is the caller's bookkeeping.
+//
+// With bounds (docs/limiter.md), each stage is followed by the scaling limiter Λ of limiter.h
+// (Zhang & Shu 2010), which keeps the cell means and so the identity above:
+//
+//   f¹ = Λ(fⁿ + Δt L(fⁿ)),  f² = Λ(3/4 fⁿ + 1/4 (f¹ + Δt L(f¹))),  fⁿ⁺¹ = Λ(1/3 fⁿ + 2/3 (f² + Δt L(f²))),
+//
+// fⁿ itself limited first (it changes nothing for a limited fⁿ), and Δt also ≤ DgAdvection::bound_dt
+// so that every stage's means stay in the bounds (the field's inflow values must lie in them too).
 #pragma once
 
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
 
 #include "concentration/DgAdvection.h"
+#include "concentration/limiter.h"
 
 namespace moldfill::concentration {
 
 struct StepResult {
   int n_substeps = 1;
-  double dt_stable = 0;  ///< the CFL-limited Δt of the frozen velocity
-  SideFluxes flux;       ///< time integrals over the step, per side
+  int n_substeps_cfl = 1;  ///< the substeps the linear-stability bound alone asks for
+  double dt_stable = 0;    ///< the Δt bound used: the CFL one, and with bounds also bound_dt()
+  long n_limited = 0;      ///< elements scaled by the limiter, summed over the stages
+  SideFluxes flux;         ///< time integrals over the step, per side
 };
 
 /// One TVD-RK3 step of size dt, no CFL check; adds the time-integrated fluxes to *flux. Uses op's
-/// stage storage (fields sharing op are advanced one after the other).
-void rk3_step(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt,
-              SideFluxes* flux = nullptr);
+/// stage storage (fields sharing op are advanced one after the other). With bounds, the limiter
+/// after each stage (f is assumed limited on entry).
+/// @return the number of elements the limiter scaled, summed over the three stages
+long rk3_step(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt,
+              SideFluxes* flux = nullptr, std::optional<Bounds> bounds = std::nullopt);
 
 /// Advance a field by dt with the velocity frozen in op and its inflow data:
-/// n_sub = ⌈dt / dt_stable⌉ equal RK3 substeps.
-/// @param[in,out] f  4 values per element
-StepResult advance_field(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt);
+/// n_sub = ⌈dt / dt_stable⌉ equal RK3 substeps, dt_stable = stable_dt(), and with bounds
+/// min(stable_dt(), bound_dt()).
+/// @param[in,out] f    4 values per element
+/// @param[in] bounds   the limiter's interval; none: the unlimited scheme
+StepResult advance_field(DgAdvection& op, const InflowFlux& inflow, std::span<double> f, double dt,
+                         std::optional<Bounds> bounds = std::nullopt);
 
 /// φ = 1 for x < fill_length, 0 elsewhere, L2-projected on Q1disc (exact in uncut elements).
 /// @note In the element cut at x = c, t = (c − x₀)/hx, the projection is φ = 4t − 3t² on its left

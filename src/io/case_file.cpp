@@ -722,7 +722,7 @@ Case parse_tree(const YAML::Node& root, const std::string& default_name) {
   if (m.has("particles")) parse_particles(m["particles"], c);
 
   if (m.has("solver")) {
-    const Map s(m["solver"], "solver", {"linear", "picard_tol", "picard_max_iter", "reuse"});
+    const Map s(m["solver"], "solver", {"linear", "picard_tol", "picard_max_iter", "reuse", "phi_limiter"});
     if (s.has("linear"))
       c.solver.linear = to_choice<sim::LinearSolverKind>(s["linear"], s.path("linear"),
                                                          {{"auto", sim::LinearSolverKind::automatic},
@@ -733,6 +733,7 @@ Case parse_tree(const YAML::Node& root, const std::string& default_name) {
       c.solver.picard_max_iter = to_int_min(s["picard_max_iter"], s.path("picard_max_iter"), 1);
     if (s.has("reuse"))
       c.solver.reuse = to_choice<bool>(s["reuse"], s.path("reuse"), {{"auto", true}, {"none", false}});
+    if (s.has("phi_limiter")) c.solver.phi_limiter = to_bool(s["phi_limiter"], s.path("phi_limiter"));
   }
 
   if (m.has("output")) parse_output(m["output"], c);
@@ -1092,8 +1093,9 @@ std::string dump_case(const sim::Case& c) {
   const char* linear = c.solver.linear == sim::LinearSolverKind::mumps     ? "mumps"
                        : c.solver.linear == sim::LinearSolverKind::umfpack ? "umfpack"
                                                                            : "auto";
-  line(fmt::format("solver: {{linear: {}, picard_tol: {}, picard_max_iter: {}, reuse: {}}}", linear,
-                   num(c.solver.picard_tol), c.solver.picard_max_iter, c.solver.reuse ? "auto" : "none"));
+  line(fmt::format("solver: {{linear: {}, picard_tol: {}, picard_max_iter: {}, reuse: {}, phi_limiter: {}}}",
+                   linear, num(c.solver.picard_tol), c.solver.picard_max_iter,
+                   c.solver.reuse ? "auto" : "none", c.solver.phi_limiter));
   const auto& o = c.output;
   line("output:");
   if (o.interval)

@@ -82,7 +82,8 @@ struct SolverSpec {
   LinearSolverKind linear = LinearSolverKind::automatic;
   double picard_tol = 1e-6;
   int picard_max_iter = 50;
-  bool reuse = true;  // reuse: auto (true) | none (false)
+  bool reuse = true;        // reuse: auto (true) | none (false)
+  bool phi_limiter = true;  // bounded φ (docs/limiter.md); false: the unlimited scheme of before
 };
 
 struct LineProbe {

@@ -15,6 +15,12 @@ namespace {
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+/// phi_limiter: the limiter with the mean-conservative form (docs/limiter.md, the choice measured
+/// in docs/decisions.md); false: the conservative form unlimited, the scheme of before.
+concentration::DgAdvection::Form concentration_form(const Case& c) {
+  using F = concentration::DgAdvection::Form;
+  return c.solver.phi_limiter ? F::mean_conservative : F::conservative;
+}
 linalg::Backend backend_of(const Case& c) {
   return c.solver.linear == LinearSolverKind::umfpack ? linalg::Backend::umfpack : linalg::Backend::mumps;
 }
@@ -29,7 +35,7 @@ Simulation::Simulation(const Case& c)
   if (c.filling) {
     state_.phi = concentration::project_initial_fill(grid_, c.filling->fill_length());
     state_.wetted.assign(grid_.n_q2_nodes(), 0);
-    dg_ = std::make_unique<concentration::DgAdvection>(grid_);
+    dg_ = std::make_unique<concentration::DgAdvection>(grid_, concentration_form(c));
     std::array<double, 4> phi_ext{};  // φ_ext = 1 on the inlet x = 0, 0 on any other inflow boundary
     phi_ext[static_cast<int>(mesh::Side::left)] = 1;
     inflow_ = concentration::side_inflow(phi_ext);
@@ -333,9 +339,13 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
     if (dg_) {  // 2
       const double tc = now();
       dg_->set_velocity(state_.flow.velocity);
-      const auto r = concentration::advance_field(*dg_, dg_->inflow_flux(inflow_), state_.phi, dt);
+      const auto r = concentration::advance_field(
+          *dg_, dg_->inflow_flux(inflow_), state_.phi, dt,
+          case_.solver.phi_limiter ? std::optional(concentration::Bounds{0, 1}) : std::nullopt);
       state_.fluid_lost += r.flux.out_except(mesh::Side::left);  // the inlet's inflow is Q, not lost
       st.concentration_substeps = r.n_substeps;
+      st.concentration_substeps_cfl = r.n_substeps_cfl;
+      st.limited_elements = r.n_limited;
       state_.totals.max_concentration_substeps =
           std::max(state_.totals.max_concentration_substeps, r.n_substeps);
       st.t_concentration = now() - tc;

@@ -74,8 +74,10 @@ struct StepStats {
   int points_outside = 0;
   int dropped_points = 0;
   int skipped_injections = 0;
-  int concentration_substeps = 0;  // RK3 substeps taken by the CFL check (1: none needed)
-  bool stages_timed = true;        // false for a step read back from log.csv on a restart (no breakdown)
+  int concentration_substeps = 0;      // RK3 substeps taken by the CFL check (1: none needed)
+  int concentration_substeps_cfl = 0;  // those the linear-stability bound alone asks for
+  long limited_elements = 0;           // elements scaled by the φ limiter, summed over the stages
+  bool stages_timed = true;            // false for a step read back from log.csv on a restart (no breakdown)
   // stage breakdown (seconds)
   double t_assembly = 0, t_analysis = 0, t_factorization = 0, t_solve = 0, t_concentration = 0,
          t_particles = 0, t_output = 0;

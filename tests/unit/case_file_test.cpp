@@ -45,7 +45,7 @@ particles:
     - {x: 5, y: 0.5, radius: 0.1, motion: free}
     - {x: 2, y: 0.5, motion: prescribed, velocity: [1, 0], omega: 0.3}
 time: {dt: 0.0025, end: 8}
-solver: {linear: umfpack, picard_tol: 1.0e-7, picard_max_iter: 30, reuse: none}
+solver: {linear: umfpack, picard_tol: 1.0e-7, picard_max_iter: 30, reuse: none, phi_limiter: false}
 output:
   interval: 0.5
   fields: false
@@ -150,6 +150,7 @@ void expect_case_eq(const Case& a, const Case& b) {
   EXPECT_EQ(a.solver.picard_tol, b.solver.picard_tol);
   EXPECT_EQ(a.solver.picard_max_iter, b.solver.picard_max_iter);
   EXPECT_EQ(a.solver.reuse, b.solver.reuse);
+  EXPECT_EQ(a.solver.phi_limiter, b.solver.phi_limiter);
   EXPECT_EQ(a.output.interval, b.output.interval);
   EXPECT_EQ(a.output.fields, b.output.fields);
   EXPECT_EQ(a.output.figures, b.output.figures);
@@ -191,6 +192,7 @@ TEST(CaseFile, RoundTripAllKeys) {
   EXPECT_TRUE(c.particles.injection->on_overlap_error);
   EXPECT_EQ(c.solver.linear, moldfill::sim::LinearSolverKind::umfpack);
   EXPECT_FALSE(c.solver.reuse);
+  EXPECT_FALSE(c.solver.phi_limiter);
   EXPECT_EQ(c.filling->dry_walls, moldfill::sim::DryWalls::free_slip);
   expect_round_trip(c);
 }
@@ -225,6 +227,7 @@ TEST(CaseFile, Defaults) {
   EXPECT_EQ(c.solver.picard_tol, 1e-6);
   EXPECT_EQ(c.solver.picard_max_iter, 50);
   EXPECT_TRUE(c.solver.reuse);
+  EXPECT_TRUE(c.solver.phi_limiter);  // bounded φ by default
   EXPECT_FALSE(c.output.interval);
   EXPECT_FALSE(c.output.checkpoint_interval);
   EXPECT_TRUE(c.output.fields);

@@ -3,10 +3,15 @@
 // Test problem: solid-body rotation u = (−y, x) on [−1, 1]² (linear, so the Q2 velocity is exact)
 // of the C³ bump φ₀ = cos⁴(π r / (2 r₀)), r = |x − (0.4, 0)| < r₀ = 0.5, over a quarter turn.
 // Its support stays inside the unit disk, so the inflow value φ_ext = 0 is exact.
+// The bump lies in [0, 1] and touches 0 on a whole ring: the bound-preserving limiter
+// (docs/limiter.md) acts there at every stage, and must keep the rate (≥ 1.9).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "concentration/concentration.h"
 #include "fe/Elements.h"
@@ -32,7 +37,10 @@ struct Problem {
   Grid g;
   conc::DgAdvection op;
   conc::InflowFlux inflow;
-  explicit Problem(int n) : g(n, n, 2.0, 2.0), op(g) {
+  std::optional<conc::Bounds> bounds;
+  explicit Problem(int n, conc::DgAdvection::Form form = conc::DgAdvection::Form::conservative,
+                   std::optional<conc::Bounds> b = std::nullopt)
+      : g(n, n, 2.0, 2.0), op(g, form), bounds(b) {
     std::vector<double> s(2 * g.n_q2_nodes(), 0.0);
     for (int J = 0; J < g.n_q2_rows(); ++J)
       for (int I = 0; I < g.n_q2_cols(); ++I) {
@@ -85,7 +93,7 @@ struct Problem {
   std::vector<double> run(int n_steps) {
     auto phi = project(0);
     for (int n = 0; n < n_steps; ++n)
-      EXPECT_EQ(conc::advance_field(op, inflow, phi, T / n_steps).n_substeps, 1);
+      EXPECT_EQ(conc::advance_field(op, inflow, phi, T / n_steps, bounds).n_substeps, 1);
     return phi;
   }
 };
@@ -102,6 +110,42 @@ TEST(ConcentrationConvergence, SpatialL2RateIsTwo) {
   std::printf("DG Q1 rotation L2 errors %.3e %.3e %.3e, rates %.3f %.3f\n", err[0], err[1], err[2], r1, r2);
   EXPECT_NEAR(r2, 2.0, 0.2);
   EXPECT_NEAR(r1, 2.0, 0.3);
+}
+
+/// L2 errors at n = 20, 40, 80 (Δt = 1/4 of the step bound) and the range of φ at the end.
+std::vector<double> spatial_errors(conc::DgAdvection::Form form, std::optional<conc::Bounds> b, double* lo,
+                                   double* hi) {
+  std::vector<double> err;
+  *lo = 1, *hi = 0;
+  for (const int n : {20, 40, 80}) {
+    Problem pb(n, form, b);
+    const double dt_max = b ? std::min(pb.op.stable_dt(), pb.op.bound_dt()) : pb.op.stable_dt();
+    const int n_steps = static_cast<int>(std::ceil(4 * T / dt_max));
+    const auto phi = pb.run(n_steps);
+    err.push_back(pb.l2(phi, T));
+    const auto [l, h] = conc::phi_range(phi);
+    *lo = std::min(*lo, l), *hi = std::max(*hi, h);
+  }
+  return err;
+}
+
+TEST(ConcentrationConvergence, LimitedSpatialL2RateStaysAboveOnePointNine) {
+  using F = conc::DgAdvection::Form;
+  for (const auto& [form, b] :
+       std::vector<std::pair<F, std::optional<conc::Bounds>>>{{F::conservative, conc::Bounds{0, 1}},
+                                                              {F::mean_conservative, std::nullopt},
+                                                              {F::mean_conservative, conc::Bounds{0, 1}}}) {
+    double lo = 0, hi = 0;
+    const auto err = spatial_errors(form, b, &lo, &hi);
+    const double r1 = std::log2(err[0] / err[1]), r2 = std::log2(err[1] / err[2]);
+    std::printf("form %d, limiter %d: L2 errors %.3e %.3e %.3e, rates %.3f %.3f, phi in [%.2e, 1 %+.2e]\n",
+                static_cast<int>(form), b.has_value(), err[0], err[1], err[2], r1, r2, lo, hi - 1);
+    EXPECT_GE(r2, 1.9);
+    if (b) {
+      EXPECT_GE(lo, -1e-12);
+      EXPECT_LE(hi, 1 + 1e-12);
+    }
+  }
 }
 
 TEST(ConcentrationConvergence, TimeRateOfTvdRk3IsThree) {
