@@ -4,6 +4,7 @@
 
 #include <array>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,9 @@ struct Case {
   TimeSpec time;
   SolverSpec solver;
   OutputSpec output;
+  /// The key paths the case file (with --set) gave, e.g. "particles.injection.until" (list elements
+  /// as "lines[0].n"); every other value is a default (io/case_schema.h).
+  std::set<std::string> given_keys;
 };
 
 }  // namespace moldfill::sim

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -414,4 +415,52 @@ TEST(CaseFile, BuiltinCases) {
   // a file path
   const Case f = moldfill::io::load_case(std::string(MOLDFILL_SOURCE_DIR) + "/cases/quick.yaml");
   expect_case_eq(f, moldfill::io::load_case("quick"));
+}
+
+TEST(CaseFile, GivenKeysAreTheKeysTheUserSet) {
+  // the keys of the file and of --set, not the defaults (the restart compares these)
+  const Case c = parse_case(kMinimal, "minimal.yaml", {"time.end=2"});
+  const std::set<std::string> expected = {"domain",          "domain.length", "domain.height", "mesh",
+                                          "mesh.nx",         "mesh.ny",       "fluid",         "fluid.model",
+                                          "fluid.viscosity", "time",          "time.end"};
+  EXPECT_EQ(c.given_keys, expected);
+  const Case q = moldfill::io::load_case("quick", {"particles.injection.until="});
+  EXPECT_TRUE(q.given_keys.count("particles.injection.per_set"));
+  EXPECT_FALSE(q.given_keys.count("particles.injection.until"));
+  EXPECT_EQ(q.particles.injection->until, q.time.end);  // the default
+  EXPECT_TRUE(q.given_keys.count("output.lines[0].n"));
+}
+
+TEST(CaseFile, EveryEnumSpellingRoundTrips) {
+  // each spelling of each enum is read and written back by the same table
+  const std::vector<std::pair<std::string, std::string>> keys = {{"solver.linear", "auto"},
+                                                                 {"solver.linear", "mumps"},
+                                                                 {"solver.linear", "umfpack"},
+                                                                 {"solver.reuse", "auto"},
+                                                                 {"solver.reuse", "none"},
+                                                                 {"filling.dry_walls", "traction_free"},
+                                                                 {"filling.dry_walls", "free_slip"},
+                                                                 {"particles.injection.on_overlap", "skip"},
+                                                                 {"particles.injection.on_overlap", "error"}};
+  for (const auto& [key, value] : keys) {
+    SCOPED_TRACE(key + "=" + value);
+    const Case c = moldfill::io::load_case("quick", {key + "=" + value});
+    const std::string leaf = key.substr(key.rfind('.') + 1);
+    EXPECT_NE(dump_case(c).find(leaf + ": " + value), std::string::npos) << dump_case(c);
+    expect_round_trip(c);
+  }
+  for (const char* type : {"no_slip", "traction_free", "wetting"}) {
+    const Case c =
+        parse_case(kMinimal, "minimal.yaml", {std::string("boundaries.right={type: ") + type + "}"});
+    EXPECT_NE(dump_case(c).find(std::string("right: {type: ") + type + "}"), std::string::npos)
+        << dump_case(c);
+  }
+  for (const char* model : {"newtonian", "carreau-yasuda", "cross", "power-law"}) {
+    const Case c =
+        parse_case(kMinimal, "minimal.yaml",
+                   {"fluid={model: newtonian, viscosity: 1, eta0: 1, lambda: 1, n: 0.5, a: 2, k: 1}",
+                    std::string("fluid.model=") + model});
+    EXPECT_EQ(moldfill::rheology::model_name(c.fluid), model);
+    EXPECT_NE(dump_case(c).find(std::string("fluid: {model: ") + model), std::string::npos);
+  }
 }

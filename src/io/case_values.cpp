@@ -1,0 +1,161 @@
+// The case file's scalars and mappings (io/case_schema.h): strict reading of one YAML node each,
+// with messages "<key.path>: <what is wrong>, got <value>".
+//
+// Numbers are read by std::from_chars (decimal only, so `010` is ten, not octal eight), booleans
+// are true/false, and null is never a value.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <set>
+
+#include "io/case_schema.h"
+
+namespace moldfill::io::schema {
+
+[[noreturn]] void fail(const std::string& path, const std::string& message) {
+  throw CaseError{path, message};
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+std::string index(const std::string& path, std::size_t i) { return fmt::format("{}[{}]", path, i); }
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+std::string list_str(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+/// What a node holds, for "got ..." in messages.
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null:
+      return "null (no value)";
+    case YAML::NodeType::Scalar:
+      return n.Scalar().empty() ? "''" : n.Scalar();
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "nothing";
+  }
+}
+
+// ---- scalars --------------------------------------------------------------------------------
+
+double to_double(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "expected a number, got " + describe(n));
+  const std::string& s = n.Scalar();
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (b != e && *b == '+') ++b;
+  double v = 0;
+  const auto [p, ec] = std::from_chars(b, e, v);
+  if (ec == std::errc::result_out_of_range) fail(path, "number out of range, got " + s);
+  if (b == e || ec != std::errc() || p != e) fail(path, "expected a number, got " + describe(n));
+  if (!std::isfinite(v)) fail(path, "must be a finite number, got " + s);
+  return v;
+}
+
+long long to_integer(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "expected an integer, got " + describe(n));
+  const std::string& s = n.Scalar();
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (b != e && *b == '+') ++b;
+  long long v = 0;
+  const auto [p, ec] = std::from_chars(b, e, v);
+  if (ec == std::errc::result_out_of_range) fail(path, "integer out of range, got " + s);
+  if (b == e || ec != std::errc() || p != e) fail(path, "expected an integer, got " + describe(n));
+  return v;
+}
+
+bool to_bool(const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) {
+    std::string s = n.Scalar();
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (s == "true") return true;
+    if (s == "false") return false;
+  }
+  fail(path, "expected true or false, got " + describe(n));
+}
+
+std::string to_string(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "expected a string, got " + describe(n));
+  return n.Scalar();
+}
+
+std::array<double, 2> to_vec2(const YAML::Node& n, const std::string& path) {
+  if (!n.IsSequence() || n.size() != 2)
+    fail(path, "expected a list of two numbers [a, b], got " + describe(n));
+  return {to_double(n[0], index(path, 0)), to_double(n[1], index(path, 1))};
+}
+
+int to_int_min(const YAML::Node& n, const std::string& path, int min, int max) {
+  const long long v = to_integer(n, path);
+  if (v < min || v > max) {
+    fail(path, max == 1'000'000'000 ? fmt::format("must be an integer >= {}, got {}", min, v)
+                                    : fmt::format("must be an integer in [{}, {}], got {}", min, max, v));
+  }
+  return static_cast<int>(v);
+}
+
+unsigned to_seed(const YAML::Node& n, const std::string& path) {
+  const long long v = to_integer(n, path);
+  if (v < 0 || v > std::numeric_limits<std::uint32_t>::max())
+    fail(path, fmt::format("must be an integer in [0, 4294967295], got {}", v));
+  return static_cast<unsigned>(v);
+}
+
+double positive(const YAML::Node& n, const std::string& path) {
+  const double v = to_double(n, path);
+  if (!(v > 0)) fail(path, "must be > 0, got " + num(v));
+  return v;
+}
+
+double non_negative(const YAML::Node& n, const std::string& path) {
+  const double v = to_double(n, path);
+  if (!(v >= 0)) fail(path, "must be >= 0, got " + num(v));
+  return v;
+}
+
+std::string vec(const std::array<double, 2>& v) { return fmt::format("[{}, {}]", num(v[0]), num(v[1])); }
+
+// ---- mappings -------------------------------------------------------------------------------
+
+Map::Map(const YAML::Node& node, std::string path, const std::vector<std::string>& allowed,
+         const std::string& context)
+    : node_(node), path_(std::move(path)) {
+  if (!node_.IsMap()) {
+    fail(path_.empty() ? "(top level)" : path_, "expected a mapping {key: value, ...}, got " +
+                                                    describe(node_) +
+                                                    (node_.IsNull() ? " (write {} for all defaults)" : ""));
+  }
+  std::set<std::string> seen;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) fail(path_, "keys must be plain names, got " + describe(kv.first));
+    const std::string key = kv.first.Scalar();
+    if (!seen.insert(key).second) fail(join(path_, key), "duplicate key");
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      const std::string where = path_.empty() ? "top-level keys" : "keys of " + path_;
+      fail(join(path_, key),
+           (context.empty() ? "unknown key" : context) + "; allowed " + where + ": " + list_str(allowed));
+    }
+  }
+}
+
+YAML::Node Map::need(const std::string& key, const std::string& why) const {
+  if (!has(key)) fail(join(path_, key), why);
+  return node_[key];
+}
+
+}  // namespace moldfill::io::schema
