@@ -17,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "figures/run_figures.h"
 #include "io/case_file.h"
@@ -171,8 +172,23 @@ bool may_change_on_restart(const std::string& key) {
   return key == "time.end" || key == "output" || key.starts_with("output.") || key.starts_with("output[");
 }
 
-/// Refuses a checkpoint of another case, naming the first key that differs.
-void check_same_case(const std::string& checkpoint, const std::string& saved_yaml,
+/// The value of key in the resolved case `yaml` once key is removed: its default there (nullopt when
+/// the case needs the key, or key is a list element).
+std::optional<std::string> default_value(const std::string& yaml, const std::string& key) {
+  try {
+    std::map<std::string, std::string> flat;
+    flatten(YAML::Load(io::dump_case(io::parse_case(yaml, "checkpoint", {key + "="}))), "", flat);
+    const auto it = flat.find(key);
+    return it == flat.end() ? std::nullopt : std::optional<std::string>(it->second);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
+
+/// Refuses a checkpoint of another case, naming the first keys that differ. What the user set is
+/// compared: a key left at its default now whose checkpoint value is the default of the checkpoint's
+/// case too stays a default, re-resolved (particles.injection.until follows a new time.end).
+void check_same_case(const std::string& checkpoint, const std::string& saved_yaml, const sim::Case& now,
                      const std::string& now_yaml) {
   std::map<std::string, std::string> before, after;
   flatten(YAML::Load(saved_yaml), "", before);
@@ -188,6 +204,7 @@ void check_same_case(const std::string& checkpoint, const std::string& saved_yam
     const std::string vb = b == before.end() ? "absent" : b->second;
     const std::string va = a == after.end() ? "absent" : a->second;
     if (vb == va || may_change_on_restart(k)) continue;
+    if (!now.given_keys.count(k) && b != before.end() && default_value(saved_yaml, k) == vb) continue;
     if (n++ < 5)
       diffs +=
           std::string(diffs.empty() ? "" : "; ") + k + " is " + vb + " in the checkpoint, " + va + " now";
@@ -261,7 +278,7 @@ int run_case(const sim::Case& c, const RunOptions& options) {
     // back to its time (the rows from t_checkpoint on are redone), append
     const std::string path = io::resolve_checkpoint_path(*options.restart);
     io::CheckpointData ck = io::read_checkpoint(path);
-    check_same_case(path, ck.case_yaml, resolved);
+    check_same_case(path, ck.case_yaml, c, resolved);
     const double t = ck.state.t;
     if (c.time.end < t * (1 - 1e-9))
       throw std::invalid_argument("--restart: time.end = " + std::to_string(c.time.end) +

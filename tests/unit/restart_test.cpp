@@ -444,5 +444,35 @@ TEST_F(RestartTest, TwoProcessSolverRestartsByteForByte) {
   expect_same_run_files(ref, dir);
 }
 
+TEST_F(RestartTest, ExtendsTheEndTimeOfACaseWithTheDefaultInjectionEnd) {
+  // particles.injection.until left at its default (time.end): a run to 0.4 continued to 0.6 keeps it a
+  // default, re-resolved to the new end, and equals the uninterrupted run to 0.6 (until = end = 0.6)
+  std::string text = tiny_case;
+  const std::string until = " until: 0.6,";
+  ASSERT_NE(text.find(until), std::string::npos);
+  text.erase(text.find(until), until.size());
+  const fs::path case_file = root_ / "default_until.yaml", dir = root_ / "default_until";
+  std::ofstream(case_file) << text;
+  fs::remove_all(dir);
+  const fs::path log = root_ / "default_until.log";
+  ASSERT_EQ(
+      run_binary({"run", case_file.string(), "-o", dir.string(), "--set", "time.end=0.4", "--quiet"}, log), 0)
+      << read_text(log);
+  // a value the user sets is still compared
+  EXPECT_EQ(run_binary({"run", case_file.string(), "--restart", dir.string(), "--set", "time.end=0.6",
+                        "--set", "particles.injection.until=0.5"},
+                       log),
+            1);
+  EXPECT_NE(read_text(log).find("particles.injection.until is 0.4 in the checkpoint, 0.5 now"),
+            std::string::npos)
+      << read_text(log);
+  ASSERT_EQ(
+      run_binary({"run", case_file.string(), "--restart", dir.string(), "--set", "time.end=0.6", "--quiet"},
+                 log),
+      0)
+      << read_text(log);
+  expect_same_run_files(reference_, dir);
+}
+
 }  // namespace
 }  // namespace moldfill
