@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     if (I * 0.5 * g.hx() < 9.0) wetted[g.q2_node(I, 0)] = wetted[g.q2_node(I, 2 * ny)] = 1;
   const auto bc = stokes::make_constraints(g, b, stokes::DryWalls::traction_free, wetted);
   const auto phi = concentration::project_initial_fill(g, 9.0);
-  const auto eta = stokes::quadrature_viscosity(g, rheology::Newtonian{1.0}, 1e-3, phi, {});
+  const auto eta = stokes::quadrature_viscosity(g, {.fluid = rheology::Newtonian{1.0}, .phi = phi}, {});
   const double R = 0.025;
   std::mt19937_64 gen(1);
   const auto centres = particles::place_random(n_part, {1 + R, 9 - R}, {R + 0.005, 1 - R - 0.005},
@@ -127,13 +127,15 @@ int main(int argc, char** argv) {
       if (argc > 5 && with_p != (std::atoi(argv[5]) != 0)) continue;
       if (with_p && n_part == 0) continue;
       stokes::StokesSystem sys(g, v.b, v.ord);
-      stokes::SolveTimes t;
       auto rings = rr;
+      const stokes::FlowProblem problem{.bc = bc, .rings = with_p ? &rings : nullptr};
       try {
-        sys.solve(eta, {}, bc, t, with_p ? &rings : nullptr);
-        stokes::SolveTimes t2;  // second solve: analysis reused when the pattern is fixed
+        sys.solve(eta, problem);
+        const stokes::SolveTimes t = sys.times();
+        sys.reset_times();  // second solve: analysis reused when the pattern is fixed
         rings = rr;
-        sys.solve(eta, {}, bc, t2, with_p ? &rings : nullptr);
+        sys.solve(eta, problem);
+        const stokes::SolveTimes t2 = sys.times();
         const auto& st = sys.solver().stats();
         if (const char* dump = std::getenv("BENCH_DUMP");
             dump && *dump && with_p && v.ord == -1 && v.b == linalg::Backend::mumps)

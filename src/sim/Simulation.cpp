@@ -8,6 +8,7 @@
 
 #include "concentration/concentration.h"
 #include "particles/placement.h"
+#include "stokes/Picard.h"
 
 namespace moldfill::sim {
 
@@ -217,19 +218,24 @@ void Simulation::update_wetting() {
 }
 
 void Simulation::solve_flow(StepStats& st) {
-  const auto bc = stokes::make_constraints(
-      grid_, case_.boundaries, case_.filling ? case_.filling->dry_walls : stokes::DryWalls::traction_free,
-      state_.wetted);
-  stokes::BodyForce f;
-  f.uniform = case_.body_force;
-  stokes::SolveTimes times;
   auto rr = build_rings();
+  const stokes::FlowProblem problem{
+      case_.fluid,
+      case_.air_viscosity,
+      state_.phi,
+      stokes::make_constraints(grid_, case_.boundaries,
+                               case_.filling ? case_.filling->dry_walls : stokes::DryWalls::traction_free,
+                               state_.wetted),
+      {case_.body_force, {}},
+      &rr};
   // counted as increments, so that a restarted run continues the checkpoint's totals
   const int factorizations0 = stokes_.solver().stats().factorizations,
             analyses0 = stokes_.solver().stats().analyses;
-  state_.flow = stokes::solve_flow(
-      stokes_, case_.fluid, case_.air_viscosity, state_.phi, f, bc, state_.flow,
-      {case_.solver.picard_tol, case_.solver.picard_max_iter, case_.solver.reuse}, times, &rr);
+  auto result =
+      stokes::solve_flow(stokes_, problem, state_.flow,
+                         {case_.solver.picard_tol, case_.solver.picard_max_iter, case_.solver.reuse});
+  state_.flow = std::move(result.flow);
+  const stokes::SolveTimes& times = result.times;
   auto& P = state_.particles;
   for (int i = 0; i < P.size(); ++i) {
     const auto& r = rr.rings[i];

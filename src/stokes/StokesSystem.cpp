@@ -2,14 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
+
+#include "stokes/NestedDissection.h"
 
 namespace moldfill::stokes {
 
@@ -85,8 +84,8 @@ void StokesSystem::build_pattern(bool with_nullspace) {
   analysed_ = false;
 }
 
-void StokesSystem::assemble(std::span<const double> eta_q, const BodyForce& f,
-                            const VelocityConstraints& bc) {
+void StokesSystem::assemble_fluid(std::span<const double> eta_q, const BodyForce& f,
+                                  const VelocityConstraints& bc) {
   const int n_el = grid_.n_elements();
   if (static_cast<int>(eta_q.size()) != n_quad * n_el)
     throw std::invalid_argument(
@@ -201,164 +200,12 @@ void StokesSystem::assemble_rings(const VelocityConstraints& bc, const RigidRing
       }
 }
 
-// Geometric nested dissection of the regular grid, with the saddle-point structure in mind.
-// A subdomain of elements is cut in two across its longer side by a line of Q2 nodes (the
-// separator), recursively down to single elements. Pivot order: each element's interior (its
-// centre node, then the pressure moments ψ_x, ψ_y, which couple to the centre node: an invertible
-// 4 × 4 block), then up the tree each separator's velocity dofs followed by the zero-diagonal dofs
-// that couple to them: the mean pressure ψ_1 and the multipliers λ_k of the elements next to it,
-// and the (U, V, ω) of the rings whose points straddle it. Every zero-diagonal pivot thus comes
-// after velocity dofs it couples to, so MUMPS meets few zero pivots (few delayed pivots), and the
-// fronts are the few large, dense ones of nested dissection (good BLAS-3 rates).
-std::vector<int> StokesSystem::nested_dissection(const RigidRings* rr, TopSplit* top_split) const {
-  const int n_u = n_velocity_dofs();
-  std::vector<int> order;
-  order.reserve(n_total_);
-  // points by element, rings by their element bounding box
-  const int n_el = grid_.n_elements();
-  std::vector<int> pt_start(n_el + 1, 0), pt_list;
-  struct Box {
-    int i0, i1, j0, j1, ring;
-  };
-  std::vector<Box> boxes;
-  if (rr) {
-    for (int e : point_element_)
-      if (e >= 0) ++pt_start[e + 1];
-    for (int e = 0; e < n_el; ++e) pt_start[e + 1] += pt_start[e];
-    pt_list.resize(pt_start[n_el]);
-    std::vector<int> fill(pt_start.begin(), pt_start.end() - 1);
-    for (std::size_t k = 0; k < point_element_.size(); ++k)
-      if (point_element_[k] >= 0) pt_list[fill[point_element_[k]]++] = static_cast<int>(k);
-    for (std::size_t i = 0; i < rr->rings.size(); ++i) {
-      if (ring_dof_[i] < 0) continue;
-      Box b{grid_.nx(), -1, grid_.ny(), -1, static_cast<int>(i)};
-      const Ring& r = rr->rings[i];
-      for (int k = r.first_point; k < r.first_point + r.n_points; ++k) {
-        const int e = point_element_[k];
-        if (e < 0) continue;
-        b.i0 = std::min(b.i0, grid_.element_i(e)), b.i1 = std::max(b.i1, grid_.element_i(e));
-        b.j0 = std::min(b.j0, grid_.element_j(e)), b.j1 = std::max(b.j1, grid_.element_j(e));
-      }
-      if (b.i1 < 0) b = {0, grid_.nx() - 1, 0, grid_.ny() - 1, b.ring};
-      boxes.push_back(b);
-    }
-  }
-  auto emit_nodes = [&](int I0, int I1, int J0, int J1) {
-    for (int J = J0; J <= J1; ++J)
-      for (int I = I0; I <= I1; ++I) {
-        const int n = grid_.q2_node(I, J);
-        order.push_back(2 * n), order.push_back(2 * n + 1);
-      }
-  };
-  auto emit_zero_diagonal = [&](int e) {
-    order.push_back(n_u + 3 * e);
-    for (int q = pt_start[e]; q < pt_start[e + 1]; ++q)
-      order.push_back(point_dof_[pt_list[q]]), order.push_back(point_dof_[pt_list[q]] + 1);
-  };
-  // elements [i0, i1) × [j0, j1), owning the nodes [I0, I1] × [J0, J1]; rings: boxes inside it
-  // returns the rings inside a single element (smaller than it): their (U, V, ω) go after the
-  // parent separator's zero-diagonal dofs, which include their points' multipliers
-  auto rec = [&](auto&& self, int i0, int i1, int j0, int j1, int I0, int I1, int J0, int J1,
-                 std::vector<Box> inside) -> std::vector<Box> {
-    if (i1 - i0 == 1 && j1 - j0 == 1) {
-      emit_nodes(I0, I1, J0, J1);
-      const int e = grid_.element(i0, j0);
-      order.push_back(n_u + 3 * e + 1), order.push_back(n_u + 3 * e + 2);
-      return inside;
-    }
-    const bool cut_x = (i1 - i0) * grid_.hx() >= (j1 - j0) * grid_.hy() && i1 - i0 > 1 ? true : j1 - j0 == 1;
-    const int k = cut_x ? (i0 + i1) / 2 : (j0 + j1) / 2;
-    std::vector<Box> lo, hi, here;
-    for (const Box& b : inside) {
-      const int a0 = cut_x ? b.i0 : b.j0, a1 = cut_x ? b.i1 : b.j1;
-      (a1 < k ? lo : a0 >= k ? hi : here).push_back(b);
-    }
-    const bool top = i0 == 0 && j0 == 0 && i1 == grid_.nx() && j1 == grid_.ny();
-    std::size_t after_first = 0;
-    std::vector<Box> small_lo, small_hi;
-    if (cut_x) {
-      small_lo = self(self, i0, k, j0, j1, I0, 2 * k - 1, J0, J1, std::move(lo));
-      after_first = order.size();
-      small_hi = self(self, k, i1, j0, j1, 2 * k + 1, I1, J0, J1, std::move(hi));
-    } else {
-      small_lo = self(self, i0, i1, j0, k, I0, I1, J0, 2 * k - 1, std::move(lo));
-      after_first = order.size();
-      small_hi = self(self, i0, i1, k, j1, I0, I1, 2 * k + 1, J1, std::move(hi));
-    }
-    here.insert(here.end(), small_lo.begin(), small_lo.end());
-    here.insert(here.end(), small_hi.begin(), small_hi.end());
-    // the two halves of the top level couple only through what follows (DirectSolver::set_domain_split)
-    if (top && top_split) {
-      top_split->n_first = static_cast<int>(after_first);
-      top_split->n_second = static_cast<int>(order.size() - after_first);
-      top_split->adjacent.clear();
-      if (cut_x)
-        for (int j = j0; j < j1; ++j)
-          top_split->adjacent.push_back(grid_.element(k - 1, j)),
-              top_split->adjacent.push_back(grid_.element(k, j));
-      else
-        for (int i = i0; i < i1; ++i)
-          top_split->adjacent.push_back(grid_.element(i, k - 1)),
-              top_split->adjacent.push_back(grid_.element(i, k));
-    }
-    if (cut_x)
-      emit_nodes(2 * k, 2 * k, J0, J1);
-    else
-      emit_nodes(I0, I1, 2 * k, 2 * k);
-    // zero-diagonal dofs of child leaves (single elements) next to this separator
-    if (cut_x) {
-      if (k - i0 == 1 && j1 - j0 == 1) emit_zero_diagonal(grid_.element(i0, j0));
-      if (i1 - k == 1 && j1 - j0 == 1) emit_zero_diagonal(grid_.element(k, j0));
-    } else {
-      if (j1 - j0 >= 1 && k - j0 == 1 && i1 - i0 == 1) emit_zero_diagonal(grid_.element(i0, j0));
-      if (j1 - k == 1 && i1 - i0 == 1) emit_zero_diagonal(grid_.element(i0, k));
-    }
-    for (const Box& b : here)
-      for (int c = 0; c < 3; ++c) order.push_back(ring_dof_[b.ring] + c);
-    return {};
-  };
-  const std::vector<Box> single =
-      rec(rec, 0, grid_.nx(), 0, grid_.ny(), 0, grid_.n_q2_cols() - 1, 0, grid_.n_q2_rows() - 1, boxes);
-  if (grid_.nx() == 1 && grid_.ny() == 1) emit_zero_diagonal(0);
-  for (const Box& b : single)  // a 1 × 1 grid
-    for (int c = 0; c < 3; ++c) order.push_back(ring_dof_[b.ring] + c);
-  if (mu_dof_ >= 0) order.push_back(mu_dof_);
-  if (static_cast<int>(order.size()) != n_total_)
-    throw std::logic_error("nested_dissection: " + std::to_string(order.size()) + " pivots for " +
-                           std::to_string(n_total_) + " dofs");
-  return order;
-}
-
-// Dofs of the two halves that must join the interface of the two-subdomain solver
-// (DirectSolver::set_domain_split): one mean pressure ψ_1 of each half (a half enclosed by
-// Dirichlet walls and the separator has a constant-pressure null space of its own) and the
-// multipliers of the points in the elements next to the separator (their rows restricted to a
-// half lose the separator's velocity weights and can vanish for a point near it), and the
-// (U, V, ω) of those points' rings (else a ring could keep fewer than two multipliers in its half).
-std::vector<int> StokesSystem::interface_extras(const TopSplit& split, const RigidRings* rr) const {
-  std::vector<int> extra;
-  if (split.adjacent.size() < 2) return extra;
-  extra.push_back(n_velocity_dofs() + 3 * split.adjacent[0]);
-  extra.push_back(n_velocity_dofs() + 3 * split.adjacent[1]);
-  if (!rr) return extra;
-  std::vector<char> next_to(grid_.n_elements(), 0), ring_added(rr->rings.size(), 0);
-  for (int e : split.adjacent) next_to[e] = 1;
-  for (std::size_t k = 0; k < point_element_.size(); ++k)
-    if (point_dof_[k] >= 0 && point_element_[k] >= 0 && next_to[point_element_[k]]) {
-      extra.push_back(point_dof_[k]), extra.push_back(point_dof_[k] + 1);
-      const int i = rr->points[k].particle;
-      if (!ring_added[i] && ring_dof_[i] >= 0)
-        for (int c = 0; c < 3; ++c) extra.push_back(ring_dof_[i] + c);
-      ring_added[i] = 1;
-    }
-  return extra;
-}
-
-bool StokesSystem::prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
-                           SolveTimes& times, RigidRings* rings) {
+bool StokesSystem::prepare(std::span<const double> eta_q, const FlowProblem& problem) {
   const double t0 = now();
+  const VelocityConstraints& bc = problem.bc;
+  RigidRings* rings = problem.rings;
   if (!pattern_built_ || pattern_nullspace_ != bc.pressure_nullspace) build_pattern(bc.pressure_nullspace);
-  assemble(eta_q, f, bc);
+  assemble_fluid(eta_q, problem.body_force, bc);
   const bool with_rings = rings && !rings->empty();
   if (with_rings) {
     assemble_rings(bc, *rings);
@@ -376,13 +223,22 @@ bool StokesSystem::prepare(std::span<const double> eta_q, const BodyForce& f, co
     n_total_ = n_dofs_;
     rhs_.resize(n_dofs_);
   }
-  times.assembly += now() - t0;
+  times_.assembly += now() - t0;
   return with_rings;
 }
 
-FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce& f,
-                                 const VelocityConstraints& bc, SolveTimes& times, RigidRings* rings) {
-  const bool with_rings = prepare(eta_q, f, bc, times, rings);
+linalg::SystemView StokesSystem::assemble(std::span<const double> eta_q, const FlowProblem& problem) {
+  prepare(eta_q, problem);
+  return assembled();
+}
+
+DofLayout StokesSystem::layout() const {
+  return {&grid_, n_total_, mu_dof_, point_dof_, ring_dof_, point_element_};
+}
+
+FlowSolution StokesSystem::solve(std::span<const double> eta_q, const FlowProblem& problem) {
+  RigidRings* rings = problem.rings;
+  const bool with_rings = prepare(eta_q, problem);
   const linalg::SystemView sys = assembled();
   const auto& st = solver_->stats();
   const double ta = st.t_analysis, tf = st.t_factorization, ts = st.t_solve;
@@ -390,10 +246,9 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce&
   // step (see bench/README.md for the fixed-window superset pattern we did not adopt).
   if (!reuse_ || !analysed_ || with_rings || analysed_with_rings_) {
     if (backend_ == linalg::Backend::mumps && mumps_ordering_ < 0) {
-      TopSplit split;
-      solver_->set_pivot_order(nested_dissection(with_rings ? rings : nullptr, &split));
-      solver_->set_domain_split(split.n_first, split.n_second,
-                                interface_extras(split, with_rings ? rings : nullptr));
+      PivotOrder p = nested_dissection(layout(), with_rings ? rings : nullptr);
+      solver_->set_pivot_order(std::move(p.order));
+      solver_->set_domain_split(p.n_first, p.n_second, std::move(p.interface_extras));
     }
     solver_->analyze(sys);
     analysed_ = true;
@@ -408,18 +263,17 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const BodyForce&
   }
   x_ = rhs_;
   solver_->solve(x_);
-  times.analysis += st.t_analysis - ta;
-  times.factorization += st.t_factorization - tf;
-  times.solve += st.t_solve - ts;
+  times_.analysis += st.t_analysis - ta;
+  times_.factorization += st.t_factorization - tf;
+  times_.solve += st.t_solve - ts;
   for (double v : x_)
     if (!std::isfinite(v)) throw std::runtime_error("Stokes solve produced a NaN or Inf");
   return extract(x_, with_rings ? rings : nullptr);
 }
 
-std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_q, const BodyForce& f,
-                                                    const VelocityConstraints& bc, SolveTimes& times,
-                                                    RigidRings* rings, std::span<const double> x) {
-  const bool with_rings = rings && !rings->empty();
+std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_q, const FlowProblem& problem,
+                                                    std::span<const double> x) {
+  const bool with_rings = problem.rings && !problem.rings->empty();
   if (static_cast<int>(x.size()) != n_total_ || with_rings != !xi_.empty())
     throw std::logic_error(fmt::format(
         "frozen_correction: the system changed since the factorization ({} unknowns given, {} factorized; "
@@ -427,17 +281,17 @@ std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_
         x.size(), n_total_, with_rings ? "present" : "absent", xi_.empty() ? "absent" : "present"));
   const double t0 = now();
   std::vector<double> r(n_total_);
-  fluid_residual(eta_q, f, bc, x, r);
+  fluid_residual(eta_q, problem.body_force, problem.bc, x, r);
   // the ring rows and their coupling do not depend on η: those of the last solve()
   for (int i = n_dofs_; i < n_total_; ++i) r[i] = rhs_[i];
   for (std::size_t k = 0; k < xi_.size(); ++k) {
     r[xi_[k]] -= xv_[k] * x[xj_[k]];
     if (xi_[k] != xj_[k]) r[xj_[k]] -= xv_[k] * x[xi_[k]];
   }
-  times.assembly += now() - t0;
+  times_.assembly += now() - t0;
   const double ts = solver_->stats().t_solve;
   solver_->solve(r);
-  times.solve += solver_->stats().t_solve - ts;
+  times_.solve += solver_->stats().t_solve - ts;
   for (double v : r)
     if (!std::isfinite(v)) throw std::runtime_error("Stokes solve produced a NaN or Inf");
   return r;
@@ -538,177 +392,6 @@ FlowSolution StokesSystem::extract(std::span<const double> x, RigidRings* rings)
         for (int c = 0; c < 3; ++c) rings->rings[i].velocity[c] = x[ring_dof_[i] + c];
   }
   return s;
-}
-
-std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology::FluidModel& fluid,
-                                         double eta_air, std::span<const double> phi,
-                                         const FlowSolution& flow) {
-  const auto quad = fe::gauss_square(n_quad_1d);
-  const int n_el = grid.n_elements();
-  std::vector<double> eta(static_cast<std::size_t>(n_quad) * n_el);
-  const bool newtonian = rheology::is_newtonian(fluid);
-  const bool have_u = !flow.velocity.empty();
-  std::array<std::array<double, 4>, n_quad> Q1v{};
-  for (int q = 0; q < n_quad; ++q) Q1v[q] = fe::Q1::values(quad.xi[q], quad.eta[q]);
-  const double eta_const = newtonian ? rheology::fluid_viscosity(fluid, 0.0) : 0.0;
-  // the shape-function gradients at the quadrature points, scaled as evaluate() does (same
-  // arithmetic, so the same γ̇ to the bit, without evaluate()'s shape functions per point)
-  std::array<std::array<double, 9>, n_quad> GX{}, GY{};
-  const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
-  for (int q = 0; q < n_quad; ++q) {
-    std::array<double, 9> gx{}, gy{};
-    fe::Q2::gradients(quad.xi[q], quad.eta[q], gx, gy);
-    for (int a = 0; a < 9; ++a) GX[q][a] = jx * gx[a], GY[q][a] = jy * gy[a];
-  }
-  auto elements = [&](int e0, int e1) {
-    for (int e = e0; e < e1; ++e) {
-      std::array<double, 9> ua{}, va{};
-      if (!newtonian && have_u) {
-        const auto nodes = grid.element_q2_nodes(e);
-        for (int a = 0; a < 9; ++a)
-          ua[a] = flow.velocity[2 * nodes[a]], va[a] = flow.velocity[2 * nodes[a] + 1];
-      }
-      for (int q = 0; q < n_quad; ++q) {
-        double ef = eta_const;
-        if (!newtonian) {
-          PointValue r;
-          if (have_u)
-            for (int a = 0; a < 9; ++a) {
-              r.dudx += GX[q][a] * ua[a];
-              r.dudy += GY[q][a] * ua[a];
-              r.dvdx += GX[q][a] * va[a];
-              r.dvdy += GY[q][a] * va[a];
-            }
-          ef = rheology::fluid_viscosity(fluid, r.shear_rate());
-        }
-        double ph = 1;
-        if (!phi.empty()) {
-          ph = 0;
-          for (int k = 0; k < 4; ++k) ph += Q1v[q][k] * phi[4 * e + k];
-        }
-        eta[n_quad * e + q] = rheology::mixture_viscosity(ef, eta_air, ph);
-      }
-    }
-  };
-  if (linalg::thread_count() >= 2 && !newtonian && n_el >= 1000) {  // independent elements
-    std::thread first([&] { elements(0, n_el / 2); });
-    elements(n_el / 2, n_el);
-    first.join();
-  } else {
-    elements(0, n_el);
-  }
-  return eta;
-}
-
-namespace {
-double velocity_change2(const std::vector<double>& a, const std::vector<double>& b) {
-  double d2 = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    const double prev = b.empty() ? 0.0 : b[k];
-    d2 += (a[k] - prev) * (a[k] - prev);
-  }
-  return d2;
-}
-double norm2(std::span<const double> a) {
-  double n2 = 0;
-  for (double v : a) n2 += v * v;
-  return n2;
-}
-}  // namespace
-
-FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid, double eta_air,
-                        std::span<const double> phi, const BodyForce& f, const VelocityConstraints& bc,
-                        const FlowSolution& initial, const PicardOptions& options, SolveTimes& times,
-                        RigidRings* rings) {
-  if (rings) {
-    const auto t0 = std::chrono::steady_clock::now();
-    drop_redundant_points(system.grid(), bc, *rings);
-    times.rank_rule += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  const bool newtonian = rheology::is_newtonian(fluid);
-  const double tol2 = options.tol * options.tol;
-  auto fail = [&] {
-    return std::runtime_error(
-        "Picard iteration did not converge in " + std::to_string(options.max_iter) +
-        " iterations (solver.picard_max_iter) to solver.picard_tol = " + fmt::format("{:g}", options.tol));
-  };
-  FlowSolution u = initial;
-  if (newtonian || !options.reuse) {  // plain Picard: a factorization per iteration
-    for (int it = 1; it <= options.max_iter; ++it) {
-      const auto eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
-      FlowSolution next = system.solve(eta, f, bc, times, rings);
-      times.iterations = it;
-      if (newtonian) return next;
-      const double d2 = velocity_change2(next.velocity, u.velocity);
-      u = std::move(next);
-      if (d2 <= tol2 * norm2(u.velocity)) return u;
-    }
-    throw fail();
-  }
-  // Reuse within the step: the factorization M of the first Picard matrix preconditions the
-  // rest. Fixed point x = g(x) = x + M⁻¹(b − A(η(x)) x) (the Picard fixed point), accelerated by
-  // Anderson mixing over the last few iterates; one solve with M per iteration instead of a
-  // factorization. Stops, as plain Picard does, when the update M⁻¹r of the velocity is below
-  // picard_tol relative; refactorizes at the current iterate if the mixing stalls. Measured on
-  // bench-450-carreau: see bench/README.md. Nothing here outlives the step.
-  constexpr int depth = 5, stall = 12;
-  const int n_u = system.n_velocity_dofs();
-  int it = 1;
-  auto eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
-  FlowSolution next = system.solve(eta, f, bc, times, rings);
-  times.iterations = it;
-  {
-    const double d2 = velocity_change2(next.velocity, u.velocity);
-    u = std::move(next);
-    if (d2 <= tol2 * norm2(u.velocity)) return u;
-  }
-  std::vector<double> x = system.last_solution();
-  std::vector<std::vector<double>> dF, dG;
-  std::vector<double> f_prev, g_prev;
-  int since_factor = 0;
-  while (++it <= options.max_iter) {
-    times.iterations = it;
-    eta = quadrature_viscosity(system.grid(), fluid, eta_air, phi, u);
-    if (since_factor >= stall) {  // the mixing stalls: a fresh factorization at this iterate
-      u = system.solve(eta, f, bc, times, rings);
-      x = system.last_solution();
-      dF.clear(), dG.clear(), f_prev.clear(), g_prev.clear();
-      since_factor = 0;
-      continue;
-    }
-    ++since_factor;
-    std::vector<double> fk = system.frozen_correction(eta, f, bc, times, rings, x);
-    std::vector<double> gk(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) gk[i] = x[i] + fk[i];
-    const double d2 = norm2(std::span<const double>(fk).first(n_u));
-    if (d2 <= tol2 * norm2(std::span<const double>(gk).first(n_u))) {
-      u = system.extract(gk, rings);
-      return u;
-    }
-    if (!f_prev.empty()) {
-      std::vector<double> df(x.size()), dg(x.size());
-      for (std::size_t i = 0; i < x.size(); ++i) df[i] = fk[i] - f_prev[i], dg[i] = gk[i] - g_prev[i];
-      dF.push_back(std::move(df)), dG.push_back(std::move(dg));
-      if (static_cast<int>(dF.size()) > depth) dF.erase(dF.begin()), dG.erase(dG.begin());
-    }
-    f_prev = fk, g_prev = gk;
-    x = gk;
-    if (!dF.empty()) {  // γ = argmin ‖f_k − ΔF γ‖ (normal equations: no n × m copy), x = g_k − ΔG γ
-      const auto m = static_cast<Eigen::Index>(dF.size());
-      Eigen::MatrixXd G(m, m);
-      Eigen::VectorXd h(m);
-      for (Eigen::Index a = 0; a < m; ++a) {
-        h(a) = std::inner_product(dF[a].begin(), dF[a].end(), fk.begin(), 0.0);
-        for (Eigen::Index b = 0; b <= a; ++b)
-          G(a, b) = G(b, a) = std::inner_product(dF[a].begin(), dF[a].end(), dF[b].begin(), 0.0);
-      }
-      const Eigen::VectorXd gamma = G.colPivHouseholderQr().solve(h);
-      for (Eigen::Index c = 0; c < m; ++c)
-        for (std::size_t i = 0; i < x.size(); ++i) x[i] -= gamma(c) * dG[c][i];
-    }
-    u = system.extract(x, rings);
-  }
-  throw fail();
 }
 
 }  // namespace moldfill::stokes

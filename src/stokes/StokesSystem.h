@@ -8,10 +8,12 @@
 // defined up to a constant) | extra rows (particle multipliers and velocities, see ExtraRows) ].
 // Dirichlet dofs stay in the system with their coupling moved to the right-hand side, so the
 // pattern (and the symbolic analysis) does not depend on which wall nodes are wetted.
+//
+// The pivot order for the direct solver: NestedDissection.h; the nonlinear loop: Picard.h; η* at
+// the quadrature points: QuadratureViscosity.h.
 #pragma once
 
 #include <array>
-#include <functional>
 #include <memory>
 #include <span>
 #include <thread>
@@ -20,26 +22,15 @@
 #include "fe/Elements.h"
 #include "linalg/DirectSolver.h"
 #include "mesh/Grid.h"
-#include "rheology/Viscosity.h"
-#include "stokes/BoundaryConditions.h"
+#include "stokes/FlowProblem.h"
+#include "stokes/NestedDissection.h"
+#include "stokes/QuadratureViscosity.h"
 #include "stokes/RigidRings.h"
 #include "stokes/Solution.h"
 
 namespace moldfill::stokes {
 
-/// Quadrature of the momentum equation: 3 × 3 Gauss, exact for the Q2×Q2 stiffness at constant η
-/// (degree 4 per direction) and for the Q2×P1 divergence terms.
-inline constexpr int n_quad_1d = 3;
-inline constexpr int n_quad = n_quad_1d * n_quad_1d;
-
-/// Load per unit volume: a uniform part plus an optional field f(x, y) (manufactured solutions).
-struct BodyForce {
-  std::array<double, 2> uniform{0, 0};
-  std::function<std::array<double, 2>(double, double)> field;
-  bool empty() const { return uniform[0] == 0 && uniform[1] == 0 && !field; }
-};
-
-/// Timing of the last solve (seconds) and counters.
+/// Time spent (seconds) and counters.
 struct SolveTimes {
   double assembly = 0, analysis = 0, factorization = 0, solve = 0;
   double rank_rule = 0;  // drop_redundant_points (reported with the particles stage)
@@ -54,16 +45,18 @@ class StokesSystem {
   int n_velocity_dofs() const { return 2 * grid_.n_q2_nodes(); }
   int n_pressure_dofs() const { return 3 * grid_.n_elements(); }
 
-  /// Assemble with η* at every quadrature point (eta_q[n_quad·e + q]), body force f per unit
-  /// volume, the velocity constraints and the rigid rings (their active points; may be null);
-  /// factorize and solve. Writes the free rings' velocities and every ring's load into *rings.
-  FlowSolution solve(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
-                     SolveTimes& times, RigidRings* rings = nullptr);
+  /// Assemble with η* at every quadrature point (eta_q[n_quad·e + q]) and the problem's body
+  /// force, velocity constraints and rigid rings (their active points); factorize and solve.
+  /// Writes the free rings' velocities and every ring's load into *problem.rings. (The problem's
+  /// fluid and φ are in eta_q already: quadrature_viscosity.)
+  FlowSolution solve(std::span<const double> eta_q, const FlowProblem& problem);
+  /// Only the assembly of solve(): the system (also assembled() until the next assembly).
+  linalg::SystemView assemble(std::span<const double> eta_q, const FlowProblem& problem);
 
-  /// With the factorization of the last solve() kept (same particles, same pattern): assemble
-  /// with eta_q and return M⁻¹(b − A x), M the last factorization, A and b the new system.
-  std::vector<double> frozen_correction(std::span<const double> eta_q, const BodyForce& f,
-                                        const VelocityConstraints& bc, SolveTimes& times, RigidRings* rings,
+  /// With the factorization of the last solve() kept (same particles, same pattern): return
+  /// M⁻¹(b − A x), M the last factorization, A and b the system with eta_q (not assembled: the
+  /// fluid rows' residual from the stresses at the quadrature points).
+  std::vector<double> frozen_correction(std::span<const double> eta_q, const FlowProblem& problem,
                                         std::span<const double> x);
   /// The whole solution vector of the last solve().
   const std::vector<double>& last_solution() const { return x_; }
@@ -71,21 +64,24 @@ class StokesSystem {
   /// nested-dissection pivot order for it (for bench/: the system dumped for other solvers).
   linalg::SystemView assembled() const { return {&A_, n_total_, xi_, xj_, xv_}; }
   const std::vector<double>& assembled_rhs() const { return rhs_; }
-  std::vector<int> pivot_order(const RigidRings* rr) const { return nested_dissection(rr); }
+  std::vector<int> pivot_order(const RigidRings* rr) const { return nested_dissection(layout(), rr).order; }
   /// Velocity and pressure of a solution vector x; the rings' velocities and loads into *rings.
   FlowSolution extract(std::span<const double> x, RigidRings* rings) const;
 
   const linalg::DirectSolver& solver() const { return *solver_; }
+  /// Time spent in assembly, analysis, factorization and solves since the last reset_times().
+  const SolveTimes& times() const { return times_; }
+  void reset_times() { times_ = {}; }
   /// Forget the symbolic analysis (and any other state reused across solves).
   void reset_reuse() { analysed_ = false; }
   /// false: the plain pipeline, a symbolic analysis at every solve (solver.reuse: none).
   void set_reuse(bool reuse) { reuse_ = reuse; }
 
  private:
-  bool prepare(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
-               SolveTimes& times, RigidRings* rings);
+  bool prepare(std::span<const double> eta_q, const FlowProblem& problem);
+  DofLayout layout() const;
   void build_pattern(bool with_nullspace);
-  void assemble(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
+  void assemble_fluid(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc);
   void assemble_rings(const VelocityConstraints& bc, const RigidRings& rr);
   void add_body_force(int e, const BodyForce& f, std::span<double> v) const;
   void fluid_residual(std::span<const double> eta_q, const BodyForce& f, const VelocityConstraints& bc,
@@ -112,13 +108,6 @@ class StokesSystem {
       columns(0, nx);
     }
   }
-  struct TopSplit {
-    int n_first = 0, n_second = 0;  ///< sizes of the order's two top-level halves
-    std::vector<int> adjacent;      ///< the elements next to the top separator, alternately each side
-  };
-  /// top_split (if given): the top level of the dissection (unchanged for a single element)
-  std::vector<int> nested_dissection(const RigidRings* rr, TopSplit* top_split = nullptr) const;
-  std::vector<int> interface_extras(const TopSplit& split, const RigidRings* rr) const;
 
   const mesh::Grid& grid_;
   linalg::Backend backend_;
@@ -126,6 +115,7 @@ class StokesSystem {
   linalg::SymmetricMatrix A_;
   std::vector<double> rhs_;
   bool reuse_ = true;
+  SolveTimes times_;
   std::vector<double> x_;
   bool pattern_nullspace_ = false, pattern_built_ = false, analysed_ = false, analysed_with_rings_ = false;
   // Particle rows of this step: extra entries and their dofs (after the fluid and μ).
@@ -146,25 +136,5 @@ class StokesSystem {
   // Divergence block B[k][l] = −∫ ψ_k ∂_c φ_a (l = 2a + c), identical on every element.
   std::array<std::array<double, 18>, 3> B_{};
 };
-
-/// η* at the quadrature points of every element from the fluid law, the air viscosity, φ (Q1disc,
-/// 4 per element; empty: all fluid) and the shear rate of `flow` (empty velocity: γ̇ = 0).
-std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const rheology::FluidModel& fluid,
-                                         double eta_air, std::span<const double> phi,
-                                         const FlowSolution& flow);
-
-/// Options of the nonlinear (Picard) loop.
-struct PicardOptions {
-  double tol = 1e-6;
-  int max_iter = 50;
-  bool reuse = true;  ///< false: a factorization per iteration (the plain pipeline)
-};
-
-/// Solve the flow for the given fluid and φ, iterating on η*(γ̇) from `initial` for a
-/// shear-thinning law. Throws std::runtime_error when the iteration does not converge.
-FlowSolution solve_flow(StokesSystem& system, const rheology::FluidModel& fluid, double eta_air,
-                        std::span<const double> phi, const BodyForce& f, const VelocityConstraints& bc,
-                        const FlowSolution& initial, const PicardOptions& options, SolveTimes& times,
-                        RigidRings* rings = nullptr);
 
 }  // namespace moldfill::stokes

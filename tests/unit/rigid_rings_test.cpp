@@ -57,8 +57,7 @@ struct Box {
     stokes::drop_redundant_points(grid, bc, rr);
     stokes::StokesSystem sys(grid, linalg::Backend::mumps);
     const std::vector<double> eta(stokes::n_quad * grid.n_elements(), 1.0);
-    stokes::SolveTimes t;
-    return sys.solve(eta, {}, bc, t, &rr);
+    return sys.solve(eta, {.bc = bc, .rings = &rr});
   }
 };
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "stokes/Picard.h"
 #include "stokes/StokesSystem.h"
 
 using namespace moldfill;
@@ -84,10 +85,9 @@ Errors manufactured_errors(int n, bool variable_eta) {
       eta_q[stokes::n_quad * e + q] = ex.eta(xy[0], xy[1]);
     }
   stokes::StokesSystem sys(grid, linalg::Backend::mumps);
-  stokes::SolveTimes times;
-  stokes::BodyForce load;
-  load.field = [&](double x, double y) { return ex.f(x, y); };
-  const auto sol = sys.solve(eta_q, load, bc, times);
+  stokes::FlowProblem problem{.bc = bc};
+  problem.body_force.field = [&](double x, double y) { return ex.f(x, y); };
+  const auto sol = sys.solve(eta_q, problem);
   // errors with 5 × 5 Gauss
   const auto q5 = fe::gauss_square(5);
   const double detJ = 0.25 * grid.hx() * grid.hy();
@@ -156,10 +156,8 @@ stokes::FlowSolution solve_channel(const mesh::Grid& g, const rheology::FluidMod
                                    linalg::Backend backend = linalg::Backend::mumps, double tol = 1e-12) {
   const auto bc = stokes::make_constraints(g, channel_walls(top), stokes::DryWalls::traction_free, {});
   stokes::StokesSystem sys(g, backend);
-  stokes::SolveTimes t;
-  stokes::BodyForce bf;
-  bf.uniform = {f, 0};
-  return stokes::solve_flow(sys, fluid, 1e-3, {}, bf, bc, {}, {tol, 200}, t);
+  const stokes::FlowProblem problem{.fluid = fluid, .bc = bc, .body_force = {{f, 0}, {}}};
+  return stokes::solve_flow(sys, problem, {}, {tol, 200}).flow;
 }
 
 }  // namespace
@@ -253,8 +251,8 @@ TEST(StokesVerification, BackendsAgree) {
   int k = 0;
   for (auto backend : {linalg::Backend::mumps, linalg::Backend::umfpack}) {
     stokes::StokesSystem sys(g2, backend);
-    stokes::SolveTimes t;
-    sol[k++] = stokes::solve_flow(sys, rheology::Newtonian{1.0}, 1e-3, phi, {}, bc, {}, {}, t);
+    sol[k++] =
+        stokes::solve_flow(sys, {.fluid = rheology::Newtonian{1.0}, .phi = phi, .bc = bc}, {}, {}).flow;
   }
   d = n = 0;
   for (std::size_t i = 0; i < sol[0].velocity.size(); ++i) {
