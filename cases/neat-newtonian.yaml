@@ -1,4 +1,4 @@
-# description: the paper's mold without particles (SPEC 3): Newtonian, 400 x 40, dt = 0.0025, t = 8
+# description: the paper's mold without particles (docs/method.md §6): Newtonian, 400 x 40, dt = 0.0025, t = 8
 name: neat-newtonian
 domain: {length: 10, height: 1, periodic_x: false}
 mesh: {nx: 400, ny: 40}

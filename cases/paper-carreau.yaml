@@ -1,4 +1,4 @@
-# description: the paper's shear-thinning filling case (SPEC 3): Carreau-Yasuda, otherwise as paper-newtonian
+# description: the paper's shear-thinning filling case (docs/method.md §6): Carreau-Yasuda, otherwise as paper-newtonian
 name: paper-carreau
 domain: {length: 10, height: 1, periodic_x: false}
 mesh: {nx: 400, ny: 40}

@@ -1,4 +1,4 @@
-# description: the paper's Newtonian filling case (SPEC 3): L = 10, 400 x 40, 9 sets of 50 particles, t = 8
+# description: the paper's Newtonian filling case (docs/method.md §6): L = 10, 400 x 40, 9 sets of 50 particles, t = 8
 name: paper-newtonian
 domain: {length: 10, height: 1, periodic_x: false}
 mesh: {nx: 400, ny: 40}
