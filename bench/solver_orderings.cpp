@@ -90,19 +90,21 @@ int main(int argc, char** argv) {
   const auto phi = concentration::project_initial_fill(g, 9.0);
   const auto eta = stokes::quadrature_viscosity(g, {.fluid = rheology::Newtonian{1.0}, .phi = phi}, {});
   const double R = 0.025;
+  const particles::Circle shape{R};
   std::mt19937_64 gen(1);
-  const auto centres = particles::place_random(n_part, {1 + R, 9 - R}, {R + 0.005, 1 - R - 0.005},
-                                               2 * R + 0.005, gen, "bench");
+  const auto centres = particles::place_random(n_part, {{1 + R, 9 - R}, {R + 0.005, 1 - R - 0.005}}, shape,
+                                               0.005, 0, gen, "bench");
   stokes::RigidRings rr;
   for (std::size_t i = 0; i < centres.size(); ++i) {
     stokes::Ring r;
     r.first_point = static_cast<int>(rr.points.size());
     r.n_points = 16;
+    r.shape = shape;
     rr.rings.push_back(r);
     for (int k = 0; k < 16; ++k) {
-      const double a = 2 * M_PI * k / 16;
+      const auto off = shape.boundary_point(16, k);
       stokes::RingPoint p;
-      p.rx = R * std::cos(a), p.ry = R * std::sin(a);
+      p.rx = off[0], p.ry = off[1];
       p.x = centres[i][0] + p.rx, p.y = centres[i][1] + p.ry;
       p.particle = static_cast<int>(i);
       rr.points.push_back(p);

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "io/case_schema.h"
+#include "particles/geometry.h"
 
 namespace moldfill::io::schema {
 
@@ -225,12 +226,11 @@ void read_list(Context& ctx, Case& c, const YAML::Node& list, const std::string&
   for (std::size_t j = 0; j < p.list.size(); ++j) {
     for (std::size_t i = 0; i < j; ++i) {
       const auto &a = p.list[i], &b = p.list[j];
-      double dx = std::abs(a.x - b.x);
-      if (c.periodic_x) dx = std::min(dx, c.length - dx);
-      const double dist = std::hypot(dx, a.y - b.y), sum = a.radius.value_or(R) + b.radius.value_or(R);
-      if (dist < sum)
+      const particles::Circle sa{a.radius.value_or(R)}, sb{b.radius.value_or(R)};
+      const auto s = particles::separation({a.x, a.y}, {b.x, b.y}, c.periodic_x ? c.length : 0);
+      if (particles::closer_than(sa, sb, s, 0))
         fail(index(path, j), fmt::format("overlaps particles.list[{}]: centre distance {} < sum of radii {}",
-                                         i, num(dist), num(sum)));
+                                         i, num(s.distance), num(sa.radius + sb.radius)));
     }
   }
 }

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "mesh/Grid.h"
-#include "particles/ParticleSet.h"
+#include "particles/geometry.h"
 #include "stokes/RigidRings.h"
 
 namespace moldfill::io {
@@ -42,9 +42,7 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
     const int m = p.collocation_points.value_or(0);
     if (m <= 0) break;
     const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x);
-    std::vector<std::array<double, 2>> offsets;
-    for (int k = 0; k < m; ++k) offsets.push_back(particles::collocation_offset(R, m, k));
-    if (const int kept = stokes::points_kept_alone(g, offsets); kept >= 0 && kept < m) {
+    if (const int kept = stokes::points_kept_alone(g, particles::Circle{R}, m); kept >= 0 && kept < m) {
       w.push_back(
           fmt::format("particles.collocation_points: {} points on a ring of radius {} are more than the "
                       "velocity of {}-wide elements can hold apart; the rank rule drops up to {} of them "

@@ -26,11 +26,12 @@ void write_particles_vtp(const std::string& path, const std::string& case_name, 
   std::vector<std::int64_t> connectivity(n_points), offsets(n);
   std::vector<std::int32_t> id(n), set(n);
   for (int i = 0; i < n; ++i) {
+    const auto shape = p.shape(i);
     for (int k = 0; k < n_sides; ++k) {
-      const double a = p.theta[i] + 2 * M_PI * k / n_sides;
+      const auto off = shape.outline_point(p.theta[i], n_sides, k);
       const std::size_t q = static_cast<std::size_t>(i) * n_sides + k;
-      points[3 * q] = p.x[i] + p.radius[i] * std::cos(a);
-      points[3 * q + 1] = p.y[i] + p.radius[i] * std::sin(a);
+      points[3 * q] = p.x[i] + off[0];
+      points[3 * q + 1] = p.y[i] + off[1];
       points[3 * q + 2] = 0;
       connectivity[q] = static_cast<std::int64_t>(q);
     }

@@ -64,7 +64,11 @@ ContactReport detect_contacts(const ParticleSet& p, const mesh::Grid& grid) {
   ContactReport r;
   const int n = p.size();
   if (n == 0) return r;
-  const double r_max = *std::max_element(p.radius.begin(), p.radius.end());
+  double r_max = 0;  // the largest half extent: centres farther apart than 2 r_max cannot touch
+  for (int i = 0; i < n; ++i) {
+    const auto e = p.shape(i).half_extent();
+    r_max = std::max({r_max, e[0], e[1]});
+  }
   const double cell = 2 * r_max;
   const int ncx = std::max(1, static_cast<int>(grid.length() / cell));
   const int ncy = std::max(1, static_cast<int>(grid.height() / cell));
@@ -79,7 +83,7 @@ ContactReport detect_contacts(const ParticleSet& p, const mesh::Grid& grid) {
     const auto c = cell_of(p.x[i], p.y[i]);
     cells[static_cast<long>(c[1]) * ncx + c[0]].push_back(i);
   }
-  const double L = grid.length();
+  const double period = x_period(grid);
   for (int i = 0; i < n; ++i) {
     const auto c = cell_of(p.x[i], p.y[i]);
     for (int dj = -1; dj <= 1; ++dj)
@@ -97,10 +101,7 @@ ContactReport detect_contacts(const ParticleSet& p, const mesh::Grid& grid) {
         if (it == cells.end()) continue;
         for (int j : it->second) {
           if (j <= i) continue;
-          double dx = p.x[j] - p.x[i];
-          if (grid.periodic_x()) dx -= L * std::round(dx / L);
-          const double dy = p.y[j] - p.y[i];
-          const double depth = p.radius[i] + p.radius[j] - std::hypot(dx, dy);
+          const double depth = -gap(p.shape(i), p.shape(j), separation(p.centre(i), p.centre(j), period));
           if (depth > 0) {
             ++r.overlaps;
             r.worst_overlap = std::max(r.worst_overlap, depth);
@@ -115,7 +116,8 @@ ContactReport detect_contacts(const ParticleSet& p, const mesh::Grid& grid) {
                             r.overlapping_pairs.end());
   r.overlaps = static_cast<int>(r.overlapping_pairs.size());
   for (int i = 0; i < n; ++i) {
-    const double depth = std::max(p.radius[i] - p.y[i], p.y[i] + p.radius[i] - grid.height());
+    const auto wall = p.shape(i).wall_gaps(p.y[i], grid.height());
+    const double depth = std::max(-wall.bottom, -wall.top);
     if (depth > 0) {
       ++r.wall_penetrations;
       r.worst_penetration = std::max(r.worst_penetration, depth);

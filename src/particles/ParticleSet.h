@@ -5,11 +5,11 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "mesh/Grid.h"
+#include "particles/geometry.h"
 
 namespace moldfill::particles {
 
@@ -26,6 +26,9 @@ struct ParticleSet {
   std::vector<double> fx, fy, torque;  // load of the fluid on the ring (prescribed)
 
   int size() const { return static_cast<int>(x.size()); }
+  /// The shape of particle i (every particle is a Circle today), for every geometric question.
+  Circle shape(int i) const { return Circle{radius[i]}; }
+  std::array<double, 2> centre(int i) const { return {x[i], y[i]}; }
   /// Appends a particle; returns its index.
   int add(int id_, int set_, double x_, double y_, double r, int m, Motion mo = Motion::free,
           std::array<double, 2> vel = {0, 0}, double om = 0);
@@ -33,15 +36,12 @@ struct ParticleSet {
   void remove(int i);
 };
 
+/// The period of the x direction for the geometry's wrap: the grid's length when it is periodic, else 0.
+inline double x_period(const mesh::Grid& grid) { return grid.periodic_x() ? grid.length() : 0.0; }
+
 /// Default number of collocation points: M = ⌈8 R / h_e⌉ (about one per element crossed), h_e the
 /// smaller element side, at least 4.
 int default_collocation_points(double radius, double hx, double hy);
-
-/// Collocation point k of particle i, at the fixed angle 2πk/M (not turning with θ).
-inline std::array<double, 2> collocation_offset(double radius, int m, int k) {
-  const double a = 2 * 3.14159265358979323846 * k / m;
-  return {radius * std::cos(a), radius * std::sin(a)};
-}
 
 /// X^{n+1} = X^n + Δt (3/2 U^n − 1/2 U^{n−1}) (AB2), forward Euler on a particle's first step;
 /// the same for θ with ω. Prescribed particles move with their velocity too. Then shifts U^n into

@@ -5,9 +5,10 @@
 
 namespace moldfill::particles {
 
-std::vector<std::array<double, 2>> place_random(int count, std::array<double, 2> xr, std::array<double, 2> yr,
-                                                double min_distance, std::mt19937_64& gen,
+std::vector<std::array<double, 2>> place_random(int count, const Region& region, const Circle& shape,
+                                                double min_gap, double period, std::mt19937_64& gen,
                                                 const std::string& what) {
+  const auto &xr = region.x, &yr = region.y;
   if (count > 0 && (xr[1] < xr[0] || yr[1] < yr[0]))
     throw std::invalid_argument(what + ": the region left for particle centres is empty (x in [" +
                                 std::to_string(xr[0]) + ", " + std::to_string(xr[1]) + "], y in [" +
@@ -29,7 +30,7 @@ std::vector<std::array<double, 2>> place_random(int count, std::array<double, 2>
     const std::array<double, 2> p{uniform(xr[0], xr[1]), uniform(yr[0], yr[1])};
     bool ok = true;
     for (const auto& q : c)
-      if (std::hypot(p[0] - q[0], p[1] - q[1]) < min_distance) {
+      if (closer_than(shape, shape, separation(q, p, period), min_gap)) {
         ok = false;
         break;
       }
@@ -38,8 +39,9 @@ std::vector<std::array<double, 2>> place_random(int count, std::array<double, 2>
   return c;
 }
 
-Region injection_region(double d, double h, double radius, double gap) {
-  return {{radius + gap, d - 2 * radius - gap}, {radius + gap, h - radius - gap}};
+Region injection_region(double d, double h, const Circle& shape, double gap) {
+  const auto e = shape.half_extent();
+  return {{e[0] + gap, d - 2 * e[0] - gap}, {e[1] + gap, h - e[1] - gap}};
 }
 
 }  // namespace moldfill::particles

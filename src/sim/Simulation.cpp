@@ -81,15 +81,17 @@ void Simulation::add_initial_particles() {
   }
   if (pc.random) {
     const auto& r = *pc.random;
-    const double R = pc.radius, g = r.min_gap;
+    const double R = pc.radius, g = r.min_gap, period = particles::x_period(grid_);
+    const particles::Circle shape{R};
+    const auto e = shape.half_extent();
     std::mt19937_64 gen(r.seed);
-    const double x0 = case_.periodic_x ? r.region[0] : std::max(r.region[0], R + g);
-    const double x1 = case_.periodic_x ? r.region[1] : std::min(r.region[1], case_.length - R - g);
-    auto centres = particles::place_random(r.count, {x0, x1}, {R + g, case_.height - R - g}, 2 * R + g, gen,
-                                           "particles.random");
+    const double x0 = case_.periodic_x ? r.region[0] : std::max(r.region[0], e[0] + g);
+    const double x1 = case_.periodic_x ? r.region[1] : std::min(r.region[1], case_.length - e[0] - g);
+    auto centres = particles::place_random(r.count, {{x0, x1}, {e[1] + g, case_.height - e[1] - g}}, shape, g,
+                                           period, gen, "particles.random");
     for (const auto& xy : centres) {
       for (int i = 0; i < P.size(); ++i)
-        if (std::hypot(P.x[i] - xy[0], P.y[i] - xy[1]) < P.radius[i] + R + g)
+        if (particles::closer_than(P.shape(i), shape, particles::separation(P.centre(i), xy, period), g))
           throw std::invalid_argument("particles.random: a random particle at (" + std::to_string(xy[0]) +
                                       ", " + std::to_string(xy[1]) + ") overlaps listed particle " +
                                       std::to_string(P.id[i]));
@@ -105,10 +107,11 @@ void Simulation::add_initial_particles() {
 
 void Simulation::inject_set(int set_number) {
   const auto& inj = *case_.particles.injection;
-  const double R = case_.particles.radius, g = inj.min_gap;
+  const double R = case_.particles.radius, g = inj.min_gap, period = particles::x_period(grid_);
+  const particles::Circle shape{R};
   if (state_.injection.pattern.empty() || !inj.same_pattern) {
-    const auto reg = particles::injection_region(case_.filling->buffer_length, case_.height, R, g);
-    state_.injection.pattern = particles::place_random(inj.per_set, reg.x, reg.y, 2 * R + g,
+    const auto reg = particles::injection_region(case_.filling->buffer_length, case_.height, shape, g);
+    state_.injection.pattern = particles::place_random(inj.per_set, reg, shape, g, period,
                                                        state_.injection.rng, "particles.injection");
   }
   auto& P = state_.particles;
@@ -116,7 +119,8 @@ void Simulation::inject_set(int set_number) {
   for (const auto& xy : state_.injection.pattern) {
     int clash = -1;
     for (int i = 0; i < n_before && clash < 0; ++i)
-      if (std::hypot(P.x[i] - xy[0], P.y[i] - xy[1]) < P.radius[i] + R + g) clash = i;
+      if (particles::closer_than(P.shape(i), shape, particles::separation(P.centre(i), xy, period), g))
+        clash = i;
     if (clash >= 0) {
       if (inj.on_overlap_error)
         throw std::runtime_error("injection of set " + std::to_string(set_number) +
@@ -139,12 +143,13 @@ stokes::RigidRings Simulation::build_rings() const {
   for (int i = 0; i < P.size(); ++i) {
     auto& r = rr.rings[i];
     r.id = P.id[i];
+    r.shape = P.shape(i);
     r.free = P.motion[i] == particles::Motion::free;
     if (!r.free) r.velocity = {P.u[i], P.v[i], P.omega[i]};
     r.first_point = static_cast<int>(rr.points.size());
     r.n_points = P.n_points[i];
     for (int k = 0; k < P.n_points[i]; ++k) {
-      const auto off = particles::collocation_offset(P.radius[i], P.n_points[i], k);
+      const auto off = r.shape.boundary_point(P.n_points[i], k);
       stokes::RingPoint pt;
       pt.rx = off[0];
       pt.ry = off[1];
@@ -167,17 +172,17 @@ void Simulation::apply_repulsion(stokes::RigidRings& rr) const {
   auto force = [&](double gap) {
     return gap < rep.range ? rep.strength * std::pow(1 - std::max(gap, 0.0) / rep.range, 2) : 0.0;
   };
+  const double period = particles::x_period(grid_);
   for (int i = 0; i < P.size(); ++i) {
     for (int j = i + 1; j < P.size(); ++j) {
-      double dx = P.x[j] - P.x[i];
-      if (grid_.periodic_x()) dx -= case_.length * std::round(dx / case_.length);
-      const double dy = P.y[j] - P.y[i], dist = std::hypot(dx, dy);
-      const double f = force(dist - P.radius[i] - P.radius[j]);
-      if (f == 0 || dist == 0) continue;
-      rr.rings[i].external[0] -= f * dx / dist, rr.rings[i].external[1] -= f * dy / dist;
-      rr.rings[j].external[0] += f * dx / dist, rr.rings[j].external[1] += f * dy / dist;
+      const auto s = particles::separation(P.centre(i), P.centre(j), period);
+      const double f = force(particles::gap(P.shape(i), P.shape(j), s));
+      if (f == 0 || s.distance == 0) continue;
+      rr.rings[i].external[0] -= f * s.dx / s.distance, rr.rings[i].external[1] -= f * s.dy / s.distance;
+      rr.rings[j].external[0] += f * s.dx / s.distance, rr.rings[j].external[1] += f * s.dy / s.distance;
     }
-    rr.rings[i].external[1] += force(P.y[i] - P.radius[i]) - force(case_.height - P.y[i] - P.radius[i]);
+    const auto wall = P.shape(i).wall_gaps(P.y[i], case_.height);
+    rr.rings[i].external[1] += force(wall.bottom) - force(wall.top);
   }
 }
 

@@ -228,30 +228,35 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
     for (int a : {0, di})
       for (int b : {0, dj}) add(loc.i + a, loc.j + b);
   }
-  // enclosed elements: one pass per ring (its first point in the list gives centre and radius)
+  // enclosed elements: one pass per ring, its shape around the centre seen from its first point in
+  // the list (the centre's periodic image next to that point)
   std::vector<int> seen;
   for (int k : pts) {
     const auto& p = rr.points[k];
     if (std::find(seen.begin(), seen.end(), p.particle) != seen.end()) continue;
     seen.push_back(p.particle);
-    const double cx = p.x - p.rx, cy = p.y - p.ry, R = std::hypot(p.rx, p.ry);
-    const int i0 = static_cast<int>(std::floor((cx - R) / grid.hx())),
-              i1 = static_cast<int>(std::floor((cx + R) / grid.hx()));
-    const int j0 = static_cast<int>(std::floor((cy - R) / grid.hy())),
-              j1 = static_cast<int>(std::floor((cy + R) / grid.hy()));
+    const auto& shape = rr.rings[p.particle].shape;
+    const auto e = shape.half_extent();
+    const double cx = p.x - p.rx, cy = p.y - p.ry;
+    const int i0 = static_cast<int>(std::floor((cx - e[0]) / grid.hx())),
+              i1 = static_cast<int>(std::floor((cx + e[0]) / grid.hx()));
+    const int j0 = static_cast<int>(std::floor((cy - e[1]) / grid.hy())),
+              j1 = static_cast<int>(std::floor((cy + e[1]) / grid.hy()));
     for (int i = i0; i <= i1; ++i)
       for (int j = j0; j <= j1; ++j)
-        if (std::hypot((i + 0.5) * grid.hx() - cx, (j + 0.5) * grid.hy() - cy) < R) add(i, j);
+        if (shape.contains((i + 0.5) * grid.hx() - cx, (j + 0.5) * grid.hy() - cy)) add(i, j);
   }
   std::sort(el.begin(), el.end());
   el.erase(std::unique(el.begin(), el.end()), el.end());
   return el;
 }
 
-/// The fewest points the cluster rule (with tolerance tol) keeps of a ring with these offsets lying
-/// alone in the grid's interior, over a 12 × 12 lattice of centres in one element; -1 when such a
-/// ring does not fit in the grid. With first_drop, stops at the first centre where a point goes.
-int fewest_kept_alone(const mesh::Grid& grid, std::span<const std::array<double, 2>> offsets,
+/// The fewest points the cluster rule (with tolerance tol) keeps of a ring of this shape with these
+/// point offsets lying alone in the grid's interior, over a 12 × 12 lattice of centres in one
+/// element; -1 when such a ring does not fit in the grid. With first_drop, stops at the first centre
+/// where a point goes.
+int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape,
+                      std::span<const std::array<double, 2>> offsets,
                       const std::array<std::array<double, 18>, 3>& div, double tol, bool first_drop) {
   const int m = static_cast<int>(offsets.size());
   int fewest = m;
@@ -262,6 +267,7 @@ int fewest_kept_alone(const mesh::Grid& grid, std::span<const std::array<double,
       RigidRings one;
       one.rings.resize(1);
       one.rings[0].n_points = m;
+      one.rings[0].shape = shape;
       std::vector<int> pts;
       for (int k = 0; k < m; ++k) {
         RingPoint pt;
@@ -291,17 +297,18 @@ bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, c
                                  const std::array<std::array<double, 18>, 3>& div) {
   struct Key {
     double hx, hy;
+    particles::Circle shape;
     std::vector<std::array<double, 2>> offsets;
     bool operator==(const Key&) const = default;
   };
   static std::vector<std::pair<Key, bool>> memo;
-  Key key{grid.hx(), grid.hy(), {}};
+  Key key{grid.hx(), grid.hy(), ring.shape, {}};
   for (int k = 0; k < ring.n_points; ++k)
     key.offsets.push_back({rr.points[ring.first_point + k].rx, rr.points[ring.first_point + k].ry});
   for (const auto& m : memo)
     if (m.first == key) return m.second;
-  const bool safe =
-      fewest_kept_alone(grid, key.offsets, div, 3 * cluster_rank_tolerance, true) == ring.n_points;
+  const bool safe = fewest_kept_alone(grid, ring.shape, key.offsets, div, 3 * cluster_rank_tolerance, true) ==
+                    ring.n_points;
   memo.emplace_back(std::move(key), safe);
   return safe;
 }
@@ -424,8 +431,10 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
   }
 }
 
-int points_kept_alone(const mesh::Grid& grid, std::span<const std::array<double, 2>> offsets) {
-  return fewest_kept_alone(grid, offsets, element_div_rows(grid), cluster_rank_tolerance, false);
+int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points) {
+  std::vector<std::array<double, 2>> offsets;
+  for (int k = 0; k < n_points; ++k) offsets.push_back(shape.boundary_point(n_points, k));
+  return fewest_kept_alone(grid, shape, offsets, element_div_rows(grid), cluster_rank_tolerance, false);
 }
 
 }  // namespace moldfill::stokes

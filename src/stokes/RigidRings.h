@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mesh/Grid.h"
+#include "particles/geometry.h"
 #include "stokes/BoundaryConditions.h"
 
 namespace moldfill::stokes {
@@ -29,7 +30,8 @@ struct RingPoint {
 };
 
 struct Ring {
-  int id = 0;  // for messages
+  int id = 0;               // for messages
+  particles::Circle shape;  // the particle's shape; its points are the shape's boundary points
   bool free = true;
   std::array<double, 3> velocity{0, 0, 0};  // (U, V, ω): given when prescribed, solved when free
   std::array<double, 3> load{0, 0, 0};      // (fx, fy, torque) from the multipliers
@@ -64,9 +66,9 @@ inline constexpr double cluster_rank_tolerance = 1e-2;
 /// Marks points outside the domain inactive (counted in points_outside).
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr);
 
-/// How many of a ring's points (offsets from its centre) the cluster rule keeps when the ring lies
-/// alone in the interior of this grid: the fewest over a 12 × 12 lattice of centres in one element;
-/// -1 when such a ring does not fit in the grid. For the case warning on too many points.
-int points_kept_alone(const mesh::Grid& grid, std::span<const std::array<double, 2>> offsets);
+/// How many of a ring's n_points boundary points (shape.boundary_point) the cluster rule keeps when
+/// the ring lies alone in the interior of this grid: the fewest over a 12 × 12 lattice of centres in
+/// one element; -1 when such a ring does not fit in the grid. For the case warning on too many points.
+int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points);
 
 }  // namespace moldfill::stokes

@@ -17,13 +17,13 @@ TEST(Particles, DefaultCollocationPointsAboutOnePerElementCrossed) {
 TEST(Particles, CollocationAnglesAreFixedAndSymmetric) {
   const int m = 16;
   for (int k = 0; k < m; ++k) {
-    const auto a = particles::collocation_offset(0.5, m, k),
-               b = particles::collocation_offset(0.5, m, (m - k) % m);
+    const particles::Circle c{0.5};
+    const auto a = c.boundary_point(m, k), b = c.boundary_point(m, (m - k) % m);
     EXPECT_NEAR(a[0], b[0], 1e-15);  // mirror about the x axis maps the set onto itself
     EXPECT_NEAR(a[1], -b[1], 1e-15);
     EXPECT_NEAR(std::hypot(a[0], a[1]), 0.5, 1e-15);
   }
-  EXPECT_NEAR(particles::collocation_offset(0.5, m, 0)[1], 0.0, 1e-15);
+  EXPECT_NEAR(particles::Circle{0.5}.boundary_point(m, 0)[1], 0.0, 1e-15);
 }
 
 TEST(Particles, AdamsBashforthWithEulerStart) {
@@ -69,11 +69,12 @@ TEST(Particles, ContactsFoundAcrossThePeriodicSeam) {
 
 TEST(Particles, PlacementIsSeededNonOverlappingAndInside) {
   std::mt19937_64 g1(7), g2(7);
-  const auto reg = particles::injection_region(1.0, 1.0, 0.025, 0.005);
+  const particles::Circle shape{0.025};
+  const auto reg = particles::injection_region(1.0, 1.0, shape, 0.005);
   EXPECT_NEAR(reg.x[0], 0.03, 1e-15);
   EXPECT_NEAR(reg.x[1], 1 - 0.055, 1e-15);
-  const auto a = particles::place_random(50, reg.x, reg.y, 0.055, g1, "test");
-  const auto b = particles::place_random(50, reg.x, reg.y, 0.055, g2, "test");
+  const auto a = particles::place_random(50, reg, shape, 0.005, 0, g1, "test");
+  const auto b = particles::place_random(50, reg, shape, 0.005, 0, g2, "test");
   ASSERT_EQ(a.size(), 50u);
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i], b[i]);
@@ -84,7 +85,7 @@ TEST(Particles, PlacementIsSeededNonOverlappingAndInside) {
     for (std::size_t j = 0; j < i; ++j) EXPECT_GE(std::hypot(a[i][0] - a[j][0], a[i][1] - a[j][1]), 0.055);
   }
   std::mt19937_64 g3(1);
-  EXPECT_THROW(particles::place_random(500, reg.x, reg.y, 0.055, g3, "test"), std::invalid_argument);
+  EXPECT_THROW(particles::place_random(500, reg, shape, 0.005, 0, g3, "test"), std::invalid_argument);
 }
 
 namespace {
