@@ -26,6 +26,7 @@ void add_ring(stokes::RigidRings& rr, double x, double y, double R, int m, bool 
   if (!free) r.velocity = velocity;
   r.first_point = static_cast<int>(rr.points.size());
   r.n_points = m;
+  r.shape = particles::Circle{R};
   for (int k = 0; k < m; ++k) {
     stokes::RingPoint p;
     p.rx = R * std::cos(2 * pi * k / m), p.ry = R * std::sin(2 * pi * k / m);
@@ -159,10 +160,6 @@ TEST(RigidRings, FreeRingCarriesNoLoadAndMovesWithTheFlow) {
 
 TEST(RigidRings, PointsKeptAloneByTheClusterRule) {
   const mesh::Grid grid(20, 10, 2.0, 1.0);
-  std::vector<std::array<double, 2>> offsets;
-  for (int k = 0; k < 8; ++k)
-    offsets.push_back({0.2 * std::cos(2 * pi * k / 8), 0.2 * std::sin(2 * pi * k / 8)});
-  EXPECT_EQ(stokes::points_kept_alone(grid, offsets), 8);
-  for (auto& o : offsets) o[0] *= 10, o[1] *= 10;  // radius 2: does not fit in a height of 1
-  EXPECT_EQ(stokes::points_kept_alone(grid, offsets), -1);
+  EXPECT_EQ(stokes::points_kept_alone(grid, particles::Circle{0.2}, 8), 8);
+  EXPECT_EQ(stokes::points_kept_alone(grid, particles::Circle{2.0}, 8), -1);  // does not fit in a height of 1
 }
