@@ -1,5 +1,6 @@
 #include "particles/placement.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -42,6 +43,50 @@ std::vector<std::array<double, 2>> place_random(int count, const Region& region,
 Region injection_region(double d, double h, const Circle& shape, double gap) {
   const auto e = shape.half_extent();
   return {{e[0] + gap, d - 2 * e[0] - gap}, {e[1] + gap, h - e[1] - gap}};
+}
+
+void add_random_particles(ParticleSet& P, const mesh::Grid& grid, const NewParticles& add, int count,
+                          std::array<double, 2> region_x, double min_gap, unsigned seed, int& next_id) {
+  const double g = min_gap, period = x_period(grid);
+  const auto e = add.shape.half_extent();
+  std::mt19937_64 gen(seed);
+  const double x0 = grid.periodic_x() ? region_x[0] : std::max(region_x[0], e[0] + g);
+  const double x1 = grid.periodic_x() ? region_x[1] : std::min(region_x[1], grid.length() - e[0] - g);
+  const auto centres = place_random(count, {{x0, x1}, {e[1] + g, grid.height() - e[1] - g}}, add.shape, g,
+                                    period, gen, "particles.random");
+  const int n_before = P.size();
+  for (const auto& xy : centres) {
+    for (int i = 0; i < n_before; ++i)
+      if (closer_than(P.shape(i), add.shape, separation(P.centre(i), xy, period), g))
+        throw std::invalid_argument("particles.random: a random particle at (" + std::to_string(xy[0]) +
+                                    ", " + std::to_string(xy[1]) + ") overlaps listed particle " +
+                                    std::to_string(P.id[i]));
+    P.add(next_id++, add.set, xy[0], xy[1], add.shape.radius, add.n_points);
+  }
+}
+
+int add_injected_set(ParticleSet& P, const mesh::Grid& grid, const NewParticles& add,
+                     std::span<const std::array<double, 2>> pattern, double min_gap, bool refuse_overlap,
+                     double t, int& next_id) {
+  const double period = x_period(grid);
+  const int n_before = P.size();
+  int skipped = 0;
+  for (const auto& xy : pattern) {
+    int clash = -1;
+    for (int i = 0; i < n_before && clash < 0; ++i)
+      if (closer_than(P.shape(i), add.shape, separation(P.centre(i), xy, period), min_gap)) clash = i;
+    if (clash >= 0) {
+      if (refuse_overlap)
+        throw std::runtime_error("injection of set " + std::to_string(add.set) + " at t = " +
+                                 std::to_string(t) + ": the new particle at (" + std::to_string(xy[0]) +
+                                 ", " + std::to_string(xy[1]) + ") overlaps particle " +
+                                 std::to_string(P.id[clash]) + " (particles.injection.on_overlap: error)");
+      ++skipped;
+      continue;
+    }
+    P.add(next_id++, add.set, xy[0], xy[1], add.shape.radius, add.n_points);
+  }
+  return skipped;
 }
 
 }  // namespace moldfill::particles

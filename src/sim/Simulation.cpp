@@ -81,22 +81,9 @@ void Simulation::add_initial_particles() {
   }
   if (pc.random) {
     const auto& r = *pc.random;
-    const double R = pc.radius, g = r.min_gap, period = particles::x_period(grid_);
-    const particles::Circle shape{R};
-    const auto e = shape.half_extent();
-    std::mt19937_64 gen(r.seed);
-    const double x0 = case_.periodic_x ? r.region[0] : std::max(r.region[0], e[0] + g);
-    const double x1 = case_.periodic_x ? r.region[1] : std::min(r.region[1], case_.length - e[0] - g);
-    auto centres = particles::place_random(r.count, {{x0, x1}, {e[1] + g, case_.height - e[1] - g}}, shape, g,
-                                           period, gen, "particles.random");
-    for (const auto& xy : centres) {
-      for (int i = 0; i < P.size(); ++i)
-        if (particles::closer_than(P.shape(i), shape, particles::separation(P.centre(i), xy, period), g))
-          throw std::invalid_argument("particles.random: a random particle at (" + std::to_string(xy[0]) +
-                                      ", " + std::to_string(xy[1]) + ") overlaps listed particle " +
-                                      std::to_string(P.id[i]));
-      P.add(state_.injection.next_id++, 0, xy[0], xy[1], R, collocation_points(case_, grid_, R));
-    }
+    const particles::Circle shape{pc.radius};
+    particles::add_random_particles(P, grid_, {shape, collocation_points(case_, grid_, shape.radius), 0},
+                                    r.count, r.region, r.min_gap, r.seed, state_.injection.next_id);
   }
   if (pc.injection) {
     const auto& inj = *pc.injection;
@@ -107,33 +94,18 @@ void Simulation::add_initial_particles() {
 
 void Simulation::inject_set(int set_number) {
   const auto& inj = *case_.particles.injection;
-  const double R = case_.particles.radius, g = inj.min_gap, period = particles::x_period(grid_);
-  const particles::Circle shape{R};
-  if (state_.injection.pattern.empty() || !inj.same_pattern) {
-    const auto reg = particles::injection_region(case_.filling->buffer_length, case_.height, shape, g);
-    state_.injection.pattern = particles::place_random(inj.per_set, reg, shape, g, period,
-                                                       state_.injection.rng, "particles.injection");
+  const particles::Circle shape{case_.particles.radius};
+  auto& js = state_.injection;
+  if (js.pattern.empty() || !inj.same_pattern) {
+    const auto reg =
+        particles::injection_region(case_.filling->buffer_length, case_.height, shape, inj.min_gap);
+    js.pattern = particles::place_random(inj.per_set, reg, shape, inj.min_gap, particles::x_period(grid_),
+                                         js.rng, "particles.injection");
   }
-  auto& P = state_.particles;
-  const int n_before = P.size();
-  for (const auto& xy : state_.injection.pattern) {
-    int clash = -1;
-    for (int i = 0; i < n_before && clash < 0; ++i)
-      if (particles::closer_than(P.shape(i), shape, particles::separation(P.centre(i), xy, period), g))
-        clash = i;
-    if (clash >= 0) {
-      if (inj.on_overlap_error)
-        throw std::runtime_error("injection of set " + std::to_string(set_number) +
-                                 " at t = " + std::to_string(state_.t) + ": the new particle at (" +
-                                 std::to_string(xy[0]) + ", " + std::to_string(xy[1]) +
-                                 ") overlaps particle " + std::to_string(P.id[clash]) +
-                                 " (particles.injection.on_overlap: error)");
-      ++state_.totals.skipped_injections;
-      continue;
-    }
-    P.add(state_.injection.next_id++, set_number, xy[0], xy[1], R, collocation_points(case_, grid_, R));
-  }
-  state_.injection.n_sets = set_number;
+  state_.totals.skipped_injections += particles::add_injected_set(
+      state_.particles, grid_, {shape, collocation_points(case_, grid_, shape.radius), set_number},
+      js.pattern, inj.min_gap, inj.on_overlap_error, state_.t, js.next_id);
+  js.n_sets = set_number;
 }
 
 stokes::RigidRings Simulation::build_rings() const {

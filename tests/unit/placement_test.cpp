@@ -1,6 +1,9 @@
 // Placement of the initial particles of a case (particles.random beside particles.list) in a
 // channel periodic in x: the gap between two particles is measured to the nearest periodic image,
-// so a pair either side of the seam x = 0 ≡ L is as close as it looks in the periodic domain.
+// so a pair either side of the seam x = 0 ≡ L is as close as it looks in the periodic domain. And
+// the injection rule for a set (skip or refuse a centre too near a particle already there).
+#include "particles/placement.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,4 +73,32 @@ TEST(Placement, RandomParticleOverlappingAListedOneAcrossTheSeamIsRefused) {
   listed.x = 0.08;
   c.particles.list = {listed};
   EXPECT_THROW(sim::Simulation{c}, std::invalid_argument);
+}
+
+// The injection rule on its own: a pattern centre closer than min_gap to a particle already there
+// is skipped and counted (the others are added, ids in order), or refused naming that particle.
+TEST(Placement, InjectedSetSkipsOrRefusesACentreNearAParticle) {
+  const mesh::Grid grid(10, 10, 1.0, 1.0);
+  particles::ParticleSet P;
+  P.add(7, 1, 0.3, 0.5, 0.05, 8);
+  const std::vector<std::array<double, 2>> pattern{{0.2, 0.2}, {0.43, 0.5}, {0.2, 0.8}};  // 2nd: gap 0.03
+  int next_id = 8;
+  const particles::NewParticles add{particles::Circle{0.05}, 8, 2};
+  EXPECT_EQ(particles::add_injected_set(P, grid, add, pattern, 0.01, false, 1.0, next_id), 0);
+  ASSERT_EQ(P.size(), 4);  // 0.03 >= min_gap 0.01: added
+  P.remove(3), P.remove(2), P.remove(1);
+  next_id = 8;
+  EXPECT_EQ(particles::add_injected_set(P, grid, add, pattern, 0.05, false, 1.0, next_id), 1);
+  ASSERT_EQ(P.size(), 3);
+  EXPECT_EQ(P.id[1], 8);
+  EXPECT_EQ(P.id[2], 9);
+  EXPECT_EQ(P.y[2], 0.8);
+  EXPECT_EQ(P.set[2], 2);
+  P.remove(2), P.remove(1);
+  try {
+    particles::add_injected_set(P, grid, add, pattern, 0.05, true, 1.0, next_id);
+    FAIL() << "refused with on_overlap: error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("overlaps particle 7"), std::string::npos) << e.what();
+  }
 }
