@@ -13,9 +13,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -419,6 +421,56 @@ TEST_F(RestartTest, FullDiskStopsTheRunWithAMessage) {
   EXPECT_EQ(WEXITSTATUS(status), 1) << read_text(log);
   EXPECT_NE(read_text(log).find("error: "), std::string::npos) << read_text(log);
   for (const auto& f : fs::directory_iterator(dir / "checkpoints")) ADD_FAILURE() << "left " << f.path();
+}
+
+// The hostile user's test: kill -9, SIGINT and SIGTERM at random steps of one run, each followed
+// by --restart from the newest checkpoint (or a new run when none is there yet); the tables end
+// equal, byte for byte, to the uninterrupted run's. MOLDFILL_TEST_SEED=N repeats a sequence.
+TEST_F(RestartTest, RandomKillsAndRestartsEqualTheUninterruptedRun) {
+  unsigned seed = std::random_device{}();
+  if (const char* s = std::getenv("MOLDFILL_TEST_SEED")) seed = static_cast<unsigned>(std::stoul(s));
+  SCOPED_TRACE("MOLDFILL_TEST_SEED=" + std::to_string(seed));
+  std::mt19937 gen(seed);
+  const fs::path dir = root_ / "killed", log = root_ / "killed.log";
+  fs::remove_all(dir);
+  auto steps_done = [&] { return static_cast<int>(read_lines(dir / "log.csv").size()) - 1; };
+  auto has_checkpoint = [&] { return !io::list_checkpoints((dir / "checkpoints").string()).empty(); };
+  auto command = [&] {
+    return has_checkpoint()
+               ? std::vector<std::string>{"run", case_file_.string(), "--restart", dir.string(), "--quiet"}
+               : std::vector<std::string>{"run",        case_file_.string(), "-o",
+                                          dir.string(), "--overwrite",       "--quiet"};
+  };
+  std::string history;
+  for (const int sig : {SIGKILL, SIGINT, SIGKILL, SIGTERM, SIGKILL}) {
+    const int from = std::max(0, steps_done());
+    if (from >= 58) break;
+    const int target = std::uniform_int_distribution<int>(from + 1, 58)(gen);
+    const pid_t pid = spawn(command(), log);
+    ASSERT_GT(pid, 0);
+    int status = 0;
+    bool exited = false;
+    while (steps_done() < target) {
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    history += " signal " + std::to_string(sig) + " at step " + std::to_string(steps_done());
+    if (exited) {
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << history << "\n" << read_text(log);
+      break;  // finished before the signal
+    }
+    kill(pid, sig);
+    const int rc = wait_for(pid);
+    EXPECT_TRUE(rc == -sig || rc == 0 || (sig == SIGINT && rc == 130) || (sig == SIGTERM && rc == 143))
+        << "exit " << rc << history << "\n"
+        << read_text(log);
+  }
+  ASSERT_EQ(run_binary(command(), log), 0) << history << "\n" << read_text(log);
+  SCOPED_TRACE(history);
+  expect_same_run_files(reference_, dir);
 }
 
 // The same with the two-process solver (--threads 2, the default, forced to split this small
