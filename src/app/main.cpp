@@ -10,8 +10,10 @@
 // The command line is fixed by SPEC §5. Errors are caught once here: "error: <message>", exit 1.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <csignal>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "figures/run_figures.h"
 #include "io/case_file.h"
 #include "io/case_warnings.h"
+#include "io/output_dir.h"
 #include "moldfill/version.h"
 #include "sim/Simulation.h"
 
@@ -81,6 +84,21 @@ int run_main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  // a first word that is no command: say so (CLI11 would say "A subcommand is required")
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    bool known = false;
+    std::string names;
+    for (const auto* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == word;
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: '" << word << "' is not a command; the commands are " << names
+                << " (moldfill --help)\n";
+      return 1;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -110,10 +128,16 @@ int run_main(int argc, char** argv) {
       std::cout << b.name << std::string(width + 2 - b.name.size(), ' ') << b.description << "\n";
     return 0;
   }
-  if (*figures)
+  // analyze and figures read a run that is not running (the lock), and what they write into a
+  // directory is listed in its manifest
+  const moldfill::io::OutputDirLock reading(outdir, /*shared=*/true);
+  if (*figures) {
+    const moldfill::io::ManifestScope manifest(outdir, /*create=*/true);
     return moldfill::figures::figures_command(
         outdir, compare.empty() ? std::nullopt : std::optional<std::string>(compare));
+  }
   if (*at_opt) aopt.at = at;
+  const moldfill::io::ManifestScope manifest(aopt.write_to.empty() ? outdir : aopt.write_to, /*create=*/true);
   return moldfill::app::analyze_command(
       outdir, compare.empty() ? std::nullopt : std::optional<std::string>(compare), aopt);
 }
@@ -121,8 +145,15 @@ int run_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // a file-size limit (ulimit -f) makes a write fail with EFBIG, reported with the file like a full
+  // disk, instead of killing the process without a word
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return run_main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory (std::bad_alloc) while setting up: the mesh (mesh.nx × mesh.ny) or "
+                 "particles.collocation_points is too large for the memory available\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -5,6 +5,7 @@
 // run between steps with a checkpoint (exit 130/143).
 #include "app/run.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -22,6 +23,7 @@
 #include "figures/run_figures.h"
 #include "io/case_file.h"
 #include "io/checkpoint.h"
+#include "io/output_dir.h"
 #include "io/output_writer.h"
 #include "io/vtk.h"
 #include "linalg/DirectSolver.h"
@@ -31,11 +33,17 @@ namespace moldfill::app {
 
 namespace {
 
-nlohmann::json to_json(const YAML::Node& n) {
+/// The resolved case as JSON (summary.json): numbers and booleans by their text, except the case's
+/// name, always a string (`--set name=true` is the name "true").
+nlohmann::json to_json(const YAML::Node& n, bool top = false) {
   switch (n.Type()) {
     case YAML::NodeType::Map: {
       auto j = nlohmann::json::object();
-      for (const auto& kv : n) j[kv.first.as<std::string>()] = to_json(kv.second);
+      for (const auto& kv : n) {
+        const std::string key = kv.first.as<std::string>();
+        j[key] = top && key == "name" && kv.second.IsScalar() ? nlohmann::json(kv.second.Scalar())
+                                                              : to_json(kv.second);
+      }
       return j;
     }
     case YAML::NodeType::Sequence: {
@@ -272,18 +280,22 @@ int run_case(const sim::Case& c, const RunOptions& options) {
   linalg::set_thread_count(options.threads);
   const std::string resolved = io::dump_case(c);
   std::string outdir;
+  // the lock on the run directory outlives the simulation (whose solver may fork a worker)
+  std::unique_ptr<io::OutputDirLock> lock;
   std::unique_ptr<sim::Simulation> sim;
   if (options.restart) {
     // continue a run in its own directory: check the checkpoint against this case, cut the tables
     // back to its time (the rows from t_checkpoint on are redone), append
     const std::string path = io::resolve_checkpoint_path(*options.restart);
+    lock = std::make_unique<io::OutputDirLock>(run_directory_of(path).string());
     io::CheckpointData ck = io::read_checkpoint(path);
     check_same_case(path, ck.case_yaml, c, resolved);
     const double t = ck.state.t;
     if (c.time.end < t * (1 - 1e-9))
-      throw std::invalid_argument("--restart: time.end = " + std::to_string(c.time.end) +
-                                  " is before the checkpoint's time t = " + std::to_string(t) + " ('" + path +
-                                  "'); extend it with --set time.end=...");
+      throw std::invalid_argument(
+          fmt::format("--restart: time.end = {} is before the checkpoint's time t = {} ('{}'); extend it "
+                      "with --set time.end=...",
+                      c.time.end, t, path));
     const fs::path dir = run_directory_of(path);
     std::error_code ec;
     if (!options.outdir.empty() && !fs::equivalent(options.outdir, dir, ec))
@@ -305,12 +317,16 @@ int run_case(const sim::Case& c, const RunOptions& options) {
     sim = std::make_unique<sim::Simulation>(c, std::move(ck.state));
   } else {
     outdir = options.outdir.empty() ? "out/" + c.name : options.outdir;
+    sim = std::make_unique<sim::Simulation>(c);  // a case that cannot start touches no directory
+    lock = std::make_unique<io::OutputDirLock>(outdir);
     io::prepare_output_dir(outdir, options.overwrite);
-    sim = std::make_unique<sim::Simulation>(c);
   }
+  // from here on every file written into outdir is listed in its manifest (io/output_dir.h)
+  const io::ManifestScope manifest(outdir);
   const std::string case_file = (fs::path(outdir) / "case.yaml").string();
   io::write_file_atomically(case_file, resolved);
-  io::OutputWriter writer(c, sim->grid(), outdir, to_json(YAML::Load(resolved)), options.restart.has_value());
+  io::OutputWriter writer(c, sim->grid(), outdir, to_json(YAML::Load(resolved), true),
+                          options.restart.has_value());
   io::CheckpointWriter checkpoints(outdir, resolved, options.threads);
   figures::FiguresAtFinish figures(c, outdir);  // after the writer: drawn from its files
   SummaryFiller filler(*sim, writer);
@@ -318,10 +334,18 @@ int run_case(const sim::Case& c, const RunOptions& options) {
   const bool progress_line = !options.quiet && isatty(STDERR_FILENO);
   Progress progress(sim->n_steps(), progress_line);
   const auto t0 = std::chrono::steady_clock::now();
-  {
+  try {
     StopSignals signals;
     sim->set_stop_request([] { return stop_signal.load() != 0; });
     sim->run({&progress, &checkpoints, &filler, &writer, &figures});
+  } catch (const std::exception& e) {
+    // a failed step (a full disk, a file-size limit, a solve that fails): say where to go on from
+    const auto list = io::list_checkpoints((fs::path(outdir) / "checkpoints").string());
+    if (list.empty()) throw;
+    throw std::runtime_error(std::string(e.what()) + "\nthe last checkpoint: " + list.back().path +
+                             "\ncontinue (once the cause is fixed) with:\n  moldfill run " +
+                             shell_quoted(case_file) + " --restart " + shell_quoted(list.back().path) +
+                             " --threads " + std::to_string(options.threads));
   }
   if (sim->stopped()) {
     const int sig = stop_signal.load();

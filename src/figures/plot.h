@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "io/output_dir.h"
 #include "rundata/RunData.h"
 
 namespace moldfill::figures::plot {
@@ -47,6 +48,7 @@ class Canvas {
     cairo_surface_flush(s_);
     const fs::path p(png);
     if (p.has_parent_path()) fs::create_directories(p.parent_path());
+    io::record_output(png);
     const std::string tmp = png + ".tmp";
     const cairo_status_t st = cairo_surface_write_to_png(s_, tmp.c_str());
     if (st != CAIRO_STATUS_SUCCESS)

@@ -454,6 +454,9 @@ const Section kSections[] = {
 /// `interval` must be a whole multiple of dt within 1e-9 relative (docs/method.md).
 void check_multiple(const std::string& path, double interval, double dt) {
   const double k = std::round(interval / dt);
+  if (!(k <= static_cast<double>(sim::TimeSpec::max_steps)))
+    fail(path, fmt::format("{} is {} steps of time.dt = {}; at most {} steps are allowed", num(interval),
+                           num(k), num(dt), sim::TimeSpec::max_steps));
   if (k < 1 || std::abs(interval - k * dt) > 1e-9 * interval)
     fail(path, fmt::format("must be a whole multiple of time.dt = {}, got {} (= {} dt)", num(dt),
                            num(interval), num(interval / dt)));

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include "io/output_dir.h"
 #include "moldfill/version.h"
 
 namespace moldfill::io {
@@ -422,6 +424,7 @@ void write_bytes(const std::string& path, const std::string& bytes) {
 void write_checkpoint(const std::string& path, const sim::State& s, const std::string& resolved_case_yaml,
                       int threads) {
   silence_hdf5();
+  record_output(path);
   const std::string tmp = path + ".tmp";
   std::string image;
   try {
@@ -435,8 +438,10 @@ void write_checkpoint(const std::string& path, const sim::State& s, const std::s
   } catch (const std::exception& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
+    char t[32];
+    std::snprintf(t, sizeof t, "%.10g", s.t);
     throw std::runtime_error("cannot write checkpoint '" + tmp + "' (step " + std::to_string(s.step) +
-                             ", t = " + std::to_string(s.t) + "): " + e.what());
+                             ", t = " + t + "): " + e.what());
   }
   test_abort_hook();
   std::error_code ec;

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "io/output_dir.h"
+
 namespace moldfill::io {
 
 std::string format_csv_double(double v) {
@@ -28,6 +30,7 @@ CsvCell::CsvCell(const char* s) : text_(s) {}
 CsvWriter::CsvWriter(std::string path, std::vector<std::string> columns, bool append)
     : path_(std::move(path)), columns_(std::move(columns)) {
   if (columns_.empty()) throw std::logic_error("CsvWriter: no columns for " + path_);
+  record_output(path_);
   file_ = std::fopen(path_.c_str(), append ? "ab" : "wb");
   if (!file_) throw std::runtime_error("cannot open '" + path_ + "' for writing: " + std::strerror(errno));
   std::fseek(file_, 0, SEEK_END);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,31 +20,6 @@
 namespace moldfill::io {
 
 namespace fs = std::filesystem;
-
-void prepare_output_dir(const std::string& outdir, bool overwrite) {
-  const fs::path dir(outdir);
-  if (fs::exists(dir)) {
-    if (!fs::is_directory(dir))
-      throw std::invalid_argument("output directory '" + outdir + "' exists and is not a directory");
-    const bool has_run = fs::exists(dir / "summary.json") || fs::exists(dir / "log.csv");
-    if (has_run && !overwrite)
-      throw std::invalid_argument("output directory '" + outdir +
-                                  "' holds a previous run (summary.json or log.csv); use --overwrite "
-                                  "to replace it or choose another directory with -o");
-    if (overwrite) {
-      std::vector<fs::path> doomed;
-      for (const auto& entry : fs::directory_iterator(dir)) {
-        const std::string name = entry.path().filename().string();
-        const bool ours = name == "summary.json" || name == "analysis.json" ||
-                          (name.size() > 4 && name.ends_with(".csv")) || name.starts_with("fields") ||
-                          name.starts_with("particles") || name == "figures" || name == "checkpoints";
-        if (ours) doomed.push_back(entry.path());
-      }
-      for (const auto& p : doomed) fs::remove_all(p);
-    }
-  }
-  fs::create_directories(dir);
-}
 
 PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::State& s, double x,
                          double y) {
@@ -223,7 +199,11 @@ void OutputWriter::on_finish(const sim::State& s, const std::vector<sim::StepSta
   // breakdown there), and their step seconds are added to this process's wall time
   std::vector<sim::StepStats> all = previous_steps_;
   all.insert(all.end(), steps.begin(), steps.end());
+  // the caller's total of skipped injections counts the sets injected before the first step
+  // (t = 0), which no step's statistics hold
+  const long skipped_total = summary_.skipped_injections;
   summarize_steps(summary_, all);
+  summary_.skipped_injections = std::max(summary_.skipped_injections, skipped_total);
   summary_.simulated_time = s.t;
   double earlier = 0;
   for (const auto& st : previous_steps_) earlier += st.seconds;
@@ -263,6 +243,7 @@ void OutputWriter::write_particles_and_figure_data(const sim::State& s) {
     for (const auto& sg : level_contour(f.phi, f.n_cols, f.n_rows, 0.5 * grid_.hx(), 0.5 * grid_.hy()))
       contours_csv_->row({s.t, sg.x0, sg.y0, sg.x1, sg.y1});
   contours_csv_->flush();
+  if (!case_.output.figures) return;  // last_state.bin is the figures' data only
   const double U = case_.filling ? case_.filling->inlet_velocity : 0.0;
   write_field_snapshot((figdir / "last_state.bin").string(),
                        field_snapshot(f, s.t, s.step, grid_.length(), grid_.height(), U, s.particles));

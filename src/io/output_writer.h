@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/csv.h"
+#include "io/output_dir.h"  // prepare_output_dir
 #include "io/summary.h"
 #include "io/vtk.h"
 #include "mesh/Grid.h"
@@ -22,12 +23,6 @@
 #include "sim/State.h"
 
 namespace moldfill::io {
-
-/// Makes outdir ready for a new run and creates it. If it holds a previous run (summary.json or
-/// log.csv) and overwrite is false, throws std::invalid_argument naming --overwrite; with
-/// overwrite, removes moldfill's files only: summary.json, analysis.json, *.csv, fields*,
-/// particles*, figures/, checkpoints/. Throws std::invalid_argument if outdir is not a directory.
-void prepare_output_dir(const std::string& outdir, bool overwrite);
 
 /// The flow and mixture quantities at one point.
 struct PointSample {

@@ -47,7 +47,8 @@ struct SummaryData {
   std::optional<double> final_fluid_volume, expected_fluid_volume, fluid_lost, phi_min, phi_max;
   int n_particles = 0;  // summarize_steps: the last step's count
   std::optional<double> area_fraction;
-  // summarize_steps: sums over the steps of the per-step counts of StepStats
+  // summarize_steps: sums over the steps of the per-step counts of StepStats (OutputWriter keeps a
+  // larger skipped_injections filled by the caller: the run's total, the sets at t = 0 included)
   long overlaps = 0, wall_penetrations = 0, points_outside = 0, dropped_points = 0, skipped_injections = 0;
   // summarize_steps fills the Picard numbers; the caller the linear-solver ones
   long picard_iterations_total = 0;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -12,6 +14,7 @@
 #include <utility>
 
 #include "fe/Elements.h"
+#include "io/output_dir.h"
 #include "rheology/Viscosity.h"
 #include "stokes/Solution.h"
 
@@ -229,13 +232,21 @@ void VtkXmlFile::write(const std::string& path) const {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
+  record_output(path);
   const std::string tmp = path + ".tmp";
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open '" + tmp + "' for writing");
+    if (!out) throw std::runtime_error("cannot open '" + tmp + "' for writing: " + std::strerror(errno));
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.close();
-    if (!out) throw std::runtime_error("writing '" + tmp + "' failed");
+    if (!out) {
+      const int err = errno;
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("writing '" + tmp +
+                               "' failed: " + (err ? std::strerror(err) : "unknown error"));
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

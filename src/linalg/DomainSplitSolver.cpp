@@ -19,6 +19,7 @@
 // halves of the tree are independent and the interface is tiny (≈ 200 dofs).
 #include <dmumps_c.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
@@ -176,7 +177,9 @@ char full_read(int fd) {
     const ssize_t r = read(fd, &c, 1);
     if (r == 1) return c;
     if (r < 0 && errno == EINTR) continue;
-    throw std::runtime_error("domain split: the worker process died");
+    throw std::runtime_error(
+        "domain split: the solver's worker process died (killed for lack of memory? see dmesg; --threads 1 "
+        "runs without it)");
   }
 }
 
@@ -461,9 +464,16 @@ class DomainSplitSolver final : public DirectSolver {
   }
   void grow(std::size_t need) {
     const std::size_t bytes = std::max(need + need / 4, std::size_t{1} << 20);
-    if (ftruncate(mem_fd_, static_cast<off_t>(bytes)) != 0)
-      throw std::runtime_error("domain split: cannot size the shared memory to " + std::to_string(bytes) +
-                               " bytes: " + std::strerror(errno));
+    if (ftruncate(mem_fd_, static_cast<off_t>(bytes)) != 0) {
+      const int err = errno;
+      throw std::runtime_error(fmt::format(
+          "domain split: cannot size the shared memory of the solver's worker process to {:.3g} MB: "
+          "{}{}",
+          bytes / 1e6, std::strerror(err),
+          err == EFBIG ? " (it counts against the file-size limit, ulimit -f: raise the limit or "
+                         "run with --threads 1)"
+                       : ""));
+    }
     if (base_) munmap(base_, mapped_);
     base_ = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, mem_fd_, 0);
     if (base_ == MAP_FAILED) {

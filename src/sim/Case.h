@@ -75,6 +75,8 @@ struct Particles {
 struct TimeSpec {
   double dt = 0.01;
   double end = 0;  // 0: one steady solve
+  /// The most steps of dt that the end time or any interval may span (docs/decisions.md).
+  static constexpr long long max_steps = 1'000'000'000;
 };
 
 enum class LinearSolverKind { automatic, mumps, umfpack };

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "concentration/concentration.h"
@@ -22,6 +23,17 @@ concentration::DgAdvection::Form concentration_form(const Case& c) {
   using F = concentration::DgAdvection::Form;
   return c.solver.phi_limiter ? F::mean_conservative : F::conservative;
 }
+/// interval / dt as a whole number of steps, computed in 64 bits and bounded (TimeSpec::max_steps):
+/// a count that an int cannot hold is an error, never a wrapped number.
+int steps_of(const char* key, double interval, double dt) {
+  const double k = std::round(interval / dt);
+  if (!(k >= 0 && k <= static_cast<double>(TimeSpec::max_steps)))
+    throw std::invalid_argument(
+        fmt::format("{}: {} is {} steps of time.dt = {}; at most {} steps are allowed", key, interval, k, dt,
+                    TimeSpec::max_steps));
+  static_assert(TimeSpec::max_steps <= std::numeric_limits<int>::max());
+  return static_cast<int>(static_cast<long long>(k));
+}
 linalg::Backend backend_of(const Case& c) {
   return c.solver.linear == LinearSolverKind::umfpack ? linalg::Backend::umfpack : linalg::Backend::mumps;
 }
@@ -30,9 +42,10 @@ linalg::Backend backend_of(const Case& c) {
 Simulation::Simulation(const Case& c)
     : case_(c), grid_(c.nx, c.ny, c.length, c.height, c.periodic_x), stokes_(grid_, backend_of(c)) {
   const double dt = c.time.dt;
-  n_steps_ = c.time.end > 0 ? static_cast<int>(std::llround(c.time.end / dt)) : 0;
+  if (!(dt > 0)) throw std::invalid_argument(fmt::format("time.dt: must be positive, got {}", dt));
+  n_steps_ = c.time.end > 0 ? steps_of("time.end", c.time.end, dt) : 0;
   const double interval = c.output.interval.value_or(c.time.end);
-  output_every_ = interval > 0 ? std::max(1, static_cast<int>(std::llround(interval / dt))) : 0;
+  output_every_ = interval > 0 ? std::max(1, steps_of("output.interval", interval, dt)) : 0;
   if (c.filling) {
     state_.phi = concentration::project_initial_fill(grid_, c.filling->fill_length());
     state_.wetted.assign(grid_.n_q2_nodes(), 0);
@@ -51,9 +64,11 @@ Simulation::Simulation(const Case& c)
     state_.initial_volume = c.length * c.height;
   }
   if (c.particles.injection)
-    inject_every_ = std::max(1, static_cast<int>(std::llround(c.particles.injection->interval / dt)));
+    inject_every_ =
+        std::max(1, steps_of("particles.injection.interval", c.particles.injection->interval, dt));
   if (c.output.checkpoint_interval && *c.output.checkpoint_interval > 0)
-    checkpoint_every_ = std::max(1, static_cast<int>(std::llround(*c.output.checkpoint_interval / dt)));
+    checkpoint_every_ =
+        std::max(1, steps_of("output.checkpoint_interval", *c.output.checkpoint_interval, dt));
   stokes_.set_reuse(c.solver.reuse);
   add_initial_particles();
 }

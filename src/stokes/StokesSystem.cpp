@@ -257,8 +257,18 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const FlowProble
   try {
     solver_->factorize(sys);
   } catch (const std::runtime_error& e) {
+    // the likeliest cause, as a hint: a viscosity range too wide for double precision, else (with
+    // particles, the factorization itself failing) a near contact; a lost worker process is neither
     std::string msg = e.what();
-    if (with_rings) msg += " (with " + std::to_string(rings->rings.size()) + " particles: a near contact?)";
+    const auto [lo, hi] = std::minmax_element(eta_q.begin(), eta_q.end());
+    const bool worker = msg.find("worker process") != std::string::npos;
+    if (!worker && lo != eta_q.end() && !(*hi <= 1e12 * *lo))
+      msg += fmt::format(
+          " (the viscosity ranges from {:g} to {:g} in the domain: a ratio this large leaves the "
+          "system singular in double precision; check the viscosities of the case)",
+          *lo, *hi);
+    else if (!worker && with_rings)
+      msg += " (with " + std::to_string(rings->rings.size()) + " particles: a near contact?)";
     throw std::runtime_error(msg);
   }
   x_ = rhs_;

@@ -1,0 +1,6 @@
+# expect: output.checkpoint_interval: 42949673 is 4294967300 steps of time.dt = 0.01; at most 1000000000 steps are allowed
+domain: {length: 4, height: 1}
+mesh: {nx: 8, ny: 4}
+fluid: {model: newtonian, viscosity: 1}
+time: {dt: 0.01, end: 1}
+output: {interval: 0.5, checkpoint_interval: 42949673}
