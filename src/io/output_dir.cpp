@@ -219,11 +219,14 @@ void prepare_output_dir(const std::string& outdir, bool overwrite) {
   fs::create_directories(dir);
   const bool manifest = has_manifest(outdir);
   const bool legacy = !manifest && (fs::exists(dir / "summary.json") || fs::exists(dir / "log.csv"));
-  if ((manifest || legacy) && !overwrite)
+  const std::set<std::string> listed = manifest ? read_manifest(dir) : std::set<std::string>{};
+  // a manifest holds a run once a file it lists exists (not one killed before its first output)
+  const bool listed_exist = std::any_of(listed.begin(), listed.end(),
+                                        [&](const std::string& rel) { return fs::exists(dir / rel); });
+  if ((listed_exist || legacy) && !overwrite)
     throw std::invalid_argument("output directory '" + outdir +
                                 "' holds a previous run (summary.json, log.csv or " + manifest_file_name +
                                 "); use --overwrite to replace it or choose another directory with -o");
-  const std::set<std::string> listed = manifest ? read_manifest(dir) : std::set<std::string>{};
   std::vector<std::string> ours, foreign;
   for (const auto& rel : files_in(dir)) {
     if (rel == manifest_file_name || rel == lock_file_name) continue;

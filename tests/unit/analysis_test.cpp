@@ -272,7 +272,7 @@ TEST(Analysis, FreeParticleInSimpleShearHasItsMaximaAtTheDiagonals) {
          "  top: {type: velocity, value: [0.5, 0]}\n"
          "particles: {radius: 0.1, collocation_points: 32, list: [{x: 1, y: 0.5}]}\n"
          "time: {dt: 0.01, end: 0.01}\n"
-         "output: {interval: 0.01, figures: false, fields: false}\n";
+         "output: {interval: 0.01, figures: true, fields: false}\n";  // figures: last_state.bin
   }
   const std::string out = (tmp.path() / "out").string();
   const std::string cmd = std::string(MOLDFILL_BINARY) + " run " + (tmp.path() / "shear.yaml").string() +

@@ -393,7 +393,20 @@ TEST(IoOutputDir, RefusesAPreviousRunWithoutOverwrite) {
   io::prepare_output_dir(dir.string(), false);  // creates it
   ASSERT_TRUE(fs::is_directory(dir));
   io::prepare_output_dir(dir.string(), false);  // an empty directory is fine
+  EXPECT_TRUE(fs::exists(dir / io::manifest_file_name));
+  // files with outputs' names that moldfill did not write (not in the manifest) are refused
   std::ofstream(dir / "log.csv") << "step\n";
+  for (const bool overwrite : {false, true}) {
+    try {
+      io::prepare_output_dir(dir.string(), overwrite);
+      FAIL() << "no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("log.csv', not written by moldfill"), std::string::npos)
+          << e.what();
+    }
+  }
+  // a run directory from before the manifest: its outputs are moldfill's
+  fs::remove(dir / io::manifest_file_name);
   std::ofstream(dir / "notes.txt") << "mine\n";
   fs::create_directories(dir / "fields");
   std::ofstream(dir / "fields" / "fields_000000.vtu") << "x";

@@ -202,8 +202,8 @@ TEST(ParticlesOutput, WriterWritesCsvAndVtpAtEveryOutput) {
   EXPECT_NE(pvd.find("file=\"particles/particles_000000.vtp\""), std::string::npos);
   EXPECT_NE(pvd.find("timestep=\"0.25\" group=\"\" part=\"0\" file=\"particles/particles_000010.vtp\""),
             std::string::npos);
-  // the figures' data
-  EXPECT_TRUE(fs::exists(fs::path(out) / "figures" / "last_state.bin"));
+  // the figures' data: the contours; last_state.bin only with output.figures (false here)
+  EXPECT_FALSE(fs::exists(fs::path(out) / "figures" / "last_state.bin"));
   const auto contour = read_lines(fs::path(out) / "figures" / "front_contours.csv");
   ASSERT_GT(contour.size(), 2u);
   EXPECT_EQ(contour[0], "t,x0,y0,x1,y1");
