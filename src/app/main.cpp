@@ -7,7 +7,7 @@
 //   moldfill analyze OUTDIR [--compare OTHER_OUTDIR]
 //   moldfill figures OUTDIR [--compare OTHER_OUTDIR]
 //
-// The command line is fixed by SPEC §5. Errors are caught once here: "error: <message>", exit 1.
+// The command line is fixed (README, docs/method.md §5). Errors are caught once: "error: <message>", exit 1.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <csignal>

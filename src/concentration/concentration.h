@@ -74,7 +74,7 @@ std::pair<double, double> phi_range(std::span<const double> phi);
 double front_x_center(const mesh::Grid& grid, std::span<const double> phi);
 
 /// φ at every Q2 node (Grid index): the mean of the traces of the elements that share the node
-/// (SPEC §1 wetting rule), the Q1 traces evaluated at corners, mid-edges and centres.
+/// (the wetting rule of docs/method.md §1), the Q1 traces evaluated at corners, mid-edges and centres.
 std::vector<double> nodal_mean_phi_q2(const mesh::Grid& grid, std::span<const double> phi);
 
 }  // namespace moldfill::concentration

@@ -243,7 +243,7 @@ std::string write_boundaries(const Case& c) {
   const auto& b = c.boundaries;
   const std::string pre = b.given ? "" : "#";
   std::string y = b.given ? "boundaries:\n"
-                          : (c.filling ? "# boundaries: implied by filling (SPEC §1):\n"
+                          : (c.filling ? "# boundaries: implied by filling (docs/method.md §1):\n"
                                        : "# boundaries: default, all no_slip:\n");
   for (const auto& k : kBoundaryKeys) {
     const bool across = std::string(k.name) == "left" || std::string(k.name) == "right";

@@ -1,4 +1,4 @@
-// Checkpoints (SPEC §2, §5): the whole sim::State in one HDF5 file, so that a restarted run equals
+// Checkpoints (docs/method.md §3, §5): the whole sim::State in one HDF5 file, so that a restarted run equals
 // the uninterrupted one bit for bit.
 //
 //   write_checkpoint("out/x/checkpoints/checkpoint_000400.h5", state, dump_case(c), threads);

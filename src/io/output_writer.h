@@ -1,4 +1,4 @@
-// The run's output directory (SPEC §5) as a sim::Observer: probes.csv and fields.pvd +
+// The run's output directory (docs/method.md §5) as a sim::Observer: probes.csv and fields.pvd +
 // fields/*.vtu at output times, log.csv at every step, summary.json at the end.
 //
 //   auto dir = prepare_output_dir(outdir, overwrite);
