@@ -231,6 +231,21 @@ std::filesystem::path run_directory_of(const std::string& checkpoint) {
   return dir;
 }
 
+// The run directory a --restart argument names, if it names an existing directory (the run's
+// directory, its checkpoints/ or <dir>/latest); empty for a checkpoint file or a missing path.
+std::string restart_directory_of_argument(const std::string& arg) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(arg);
+  if (!fs::exists(p, ec) && p.filename() == "latest") p = p.parent_path();
+  if (!fs::exists(p, ec) && p.filename() == "checkpoints") p = p.parent_path();  // none written yet
+  if (!fs::is_directory(p, ec)) return {};
+  p = fs::absolute(p).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();  // a trailing slash
+  if (p.filename() == "checkpoints") p = p.parent_path();
+  return p.string();
+}
+
 std::string shell_quoted(const std::string& s) {
   if (!s.empty() &&
       s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-=+:,") ==
@@ -286,8 +301,13 @@ int run_case(const sim::Case& c, const RunOptions& options) {
   if (options.restart) {
     // continue a run in its own directory: check the checkpoint against this case, cut the tables
     // back to its time (the rows from t_checkpoint on are redone), append
+    // lock the run directory before looking for its checkpoints: the run holding it may not have
+    // written one yet, and its holder is what the user needs to hear about
+    const std::string named_dir = restart_directory_of_argument(*options.restart);
+    if (!named_dir.empty()) lock = std::make_unique<io::OutputDirLock>(named_dir);
     const std::string path = io::resolve_checkpoint_path(*options.restart);
-    lock = std::make_unique<io::OutputDirLock>(run_directory_of(path).string());
+    if (named_dir.empty() || !std::filesystem::equivalent(named_dir, run_directory_of(path)))
+      lock = std::make_unique<io::OutputDirLock>(run_directory_of(path).string());
     io::CheckpointData ck = io::read_checkpoint(path);
     check_same_case(path, ck.case_yaml, c, resolved);
     const double t = ck.state.t;

@@ -151,12 +151,13 @@ TEST_F(OutdirSafety, OverwriteAfterAnalyzeAndFigures) {
 
 TEST_F(OutdirSafety, SecondRunIsRefusedWithTheHoldersPid) {
   // the first run uses the two-process solver (forced to split this small mesh): its worker must
-  // neither release the lock nor keep it after the run is killed
+  // neither release the lock nor keep it after the run is killed. It writes no checkpoint while
+  // the second one knocks: a --restart of its directory must name the holder, not the missing file.
   const fs::path d = tmp_.path() / "d", first_log = tmp_.path() / "first.log";
   const std::vector<std::string> env = {"MOLDFILL_SPLIT_MIN=100"};
-  const pid_t first = spawn_moldfill(
-      {"run", case_file_.string(), "-o", d.string(), "--set", "time.end=50", "--threads", "2", "--quiet"},
-      first_log, env);
+  const pid_t first = spawn_moldfill({"run", case_file_.string(), "-o", d.string(), "--set", "time.end=50",
+                                      "--set", "output.checkpoint_interval=40", "--threads", "2", "--quiet"},
+                                     first_log, env);
   ASSERT_GT(first, 0);
   const bool started = wait_until([&] { return read_lines(d / "log.csv").size() >= 4; }, 300);
   if (!started) {
@@ -169,8 +170,11 @@ TEST_F(OutdirSafety, SecondRunIsRefusedWithTheHoldersPid) {
     EXPECT_EQ(run(d, extra), 1) << log();
     EXPECT_NE(log().find(pid_text), std::string::npos) << log();
   }
-  EXPECT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart", d.string(), "--quiet"}, log_), 1);
-  EXPECT_NE(log().find(pid_text), std::string::npos) << log();
+  for (const fs::path& named : {d, d / "checkpoints" / "latest", d / "checkpoints"}) {
+    EXPECT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart", named.string(), "--quiet"}, log_),
+              1);
+    EXPECT_NE(log().find(pid_text), std::string::npos) << named << ": " << log();
+  }
   // the first run's files are still there and it goes on
   const auto rows = read_lines(d / "log.csv").size();
   ASSERT_GE(rows, 4u);
