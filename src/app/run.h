@@ -10,7 +10,7 @@ namespace moldfill::app {
 
 struct RunOptions {
   std::string outdir;  ///< default (set by main): out/<case name>
-  int threads = 2;     ///< cap on the total thread count (SPEC §2)
+  int threads = 2;     ///< cap on the total thread count (docs/method.md §2)
   bool overwrite = false;
   bool quiet = false;
   std::optional<std::string> restart;  ///< checkpoint file to continue from

@@ -1,4 +1,5 @@
-// The case file (SPEC §5): YAML -> sim::Case, validated once; and the resolved case back to YAML.
+// The case file (README.md "Writing a case"; the keys are tabled in io/case_schema.h): YAML -> sim::Case,
+// validated once; and the resolved case back to YAML.
 //
 // Every user error throws std::invalid_argument with a message "<source>: <key.path>: <what is
 // wrong>, got <value>", e.g. "cases/x.yaml: mesh.nx: must be an integer >= 1, got -3".

@@ -1,4 +1,4 @@
-// A small CSV appender for the run's tables (log.csv, probes.csv, ...; SPEC §5).
+// A small CSV appender for the run's tables (log.csv, probes.csv, ...; docs/method.md §5).
 //
 // The header is written once (when the file is new or empty), rows are written whole, one
 // fwrite each, and reach the disk at flush(). Numbers: doubles as "%.10g" (ten significant

@@ -1,4 +1,4 @@
-// Particle output of a run (SPEC §5): particles.csv rows and particles.pvd + particles/*.vtp.
+// Particle output of a run (docs/method.md §5): particles.csv rows and particles.pvd + particles/*.vtp.
 //
 // particles.csv: `t,id,set,x,y,u,v,omega,theta,fx,fy,torque`, one row per particle per output
 // time, in the order of the ParticleSet (numbers as every CSV of the run, io/csv.h).

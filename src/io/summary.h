@@ -1,4 +1,4 @@
-// summary.json (SPEC §5): what a finished run was and what it cost.
+// summary.json (docs/method.md §5): what a finished run was and what it cost.
 //
 // Layout (keys; null where a value is unknown or does not apply, e.g. fluid volume without
 // filling):

@@ -1,4 +1,4 @@
-// ParaView output of the flow on the grid (SPEC §5: fields.pvd + fields/*.vtu).
+// ParaView output of the flow on the grid (docs/method.md §5: fields.pvd + fields/*.vtu).
 //
 // The .vtu is an UnstructuredGrid of VTK_BIQUADRATIC_QUAD cells (type 28) whose points are the
 // Q2 nodes, so the Q2 velocity is written without loss. VTK's node order for type 28 against

@@ -1,4 +1,4 @@
-// Rigid circular particles (SPEC §1): centre X_i, radius R_i, angle Θ_i, velocity U_i, ω_i.
+// Rigid circular particles (docs/method.md §1): centre X_i, radius R_i, angle Θ_i, velocity U_i, ω_i.
 // A free particle is force- and torque-free (U_i, ω_i unknowns of the flow solve); a prescribed
 // one has given U_i, ω_i and carries the hydrodynamic load (fx, fy, torque) reported by the solve.
 // Structure of arrays; particle i is index i, its stable identity is id[i].

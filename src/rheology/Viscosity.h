@@ -1,5 +1,5 @@
 // Viscosity laws η_f(γ̇) of generalized Newtonian fluids and the fluid/air blend of the
-// pseudo-concentration method (SPEC §1):  η* = φ̂ η_f(γ̇) + (1 − φ̂) η_air,  φ̂ = clip(φ, 0, 1).
+// pseudo-concentration method (docs/method.md §1):  η* = φ̂ η_f(γ̇) + (1 − φ̂) η_air,  φ̂ = clip(φ, 0, 1).
 #pragma once
 
 #include <algorithm>

@@ -1,5 +1,6 @@
-// The typed, validated case (SPEC §5). Parsed once from YAML by io/; nothing downstream sees YAML.
-// Defaults here are the documented defaults of the case file.
+// The typed, validated case (README.md "Writing a case"; the keys are tabled in io/case_schema.h). Parsed
+// once from YAML by io/; nothing downstream sees YAML. Defaults here are the documented defaults of the case
+// file.
 #pragma once
 
 #include <array>

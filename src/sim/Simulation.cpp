@@ -306,7 +306,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       return;
     }
     // Checkpoint at the start of the step; every reuse of solver state across steps starts anew
-    // here, so a restarted run equals an uninterrupted one bit for bit (SPEC §2). The last step's
+    // here, so a restarted run equals an uninterrupted one bit for bit (docs/method.md §2). The last step's
     // start is checkpointed too (without the reset: a longer run has none there), so that a
     // finished run continues to a later end; its continuation's fresh solver state gives the
     // same bits as the reused one (docs/decisions.md, "Continuing a finished run").

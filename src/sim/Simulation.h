@@ -1,4 +1,4 @@
-// One run of a case: the State and the time loop in the order of SPEC §2, written once here.
+// One run of a case: the State and the time loop in the order of docs/method.md §2, written once here.
 //
 //   per step n (t^n = n Δt):
 //     0  wetting marks from φ^n (wall nodes whose mean trace φ ≥ 0.5 stay wetted)

@@ -52,9 +52,9 @@ struct State {
   stokes::FlowSolution flow;
   /// Particles X^n, Θ^n with U^n, ω^n and the loads of the solve at t^n (and the AB2 history).
   particles::ParticleSet particles;
-  /// Flow-front diagnostics of φ^n (SPEC §5 front.csv), updated before every output.
+  /// Flow-front diagnostics of φ^n (docs/method.md §5 front.csv), updated before every output.
   FrontDiagnostics front;
-  /// Time integral of the outflow ∫ φ u·n through every boundary but the inlet (SPEC §1).
+  /// Time integral of the outflow ∫ φ u·n through every boundary but the inlet (docs/method.md §1).
   double fluid_lost = 0;
   /// ∫φ at t = 0 (the "initial" of volume = initial + Q t − fluid_lost).
   double initial_volume = 0;

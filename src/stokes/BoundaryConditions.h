@@ -1,4 +1,4 @@
-// Velocity boundary conditions on the four sides of the channel, per segment (SPEC §1, §5):
+// Velocity boundary conditions on the four sides of the channel, per segment (docs/method.md §1, §5):
 //   no_slip        u = 0
 //   velocity       u = value
 //   traction_free  σ·n = 0 (natural: nothing to impose)

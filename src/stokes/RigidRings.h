@@ -1,4 +1,4 @@
-// Rigid-ring particle constraints by point collocation (SPEC §1–2), the rows that the particles
+// Rigid-ring particle constraints by point collocation (docs/method.md §1, §2), the rows that the particles
 // add to the Stokes system:
 //
 //   momentum rows      + Σ_k λ_k · v(x_k)
@@ -52,7 +52,7 @@ inline constexpr double rank_tolerance = 1e-2;
 /// Smallest singular value (rows normalised) below which the cluster rule drops points.
 inline constexpr double cluster_rank_tolerance = 1e-2;
 
-/// The rank rule of SPEC §2. For each element, the constraint rows of its active points restricted
+/// The rank rule of docs/method.md §2. For each element, the constraint rows of its active points restricted
 /// to the element's free velocity dofs (per component) must be independent: while the smallest
 /// singular value of that small matrix is below rank_tolerance times the largest row norm, drop the
 /// most crowded point — the one closest to a point of another ring (or to the wall for a ring's own

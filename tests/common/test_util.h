@@ -61,7 +61,7 @@ inline std::vector<std::string> read_lines(const std::filesystem::path& p) {
   return r;
 }
 
-/// Top-level keys that every summary.json has (SPEC §5).
+/// Top-level keys that every summary.json has (docs/method.md §5).
 inline constexpr const char* summary_keys[] = {"program",
                                                "version",
                                                "git_commit",

@@ -23,7 +23,8 @@ mesh: {nx: 8, ny: 4}
 fluid: {model: newtonian, viscosity: 2}
 )";
 
-// Every key of SPEC §5 (boundaries and filling in two cases: together they are an error).
+// Every key of the case file (README.md "Writing a case") (boundaries and filling in two cases: together they
+// are an error).
 const char* kAllKeys = R"(
 name: all-keys
 domain: {length: 10, height: 1, periodic_x: false}

@@ -1,5 +1,5 @@
 // `moldfill run` end to end on a short coarse filling with two particle sets: every output of
-// SPEC §5 exists and passes a schema check (columns, row counts, times, one state per output row).
+// docs/method.md §5 exists and passes a schema check (columns, row counts, times, one state per output row).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>

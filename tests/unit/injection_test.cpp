@@ -1,4 +1,4 @@
-// Particle injection in the time loop (SPEC §2): sets inside the allowed part of the buffer zone,
+// Particle injection in the time loop (docs/method.md §2): sets inside the allowed part of the buffer zone,
 // the same pattern every set, reproduced from the seed, and clashes skipped and counted or refused.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Restart (SPEC §2, §5; issue 7): a run continued from a checkpoint writes, byte for byte, the
+// Restart (docs/method.md §2, §5): a run continued from a checkpoint writes, byte for byte, the
 // uninterrupted run's particles.csv, front.csv, probes.csv and log.csv (its seconds column aside)
 // and ends in the same state bit for bit; SIGINT/SIGTERM stop a run with a restartable
 // checkpoint (exit 130/143); a run killed between a checkpoint's write and rename keeps the
@@ -97,7 +97,7 @@ std::string log_without_seconds(const fs::path& p) {
   return out;
 }
 
-/// SPEC §5: the files a restart reproduces byte for byte.
+/// docs/method.md §5: the files a restart reproduces byte for byte.
 void expect_same_run_files(const fs::path& reference, const fs::path& other) {
   for (const char* f : {"particles.csv", "front.csv", "probes.csv"}) {
     const std::string a = read_text(reference / f), b = read_text(other / f);

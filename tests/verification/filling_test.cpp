@@ -21,7 +21,7 @@ sim::Case neat_case(stokes::DryWalls dry) {
   sim::Filling f;
   f.inlet_velocity = 1, f.buffer_length = 0.5, f.dry_walls = dry;
   c.filling = f;
-  // the boundaries the case parser implies for a filling (SPEC §1)
+  // the boundaries the case parser implies for a filling (docs/method.md §1)
   auto& b = c.boundaries;
   b.left.segments = {{-1e300, 1e300, stokes::BcType::velocity, {1, 0}}};
   b.right.segments = {{-1e300, 1e300, stokes::BcType::traction_free, {0, 0}}};

@@ -1,5 +1,5 @@
-// Exact-physics verification of the rigid-ring particles (SPEC §1–2): a free disk in simple shear,
-// disks in a plug flow, a disk on the centre line of Poiseuille flow, mirror symmetry, a prescribed
+// Exact-physics verification of the rigid-ring particles (docs/method.md §1, §2): a free disk in simple
+// shear, disks in a plug flow, a disk on the centre line of Poiseuille flow, mirror symmetry, a prescribed
 // rotating disk's torque, force-freeness from the traction on a contour, a near contact.
 #include <gtest/gtest.h>
 
@@ -172,7 +172,7 @@ TEST(ParticleVerification, TowedDiskFeelsDragAgainstItsMotion) {
   p.velocity = {1.0, 0};
   c.particles.list = {p};
   const auto s = solve(c);
-  EXPECT_LT(s.particles.fx[0], 0);  // SPEC §1 sign check
+  EXPECT_LT(s.particles.fx[0], 0);  // docs/method.md §1 sign check
   EXPECT_NEAR(s.particles.fy[0], 0, 1e-10);
   EXPECT_NEAR(s.particles.torque[0], 0, 1e-10);
 }
