@@ -101,6 +101,8 @@ gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 # Benchmarks (make bench), never part of ctest.
 add_executable(solver_orderings bench/solver_orderings.cpp)
 target_link_libraries(solver_orderings PRIVATE moldfill_lib)
+add_executable(ring_radius bench/ring_radius.cpp)
+target_link_libraries(ring_radius PRIVATE moldfill_lib)
 add_executable(near_wall bench/near_wall.cpp)
 target_link_libraries(near_wall PRIVATE moldfill_lib)
 target_compile_definitions(near_wall PRIVATE

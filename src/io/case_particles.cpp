@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "io/case_schema.h"
+#include "particles/ParticleSet.h"
 #include "particles/geometry.h"
+#include "particles/retraction.h"
 
 namespace moldfill::io::schema {
 
@@ -260,6 +263,23 @@ const Key<Case> kParticleKeys[] = {
          [](const Case&) {
            return std::string("collocation_points: default, ceil(8 R / h_e) (about one per element crossed)");
          }},
+    {.name = "collocation_retraction",  // default: α(R / h_x, M), particles/retraction.h
+     .read = [](Context&, Case& c, const YAML::Node& n,
+                const std::string& p) { c.particles.collocation_retraction = to_double(n, p); },
+     .write =
+         [](const Case& c) {
+           return c.particles.collocation_retraction ? num(*c.particles.collocation_retraction) : "";
+         },
+     .comment =
+         [](const Case& c) {
+           const double hx = c.length / c.nx, R = c.particles.radius;
+           const int m = c.particles.collocation_points.value_or(
+               particles::default_collocation_points(R, hx, c.height / c.ny));
+           return fmt::format(
+               "collocation_retraction: default, alpha(R / h_x, M) as measured (docs/decisions.md): {} "
+               "for R = {}, M = {}",
+               num(particles::default_collocation_retraction(R / hx, m)), num(R), m);
+         }},
     {.name = "injection",
      .read = read_injection,
      .write =
@@ -281,12 +301,27 @@ const Key<Case> kParticleKeys[] = {
     {.name = "list", .read = read_list, .write = write_list},
 };
 
+/// The points of every ring, at R − α h_x, between the centre and 2R: |α| h_x < R for each radius.
+void check_retraction(const Case& c, const Map& m) {
+  const auto& p = c.particles;
+  if (!p.collocation_retraction) return;
+  const double alpha = *p.collocation_retraction, hx = c.length / c.nx;
+  double r_min = p.injection || p.random ? p.radius : std::numeric_limits<double>::infinity();
+  for (const auto& s : p.list) r_min = std::min(r_min, s.radius.value_or(p.radius));
+  if (std::isfinite(r_min) && !(std::abs(alpha) * hx < r_min))
+    fail(m.path("collocation_retraction"),
+         fmt::format("must satisfy |alpha| h_x < R for every particle (the points at R - alpha h_x, h_x = "
+                     "domain.length / mesh.nx = {}, smallest R = {}): |alpha| < {}, got {}",
+                     num(hx), num(r_min), num(r_min / hx), num(alpha)));
+}
+
 }  // namespace
 
 void read_particles(Context& ctx, const YAML::Node& node) {
   const Map m(node, "particles", key_names<Case>(kParticleKeys));
   ctx.c.particles.given = true;
   read_keys<Case>(ctx, m, ctx.c, kParticleKeys);
+  check_retraction(ctx.c, m);
 }
 
 std::string write_particles(const Case& c) {

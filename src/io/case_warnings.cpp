@@ -8,6 +8,7 @@
 
 #include "mesh/Grid.h"
 #include "particles/geometry.h"
+#include "particles/retraction.h"
 #include "stokes/RigidRings.h"
 
 namespace moldfill::io {
@@ -42,7 +43,9 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
     const int m = p.collocation_points.value_or(0);
     if (m <= 0) break;
     const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x);
-    if (const int kept = stokes::points_kept_alone(g, particles::Circle{R}, m); kept >= 0 && kept < m) {
+    const double inset = particles::collocation_inset(p.collocation_retraction, R, hx, m);
+    if (const int kept = stokes::points_kept_alone(g, particles::Circle{R}, m, inset);
+        kept >= 0 && kept < m) {
       w.push_back(
           fmt::format("particles.collocation_points: {} points on a ring of radius {} are more than the "
                       "velocity of {}-wide elements can hold apart; the rank rule drops up to {} of them "

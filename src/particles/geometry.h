@@ -39,10 +39,12 @@ struct Circle {
   bool operator==(const Circle&) const = default;
 
   /// Collocation point k of m (offset from the centre), at the fixed angle 2πk/m: the points do not
-  /// turn with θ (the rigid-body constraint does not need them to).
-  std::array<double, 2> boundary_point(int m, int k) const {
+  /// turn with θ (the rigid-body constraint does not need them to). `inset` moves them inwards, to
+  /// the radius R − inset (particles.collocation_retraction: a ring of points acts as a slightly
+  /// larger disk, docs/method.md).
+  std::array<double, 2> boundary_point(int m, int k, double inset = 0) const {
     const double a = 2 * 3.14159265358979323846 * k / m;
-    return {radius * std::cos(a), radius * std::sin(a)};
+    return {(radius - inset) * std::cos(a), (radius - inset) * std::sin(a)};
   }
   /// Vertex k of the outline polygon with n sides turned by θ (offset from the centre), for outputs.
   std::array<double, 2> outline_point(double theta, int n, int k) const {

@@ -67,6 +67,9 @@ struct Particles {
   bool given = false;
   double radius = 0.025;
   std::optional<int> collocation_points;  // default ⌈8 R / h_e⌉
+  /// α: the collocation points at radius R − α h_x (h_x = length / nx); default
+  /// particles::default_collocation_retraction(R / h_x, M)
+  std::optional<double> collocation_retraction;
   std::optional<Injection> injection;
   std::optional<RandomPlacement> random;
   Repulsion repulsion;

@@ -235,7 +235,8 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
     const auto& p = rr.points[k];
     if (std::find(seen.begin(), seen.end(), p.particle) != seen.end()) continue;
     seen.push_back(p.particle);
-    const auto& shape = rr.rings[p.particle].shape;
+    const auto& ring = rr.rings[p.particle];
+    const particles::Circle shape{ring.shape.radius - ring.inset};  // the circle of its points
     const auto e = shape.half_extent();
     const double cx = p.x - p.rx, cy = p.y - p.ry;
     const int i0 = static_cast<int>(std::floor((cx - e[0]) / grid.hx())),
@@ -255,7 +256,7 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
 /// point offsets lying alone in the grid's interior, over a 12 × 12 lattice of centres in one
 /// element; -1 when such a ring does not fit in the grid. With first_drop, stops at the first centre
 /// where a point goes.
-int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape,
+int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, double inset,
                       std::span<const std::array<double, 2>> offsets,
                       const std::array<std::array<double, 18>, 3>& div, double tol, bool first_drop) {
   const int m = static_cast<int>(offsets.size());
@@ -268,6 +269,7 @@ int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape,
       one.rings.resize(1);
       one.rings[0].n_points = m;
       one.rings[0].shape = shape;
+      one.rings[0].inset = inset;
       std::vector<int> pts;
       for (int k = 0; k < m; ++k) {
         RingPoint pt;
@@ -298,17 +300,18 @@ bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, c
   struct Key {
     double hx, hy;
     particles::Circle shape;
+    double inset;
     std::vector<std::array<double, 2>> offsets;
     bool operator==(const Key&) const = default;
   };
   static std::vector<std::pair<Key, bool>> memo;
-  Key key{grid.hx(), grid.hy(), ring.shape, {}};
+  Key key{grid.hx(), grid.hy(), ring.shape, ring.inset, {}};
   for (int k = 0; k < ring.n_points; ++k)
     key.offsets.push_back({rr.points[ring.first_point + k].rx, rr.points[ring.first_point + k].ry});
   for (const auto& m : memo)
     if (m.first == key) return m.second;
-  const bool safe = fewest_kept_alone(grid, ring.shape, key.offsets, div, 3 * cluster_rank_tolerance, true) ==
-                    ring.n_points;
+  const bool safe = fewest_kept_alone(grid, ring.shape, ring.inset, key.offsets, div,
+                                      3 * cluster_rank_tolerance, true) == ring.n_points;
   memo.emplace_back(std::move(key), safe);
   return safe;
 }
@@ -431,10 +434,11 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
   }
 }
 
-int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points) {
+int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points, double inset) {
   std::vector<std::array<double, 2>> offsets;
-  for (int k = 0; k < n_points; ++k) offsets.push_back(shape.boundary_point(n_points, k));
-  return fewest_kept_alone(grid, shape, offsets, element_div_rows(grid), cluster_rank_tolerance, false);
+  for (int k = 0; k < n_points; ++k) offsets.push_back(shape.boundary_point(n_points, k, inset));
+  return fewest_kept_alone(grid, shape, inset, offsets, element_div_rows(grid), cluster_rank_tolerance,
+                           false);
 }
 
 }  // namespace moldfill::stokes

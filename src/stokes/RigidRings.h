@@ -32,6 +32,7 @@ struct RingPoint {
 struct Ring {
   int id = 0;               // for messages
   particles::Circle shape;  // the particle's shape; its points are the shape's boundary points
+  double inset = 0;         // moved inwards by this (shape.boundary_point's inset: α h_x)
   bool free = true;
   std::array<double, 3> velocity{0, 0, 0};  // (U, V, ω): given when prescribed, solved when free
   std::array<double, 3> load{0, 0, 0};      // (fx, fy, torque) from the multipliers
@@ -66,9 +67,10 @@ inline constexpr double cluster_rank_tolerance = 1e-2;
 /// Marks points outside the domain inactive (counted in points_outside).
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr);
 
-/// How many of a ring's n_points boundary points (shape.boundary_point) the cluster rule keeps when
-/// the ring lies alone in the interior of this grid: the fewest over a 12 × 12 lattice of centres in
-/// one element; -1 when such a ring does not fit in the grid. For the case warning on too many points.
-int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points);
+/// How many of a ring's n_points boundary points (shape.boundary_point with this inset) the cluster
+/// rule keeps when the ring lies alone in the interior of this grid: the fewest over a 12 × 12 lattice
+/// of centres in one element; -1 when such a ring does not fit in the grid. For the case warning on
+/// too many points.
+int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points, double inset = 0);
 
 }  // namespace moldfill::stokes

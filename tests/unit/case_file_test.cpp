@@ -40,6 +40,7 @@ filling:
 particles:
   radius: 0.025
   collocation_points: 16
+  collocation_retraction: 0.0625
   injection: {per_set: 50, interval: 1, until: 8, seed: 7, same_pattern: false, min_gap: 0.005, on_overlap: error}
   random: {count: 45, region: [1, 9], seed: 3, min_gap: 0.005}
   repulsion: {enabled: true, range: 0.01, strength: 2.5}
@@ -117,6 +118,7 @@ void expect_case_eq(const Case& a, const Case& b) {
   EXPECT_EQ(p.given, q.given);
   EXPECT_EQ(p.radius, q.radius);
   EXPECT_EQ(p.collocation_points, q.collocation_points);
+  EXPECT_EQ(p.collocation_retraction, q.collocation_retraction);
   ASSERT_EQ(p.injection.has_value(), q.injection.has_value());
   if (p.injection) {
     EXPECT_EQ(p.injection->per_set, q.injection->per_set);
@@ -257,7 +259,8 @@ TEST(CaseFile, Defaults) {
   EXPECT_EQ(p.filling->fill_length(), 1);
   EXPECT_EQ(p.particles.radius, 0.025);
   EXPECT_FALSE(p.particles.collocation_points);
-  EXPECT_EQ(p.particles.injection->until, 2);  // the end time
+  EXPECT_FALSE(p.particles.collocation_retraction);  // the measured default
+  EXPECT_EQ(p.particles.injection->until, 2);        // the end time
   EXPECT_EQ(p.particles.injection->seed, 1u);
   EXPECT_TRUE(p.particles.injection->same_pattern);
   EXPECT_FALSE(p.particles.injection->on_overlap_error);
@@ -349,6 +352,28 @@ TEST(CaseFile, ErrorMessages) {
   EXPECT_EQ(parse_case(kMinimal, "m.yaml", {"mesh.nx=010"}).nx, 10);
   EXPECT_NE(error_of(kMinimal, {"mesh.nx=0x10"}).find("expected an integer, got 0x10"), std::string::npos);
   EXPECT_NE(error_of(kMinimal, {"fluid.viscosity=.inf"}).find("fluid.viscosity"), std::string::npos);
+}
+
+TEST(CaseFile, CollocationRetraction) {
+  const std::string base = std::string(kMinimal) + "particles: {radius: 0.4, list: [{x: 2, y: 0.5}]}\n";
+  // h_x = 4 / 8 = 0.5: |alpha| < R / h_x = 0.8
+  EXPECT_EQ(
+      parse_case(base, "r.yaml", {"particles.collocation_retraction=-0.25"}).particles.collocation_retraction,
+      -0.25);
+  EXPECT_EQ(
+      error_of(base, {"particles.collocation_retraction=1"}),
+      "x.yaml: particles.collocation_retraction: must satisfy |alpha| h_x < R for every particle (the points "
+      "at R - alpha h_x, h_x = domain.length / mesh.nx = 0.5, smallest R = 0.4): |alpha| < 0.8, got 1 "
+      "(from --set particles.collocation_retraction=1)");
+  EXPECT_NE(error_of(base, {"particles.collocation_retraction=a"}).find("expected a number, got a"),
+            std::string::npos);
+  // the dump writes a given value and comments the default with its value for the case's radius
+  const std::string given = dump_case(parse_case(base, "r.yaml", {"particles.collocation_retraction=0.125"}));
+  EXPECT_NE(given.find("  collocation_retraction: 0.125\n"), std::string::npos) << given;
+  const std::string dflt = dump_case(parse_case(base, "r.yaml"));
+  EXPECT_NE(dflt.find("  # collocation_retraction: default, alpha(R / h_x, M) as measured"),
+            std::string::npos)
+      << dflt;
 }
 
 TEST(CaseFile, WellPosedness) {

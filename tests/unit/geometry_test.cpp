@@ -62,7 +62,13 @@ TEST(Geometry, BoundaryPointsAreFixedAndTheOutlineTurns) {
     EXPECT_NEAR(std::hypot(p[0], p[1]), 0.5, 1e-15);
     EXPECT_NEAR(std::atan2(p[1], p[0]), std::remainder(2 * M_PI * k / m, 2 * M_PI), 1e-12);
   }
-  EXPECT_EQ(c.boundary_point(m, 0)[0], 0.5);       // the first point gives R exactly
+  EXPECT_EQ(c.boundary_point(m, 0)[0], 0.5);  // the first point gives R exactly
+  for (int k = 0; k < m; ++k) {               // the retracted points: same angles, radius R − inset
+    const auto p = c.boundary_point(m, k, 0.125), q = c.boundary_point(m, k);
+    EXPECT_NEAR(std::hypot(p[0], p[1]), 0.375, 1e-15);
+    EXPECT_NEAR(p[0] * q[1] - p[1] * q[0], 0.0, 1e-15);
+    EXPECT_EQ(c.boundary_point(m, k, 0.0), q);  // no inset: the same bits as without
+  }
   const auto o = c.outline_point(M_PI / 2, 4, 0);  // turned by θ = π/2: the first vertex on top
   EXPECT_NEAR(o[0], 0.0, 1e-15);
   EXPECT_NEAR(o[1], 0.5, 1e-15);
