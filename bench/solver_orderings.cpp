@@ -75,7 +75,8 @@ void dump_system(const stokes::StokesSystem& sys, const stokes::RigidRings& rr, 
 int main(int argc, char** argv) {
   const int nx = argc > 1 ? std::atoi(argv[1]) : 400, ny = argc > 2 ? std::atoi(argv[2]) : 40;
   const int n_part = argc > 3 ? std::atoi(argv[3]) : 450;
-  linalg::set_thread_count(std::getenv("BENCH_THREADS") ? std::atoi(std::getenv("BENCH_THREADS")) : 2);
+  const linalg::ScopedParallelism parallelism(
+      {std::getenv("BENCH_THREADS") ? std::atoi(std::getenv("BENCH_THREADS")) : 2});
   const mesh::Grid g(nx, ny, 10.0, 1.0);
   stokes::Boundaries b;
   b.left.segments = {{-1e300, 1e300, stokes::BcType::velocity, {1, 0}}};

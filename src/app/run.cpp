@@ -292,7 +292,7 @@ class StopSignals {
 
 int run_case(const sim::Case& c, const RunOptions& options) {
   namespace fs = std::filesystem;
-  linalg::set_thread_count(options.threads);
+  const linalg::ScopedParallelism parallelism({options.threads});
   const std::string resolved = io::dump_case(c);
   std::string outdir;
   // the lock on the run directory outlives the simulation (whose solver may fork a worker)

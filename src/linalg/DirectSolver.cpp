@@ -205,22 +205,33 @@ class UmfpackSolver final : public DirectSolver {
 }  // namespace
 
 namespace {
-int solver_processes = 1, threads_allowed = 1;
+Parallelism in_force;  // changed only by ScopedParallelism
+
+// Below this many unknowns one process is faster (bench/README.md lever (i): 50 × 5 elements,
+// n ≈ 3 200: 0.0073 s/step with one process, 0.0081 s with two; 100 × 10, n ≈ 12 000: 0.028 vs
+// 0.020 s). MOLDFILL_SPLIT_MIN: developer knob for bench/ (the threshold's measurement).
+int split_min_unknowns(const Parallelism& p) {
+  if (p.split_min_unknowns >= 0) return p.split_min_unknowns;
+  const char* e = std::getenv("MOLDFILL_SPLIT_MIN");
+  return e ? std::atoi(e) : 8000;
 }
+}  // namespace
+
+const Parallelism& parallelism() { return in_force; }
+int thread_count() { return in_force.threads; }
+
+ScopedParallelism::ScopedParallelism(Parallelism p) : previous_(in_force) {
+  p.threads = std::max(1, p.threads);
+  in_force = p;
+  openblas_set_num_threads(1);
+}
+ScopedParallelism::~ScopedParallelism() { in_force = previous_; }
 
 std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering, int processes) {
   if (backend == Backend::umfpack) return std::make_unique<UmfpackSolver>();
-  if ((processes > 0 ? processes : solver_processes) >= 2)
-    return detail::make_domain_split_solver(mumps_ordering);
+  if ((processes > 0 ? processes : in_force.threads) >= 2)
+    return detail::make_domain_split_solver(mumps_ordering, split_min_unknowns(in_force));
   return std::make_unique<MumpsSolver>(mumps_ordering);
-}
-
-int thread_count() { return threads_allowed; }
-
-void set_thread_count(int n) {
-  threads_allowed = std::max(1, n);
-  solver_processes = n >= 2 ? 2 : 1;
-  openblas_set_num_threads(1);
 }
 
 }  // namespace moldfill::linalg

@@ -60,22 +60,43 @@ class DirectSolver {
 };
 
 enum class Backend { mumps, umfpack };
-/// @param[in] mumps_ordering  MUMPS ICNTL(7) (0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 6 QAMD); −1: ours (AMD)
-/// @param[in] processes       1: one MUMPS instance; 2: the two-subdomain solver (a worker process
-///                            factorizes the second subdomain; DomainSplitSolver.cpp); 0: as set by
-///                            set_thread_count
-std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering = -1, int processes = 0);
 
-/// The cores the solvers may use: n ≥ 2 gives MUMPS solvers made afterwards two processes of one
-/// OpenBLAS thread each (measured faster than one process with two OpenBLAS threads,
-/// bench/README.md); n = 1 one process, one thread.
-void set_thread_count(int n);
-/// The n of the last set_thread_count (1 before any): other stages may use as many threads.
+/// How the solvers, and the stages around them, may use the machine.
+struct Parallelism {
+  /// The cores: n ≥ 2 gives MUMPS solvers made meanwhile two processes of one OpenBLAS thread each
+  /// (measured faster than one process with two OpenBLAS threads, bench/README.md); n = 1 one
+  /// process, one thread. Other stages may use as many threads.
+  int threads = 1;
+  /// Systems smaller than this many unknowns are solved by one process even with two (< 0: the
+  /// default, 8 000, measured in bench/README.md lever (i), or the developer knob
+  /// MOLDFILL_SPLIT_MIN; tests lower it to split small meshes).
+  int split_min_unknowns = -1;
+};
+
+/// The parallelism in force: that of the innermost live ScopedParallelism (one thread and the
+/// default split threshold without one).
+const Parallelism& parallelism();
+/// parallelism().threads
 int thread_count();
 
-/// Systems smaller than n unknowns are solved by one process even with two (n < 0: the default,
-/// 8 000, measured in bench/README.md lever (i); tests lower it to split small meshes).
-void set_split_min_unknowns(int n);
+/// Sets the parallelism while it lives (for the solvers made and the stages run meanwhile) and
+/// restores the one before when it ends. Make and end it on the thread that runs the solvers.
+class ScopedParallelism {
+ public:
+  explicit ScopedParallelism(Parallelism p);
+  ~ScopedParallelism();
+  ScopedParallelism(const ScopedParallelism&) = delete;
+  ScopedParallelism& operator=(const ScopedParallelism&) = delete;
+
+ private:
+  Parallelism previous_;
+};
+
+/// @param[in] mumps_ordering  MUMPS ICNTL(7) (0 AMD, 2 AMF, 3 SCOTCH, 4 PORD, 6 QAMD); −1: ours (AMD)
+/// @param[in] processes       1: one MUMPS instance; 2: the two-subdomain solver (a worker process
+///                            factorizes the second subdomain; DomainSplitSolver.cpp); 0: as the
+///                            parallelism in force. The split threshold is the one in force.
+std::unique_ptr<DirectSolver> make_solver(Backend backend, int mumps_ordering = -1, int processes = 0);
 
 /// Peak resident memory of the worker processes of the two-subdomain solvers alive now, without
 /// the pages they inherited from us at fork and without their shared mapping with us (the second

@@ -9,37 +9,30 @@
 //
 // Why a process and not a thread: the sequential MUMPS keeps factorization state in Fortran
 // module variables (its load-balancing module is initialised by every factorization), so two
-// instances must not run in one address space at the same time. The worker is forked once,
-// shares a memfd mapping with us for its matrix, right-hand side and Schur complement, and takes
-// commands over a pipe; it dies with us (PR_SET_PDEATHSIG) and ignores SIGINT/SIGTERM so that a
-// stop request reaches only the simulation, which checkpoints.
+// instances must not run in one address space at the same time. The worker is forked once
+// (detail::WorkerProcess, WorkerProcess.cpp: the fork, socket and shared-memory plumbing and the
+// worker's failures), shares a memfd mapping with us for its matrix, right-hand side and Schur
+// complement, and takes one-byte commands.
 //
 // Measured (bench/README.md, lever (i)): MUMPS's own parallel version on 2 MPI ranks gains only
 // 1.1× on this system once the workspace is on huge pages; this split gains more because the two
 // halves of the tree are independent and the interface is tiny (≈ 200 dofs).
 #include <dmumps_c.h>
-#include <fcntl.h>
-#include <fmt/format.h>
-#include <signal.h>
-#include <sys/mman.h>
-#include <sys/prctl.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "linalg/DirectSolver.h"
+#include "linalg/WorkerProcess.h"
 #include "linalg/mumps_common.h"
 
 extern "C" void openblas_set_num_threads(int);
@@ -47,40 +40,6 @@ extern "C" void openblas_set_num_threads(int);
 namespace moldfill::linalg {
 
 namespace {
-
-// Below this many unknowns one process is faster (bench/README.md lever (i): 50 × 5 elements,
-// n ≈ 3 200: 0.0073 s/step with one process, 0.0081 s with two; 100 × 10, n ≈ 12 000: 0.028 vs
-// 0.020 s). MOLDFILL_SPLIT_MIN: developer knob for bench/ (the threshold's measurement).
-int default_split_min_unknowns() {
-  const char* e = std::getenv("MOLDFILL_SPLIT_MIN");
-  return e ? std::atoi(e) : 8000;
-}
-int split_min_unknowns = default_split_min_unknowns();  // set_split_min_unknowns
-
-struct WorkerProcess {
-  pid_t pid;
-  std::int64_t inherited_bytes;  // its RSS right after fork: our pages, mapped copy-on-write
-};
-
-std::vector<WorkerProcess>& worker_registry() {
-  static std::vector<WorkerProcess> workers;
-  return workers;
-}
-
-std::int64_t status_field_bytes(pid_t pid, const char* field) {
-  FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/status").c_str(), "r");
-  if (!f) return 0;
-  char line[256];
-  long long kb = 0;
-  const std::size_t len = std::strlen(field);
-  while (std::fgets(line, sizeof line, f))
-    if (std::strncmp(line, field, len) == 0) {
-      kb = std::atoll(line + len);
-      break;
-    }
-  std::fclose(f);
-  return kb * 1024;
-}
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -165,69 +124,44 @@ struct Shared {
 
 enum Command : char { kAnalyze = 'a', kFactorize = 'f', kReduce = 'r', kExpand = 'e' };
 
-void full_write(int fd, char c) {
-  while (write(fd, &c, 1) != 1)
-    if (errno != EINTR)
-      throw std::runtime_error(std::string("domain split: lost the worker process (write: ") +
-                               std::strerror(errno) + ")");
-}
-char full_read(int fd) {
-  char c = 0;
-  for (;;) {
-    const ssize_t r = read(fd, &c, 1);
-    if (r == 1) return c;
-    if (r < 0 && errno == EINTR) continue;
-    throw std::runtime_error(
-        "domain split: the solver's worker process died (killed for lack of memory? see dmesg; --threads 1 "
-        "runs without it)");
-  }
-}
-
 template <class T>
 T* at(void* base, std::uint64_t off) {
   return reinterpret_cast<T*>(static_cast<char*>(base) + off);
 }
 
-[[noreturn]] void worker_main(int cmd_fd, int ack_fd, int mem_fd) {
-  prctl(PR_SET_PDEATHSIG, SIGKILL);
-  signal(SIGINT, SIG_IGN);
-  signal(SIGTERM, SIG_IGN);
+// Developer knob for the tests (MOLDFILL_WORKER_FAULT, read in the worker): "bad_alloc" or
+// "throw" makes the worker fail at its first factorization, as an allocation of its workspace could.
+void injected_fault(char command) {
+  static const char* fault = std::getenv("MOLDFILL_WORKER_FAULT");
+  if (!fault || command != kFactorize) return;
+  if (std::strcmp(fault, "bad_alloc") == 0) throw std::bad_alloc();
+  if (std::strcmp(fault, "throw") == 0) throw std::runtime_error("failure injected by MOLDFILL_WORKER_FAULT");
+}
+
+// The second subdomain's side, run in the worker: its own MUMPS instance, the commands on the data
+// in the shared mapping (a Shared header, then the arrays at its offsets).
+detail::WorkerProcess::Handler second_subdomain() {
   openblas_set_num_threads(1);
-  void* base = nullptr;
-  std::uint64_t mapped = 0;
-  {
-    SchurDomain dom;
-    for (;;) {
-      char c = 0;
-      const ssize_t r = read(cmd_fd, &c, 1);
-      if (r < 0 && errno == EINTR) continue;
-      if (r != 1) break;  // the solver is gone
-      struct stat st {};
-      fstat(mem_fd, &st);
-      if (static_cast<std::uint64_t>(st.st_size) != mapped) {
-        if (base) munmap(base, mapped);
-        mapped = static_cast<std::uint64_t>(st.st_size);
-        base = mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_SHARED, mem_fd, 0);
-        if (base == MAP_FAILED) _exit(3);
-      }
-      auto* h = static_cast<Shared*>(base);
-      int info = 0;
-      if (c == kAnalyze)
-        info = dom.analyze(h->n, h->ng, h->nnz, at<int>(base, h->off_irn), at<int>(base, h->off_jcn),
-                           at<double>(base, h->off_a));
-      else if (c == kFactorize)
-        info = dom.factorize(at<double>(base, h->off_a), at<double>(base, h->off_schur));
-      else if (c == kReduce || c == kExpand)
-        info = dom.solve(c == kReduce ? 1 : 2, at<double>(base, h->off_rhs), at<double>(base, h->off_red));
-      h->infog1 = info;
-      h->infog2 = dom.id().infog[1];
-      h->delayed = dom.id().infog[12];
-      h->flops = dom.id().rinfog[2];
-      h->memory_mb = dom.id().infog[21];
-      if (write(ack_fd, &c, 1) != 1) break;
-    }
-  }
-  _exit(0);  // no atexit handlers, no leak check of the parent's copied state
+  auto dom = std::make_shared<SchurDomain>();
+  return [dom](char c, void* base) {
+    injected_fault(c);
+    auto* h = static_cast<Shared*>(base);
+    int info = 0;
+    if (c == kAnalyze)
+      info = dom->analyze(h->n, h->ng, h->nnz, at<int>(base, h->off_irn), at<int>(base, h->off_jcn),
+                          at<double>(base, h->off_a));
+    else if (c == kFactorize)
+      info = dom->factorize(at<double>(base, h->off_a), at<double>(base, h->off_schur));
+    else if (c == kReduce || c == kExpand)
+      info = dom->solve(c == kReduce ? 1 : 2, at<double>(base, h->off_rhs), at<double>(base, h->off_red));
+    else
+      throw std::logic_error(std::string("unknown command '") + c + "'");
+    h->infog1 = info;
+    h->infog2 = dom->id().infog[1];
+    h->delayed = dom->id().infog[12];
+    h->flops = dom->id().rinfog[2];
+    h->memory_mb = dom->id().infog[21];
+  };
 }
 
 // ng × ng from MUMPS (SYM = 2, ICNTL(19) = 1): the lower triangle by rows, i.e. the upper
@@ -241,8 +175,8 @@ void symmetrize(double* s, int ng) {
 
 class DomainSplitSolver final : public DirectSolver {
  public:
-  explicit DomainSplitSolver(int ordering) : ordering_(ordering) {}
-  ~DomainSplitSolver() override { stop_worker(); }
+  DomainSplitSolver(int ordering, int split_min_unknowns)
+      : ordering_(ordering), split_min_unknowns_(split_min_unknowns) {}
   std::string name() const override { return "mumps-split"; }
 
   void set_pivot_order(std::vector<int> order) override {
@@ -265,19 +199,19 @@ class DomainSplitSolver final : public DirectSolver {
       ++stats_.analyses;
       return;
     }
-    start_worker();
+    if (!worker_) worker_ = std::make_unique<detail::WorkerProcess>(second_subdomain);
     const std::size_t nnz1 = n_entries_[1];
     Shared offsets{};
     const std::size_t need = layout(nnz1, offsets);
-    if (need > mapped_) grow(need);
+    void* base = worker_->reserve(need);
     auto* h = header();
     *h = offsets;
     h->n = n_local_[1], h->ng = ng_, h->nnz = static_cast<std::int64_t>(nnz1);
     // fill the pattern of both subdomains
     irn0_.resize(n_entries_[0]), jcn0_.resize(n_entries_[0]), a0_.resize(n_entries_[0]);
-    int* irn1 = at<int>(base_, h->off_irn);
-    int* jcn1 = at<int>(base_, h->off_jcn);
-    double* a1 = at<double>(base_, h->off_a);
+    int* irn1 = at<int>(base, h->off_irn);
+    int* jcn1 = at<int>(base, h->off_jcn);
+    double* a1 = at<double>(base, h->off_a);
     std::size_t k0 = 0, k1 = 0;
     for_each_entry(A, [&](int i, int j, double v) {  // pattern and values in one pass
       const int s = sub_of(i, j);
@@ -287,10 +221,10 @@ class DomainSplitSolver final : public DirectSolver {
       else
         irn1[k1] = li, jcn1[k1] = lj, a1[k1++] = v;
     });
-    full_write(cmd_[1], kAnalyze);
+    worker_->send(kAnalyze);
     const int info0 = dom0_.analyze(n_local_[0], ng_, static_cast<std::int64_t>(k0), irn0_.data(),
                                     jcn0_.data(), a0_.data());
-    full_read(ack_[0]);
+    worker_->wait();
     check(info0, dom0_.id().infog[1], "analysis (subdomain 1)");
     check(h->infog1, h->infog2, "analysis (subdomain 2)");
     stats_.t_analysis += now() - t0;
@@ -314,13 +248,13 @@ class DomainSplitSolver final : public DirectSolver {
                              std::to_string(n_entries_[0] + n_entries_[1]) + ")");
     scatter_values(A);
     auto* h = header();
-    full_write(cmd_[1], kFactorize);
+    worker_->send(kFactorize);
     schur0_.resize(static_cast<std::size_t>(ng_) * ng_);
     const int info0 = dom0_.factorize(a0_.data(), schur0_.data());
-    full_read(ack_[0]);
+    worker_->wait();
     check(info0, dom0_.id().infog[1], "factorization (subdomain 1)");
     check(h->infog1, h->infog2, "factorization (subdomain 2)");
-    double* s1 = at<double>(base_, h->off_schur);
+    double* s1 = at<double>(worker_->shared(), h->off_schur);
     symmetrize(schur0_.data(), ng_);
     symmetrize(s1, ng_);
     Eigen::Map<Eigen::MatrixXd> S0(schur0_.data(), ng_, ng_), S1(s1, ng_, ng_);
@@ -348,8 +282,8 @@ class DomainSplitSolver final : public DirectSolver {
       throw std::logic_error("mumps-split: a right-hand side of " + std::to_string(b.size()) +
                              " entries for a system of " + std::to_string(n_));
     auto* h = header();
-    double* rhs1 = at<double>(base_, h->off_rhs);
-    double* red1 = at<double>(base_, h->off_red);
+    double* rhs1 = at<double>(worker_->shared(), h->off_rhs);
+    double* red1 = at<double>(worker_->shared(), h->off_red);
     rhs0_.resize(n_local_[0]), red0_.resize(ng_);
     auto load = [&] {
       for (int k = 0; k < ni_[0]; ++k) rhs0_[k] = b[vars_[0][k]];
@@ -360,18 +294,18 @@ class DomainSplitSolver final : public DirectSolver {
       }
     };
     load();
-    full_write(cmd_[1], kReduce);
+    worker_->send(kReduce);
     const int r0 = dom0_.solve(1, rhs0_.data(), red0_.data());
-    full_read(ack_[0]);
+    worker_->wait();
     check(r0, dom0_.id().infog[1], "solve (subdomain 1)");
     check(h->infog1, h->infog2, "solve (subdomain 2)");
     Eigen::Map<Eigen::VectorXd> g0(red0_.data(), ng_), g1(red1, ng_);
     const Eigen::VectorXd xg = interface_.solve(g0 + g1);
     g0 = xg, g1 = xg;
     load();
-    full_write(cmd_[1], kExpand);
+    worker_->send(kExpand);
     const int e0 = dom0_.solve(2, rhs0_.data(), red0_.data());
-    full_read(ack_[0]);
+    worker_->wait();
     check(e0, dom0_.id().infog[1], "solve (subdomain 1)");
     check(h->infog1, h->infog2, "solve (subdomain 2)");
     for (int k = 0; k < ni_[0]; ++k) b[vars_[0][k]] = rhs0_[k];
@@ -408,7 +342,7 @@ class DomainSplitSolver final : public DirectSolver {
   bool plan(const SystemView& A) {
     n_ = A.n;
     if (order_.size() != static_cast<std::size_t>(n_) || n1_ <= 0 || n2_ <= 0 || n1_ + n2_ >= n_ ||
-        n_ < min_unknowns())
+        n_ < split_min_unknowns_)
       return false;
     part_.assign(n_, 0);
     loc_.assign(n_, 0);
@@ -439,17 +373,16 @@ class DomainSplitSolver final : public DirectSolver {
     if (coupled) return false;
     return true;
   }
-  static int min_unknowns() { return split_min_unknowns; }
 
   // The values in the entry order of analyze() (no map kept: ≈ 5 ms to redo the split against
   // 13 MB for a map on the paper mesh, which is within 1 % of the 400 MB target).
   void scatter_values(const SystemView& A) {
-    double* a1 = at<double>(base_, header()->off_a);
+    double* a1 = at<double>(worker_->shared(), header()->off_a);
     std::size_t k0 = 0, k1 = 0;
     for_each_entry(A, [&](int i, int j, double v) { (sub_of(i, j) == 0 ? a0_[k0++] : a1[k1++]) = v; });
   }
 
-  Shared* header() const { return static_cast<Shared*>(base_); }
+  Shared* header() const { return static_cast<Shared*>(worker_->shared()); }
   // offsets of the worker's arrays in the shared mapping (into h); returns the bytes needed
   std::size_t layout(std::size_t nnz1, Shared& h) const {
     auto align = [](std::size_t x) { return (x + 63) / 64 * 64; };
@@ -462,67 +395,12 @@ class DomainSplitSolver final : public DirectSolver {
     h.off_schur = off, off = align(off + static_cast<std::size_t>(ng_) * ng_ * sizeof(double));
     return off;
   }
-  void grow(std::size_t need) {
-    const std::size_t bytes = std::max(need + need / 4, std::size_t{1} << 20);
-    if (ftruncate(mem_fd_, static_cast<off_t>(bytes)) != 0) {
-      const int err = errno;
-      throw std::runtime_error(fmt::format(
-          "domain split: cannot size the shared memory of the solver's worker process to {:.3g} MB: "
-          "{}{}",
-          bytes / 1e6, std::strerror(err),
-          err == EFBIG ? " (it counts against the file-size limit, ulimit -f: raise the limit or "
-                         "run with --threads 1)"
-                       : ""));
-    }
-    if (base_) munmap(base_, mapped_);
-    base_ = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, mem_fd_, 0);
-    if (base_ == MAP_FAILED) {
-      base_ = nullptr;
-      throw std::runtime_error("domain split: cannot map " + std::to_string(bytes) +
-                               " bytes of shared memory: " + std::strerror(errno));
-    }
-    mapped_ = bytes;
-  }
-
-  void start_worker() {
-    if (pid_ > 0) return;
-    mem_fd_ = memfd_create("moldfill-split", MFD_CLOEXEC);
-    if (mem_fd_ < 0)
-      throw std::runtime_error(std::string("domain split: memfd_create failed: ") + std::strerror(errno));
-    if (pipe2(cmd_, O_CLOEXEC) != 0 || pipe2(ack_, O_CLOEXEC) != 0)
-      throw std::runtime_error(std::string("domain split: pipe failed: ") + std::strerror(errno));
-    std::fflush(nullptr);
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error(std::string("domain split: fork failed: ") + std::strerror(errno));
-    if (pid_ == 0) {
-      close(cmd_[1]), close(ack_[0]);
-      worker_main(cmd_[0], ack_[1], mem_fd_);
-    }
-    close(cmd_[0]), close(ack_[1]);
-    cmd_[0] = ack_[1] = -1;
-    // right after fork the worker's page tables map our pages: that much of its RSS is ours
-    worker_registry().push_back({pid_, status_field_bytes(pid_, "VmRSS:")});
-  }
-  void stop_worker() {
-    if (pid_ > 0) {
-      close(cmd_[1]);  // EOF: the worker leaves its loop
-      close(ack_[0]);
-      int status = 0;
-      waitpid(pid_, &status, 0);
-      auto& r = worker_registry();
-      r.erase(std::remove_if(r.begin(), r.end(), [&](const WorkerProcess& w) { return w.pid == pid_; }),
-              r.end());
-      pid_ = -1;
-    }
-    if (base_) munmap(base_, mapped_), base_ = nullptr;
-    if (mem_fd_ >= 0) close(mem_fd_), mem_fd_ = -1;
-  }
   static void check(int infog1, int infog2, const char* what) {
     if (const std::string msg = detail::failure(infog1, infog2, what); !msg.empty())
       throw std::runtime_error(msg);
   }
 
-  int ordering_;
+  int ordering_, split_min_unknowns_;
   std::vector<int> order_;
   int n1_ = 0, n2_ = 0, ng_ = 0, n_ = 0;
   bool split_ = false;
@@ -536,27 +414,16 @@ class DomainSplitSolver final : public DirectSolver {
   std::vector<int> irn0_, jcn0_;
   std::vector<double> a0_, rhs0_, red0_, schur0_;
   Eigen::PartialPivLU<Eigen::MatrixXd> interface_;
-  pid_t pid_ = -1;
-  int cmd_[2] = {-1, -1}, ack_[2] = {-1, -1}, mem_fd_ = -1;
-  void* base_ = nullptr;
-  std::size_t mapped_ = 0;
+  std::unique_ptr<detail::WorkerProcess> worker_;  // after dom0_: ends before it
 };
 
 }  // namespace
 
-void set_split_min_unknowns(int n) { split_min_unknowns = n >= 0 ? n : default_split_min_unknowns(); }
-
-std::int64_t solver_workers_peak_memory_bytes() {
-  std::int64_t sum = 0;
-  for (const WorkerProcess& w : worker_registry())
-    sum += std::max<std::int64_t>(
-        0, status_field_bytes(w.pid, "VmHWM:") - w.inherited_bytes - status_field_bytes(w.pid, "RssShmem:"));
-  return sum;
-}
+std::int64_t solver_workers_peak_memory_bytes() { return detail::WorkerProcess::peak_memory_bytes(); }
 
 namespace detail {
-std::unique_ptr<DirectSolver> make_domain_split_solver(int ordering) {
-  return std::make_unique<DomainSplitSolver>(ordering);
+std::unique_ptr<DirectSolver> make_domain_split_solver(int ordering, int split_min_unknowns) {
+  return std::make_unique<DomainSplitSolver>(ordering, split_min_unknowns);
 }
 }  // namespace detail
 

@@ -41,7 +41,7 @@ class MumpsWorkspace {
 /// too small: more delayed pivots than the analysis estimated).
 void factorize_with_retries(DMUMPS_STRUC_C& id, MumpsWorkspace& wk);
 
-/// DomainSplitSolver.cpp
-std::unique_ptr<DirectSolver> make_domain_split_solver(int ordering);
+/// DomainSplitSolver.cpp: systems below split_min_unknowns are solved by one instance.
+std::unique_ptr<DirectSolver> make_domain_split_solver(int ordering, int split_min_unknowns);
 
 }  // namespace moldfill::linalg::detail

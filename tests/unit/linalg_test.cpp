@@ -102,8 +102,7 @@ void expect_split_if(Kind k) {
 
 // The split solver splits systems of any size while this lives.
 struct SplitAnySize {
-  SplitAnySize() { linalg::set_split_min_unknowns(0); }
-  ~SplitAnySize() { linalg::set_split_min_unknowns(-1); }
+  linalg::ScopedParallelism parallelism{{1, 0}};
 };
 
 class Solvers : public ::testing::TestWithParam<Kind> {
@@ -252,4 +251,41 @@ TEST(Linalg, SymmetricMatrixMultipliesWithBothTriangles) {
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(y[i], ref(i), 1e-14) << i;
   EXPECT_EQ(c.A.find(6, 0), c.A.find(0, 6));
   EXPECT_EQ(c.A.find(0, 3), -1);
+}
+
+// The parallelism in force is that of the innermost live ScopedParallelism; the one before comes
+// back when it ends, also when it ends by an exception.
+TEST(Linalg, ScopedParallelismRestoresThePreviousSettings) {
+  EXPECT_EQ(linalg::thread_count(), 1);
+  {
+    const linalg::ScopedParallelism two({2, 123});
+    EXPECT_EQ(linalg::thread_count(), 2);
+    EXPECT_EQ(linalg::parallelism().split_min_unknowns, 123);
+    try {
+      const linalg::ScopedParallelism one({0, -1});
+      EXPECT_EQ(linalg::thread_count(), 1) << "0 threads means 1";
+      throw std::runtime_error("leave");
+    } catch (const std::runtime_error&) {
+    }
+    EXPECT_EQ(linalg::thread_count(), 2);
+    EXPECT_EQ(linalg::parallelism().split_min_unknowns, 123);
+  }
+  EXPECT_EQ(linalg::thread_count(), 1);
+  EXPECT_EQ(linalg::parallelism().split_min_unknowns, -1);
+}
+
+// A split solver keeps the threshold in force when it was made: 41 unknowns split with a threshold
+// of 41, not with 42.
+TEST(Linalg, SplitSolverTakesTheThresholdInForceWhenMade) {
+  const Chain c = chain(41, spd_diag);
+  for (int threshold : {41, 42}) {
+    std::unique_ptr<linalg::DirectSolver> s;
+    {
+      const linalg::ScopedParallelism p({2, threshold});
+      s = solver_for(Kind::split, c.n);
+    }
+    s->analyze(linalg::view(c.A));
+    s->factorize(linalg::view(c.A));
+    EXPECT_EQ(linalg::solver_workers_peak_memory_bytes() > 0, threshold == 41) << "threshold " << threshold;
+  }
 }

@@ -47,8 +47,7 @@ struct Result {
 };
 
 Result solve(int processes) {
-  linalg::set_thread_count(processes);
-  linalg::set_split_min_unknowns(100);
+  const linalg::ScopedParallelism parallelism({processes, 100});
   Result r;
   {
     sim::Simulation s(split_case());
@@ -58,8 +57,6 @@ Result solve(int processes) {
     for (int i = 0; i < P.size(); ++i) r.particles.insert(r.particles.end(), {P.u[i], P.v[i], P.omega[i]});
     r.worker_memory = linalg::solver_workers_peak_memory_bytes();
   }
-  linalg::set_thread_count(1);
-  linalg::set_split_min_unknowns(-1);
   return r;
 }
 
@@ -99,16 +96,11 @@ TEST(DomainSplit, PeriodicChannelFallsBackToOnePieceWithTheSameSolution) {
   std::vector<double> v[2];
   std::int64_t worker[2] = {0, 0};
   for (int processes : {1, 2}) {
-    linalg::set_thread_count(processes);
-    linalg::set_split_min_unknowns(100);
-    {
-      sim::Simulation s(periodic());
-      s.run({});
-      v[processes - 1] = s.state().flow.velocity;
-      worker[processes - 1] = linalg::solver_workers_peak_memory_bytes();
-    }
-    linalg::set_thread_count(1);
-    linalg::set_split_min_unknowns(-1);
+    const linalg::ScopedParallelism parallelism({processes, 100});
+    sim::Simulation s(periodic());
+    s.run({});
+    v[processes - 1] = s.state().flow.velocity;
+    worker[processes - 1] = linalg::solver_workers_peak_memory_bytes();
   }
   EXPECT_EQ(worker[1], 0) << "a coupled split must not be used";
   ASSERT_EQ(v[0].size(), v[1].size());

@@ -56,8 +56,7 @@ std::vector<std::vector<double>> run(const std::string& fluid, const std::string
   if (fluid == "carreau")
     set.push_back("fluid={model: carreau-yasuda, eta0: 1, eta_inf: 0.2, lambda: 1.6, n: 0.2, a: 1.25}");
   const sim::Case c = io::parse_case(io::builtin_case_text("bench-450"), "bench-450", set);
-  linalg::set_thread_count(processes);
-  linalg::set_split_min_unknowns(1000);  // this mesh has ≈ 22 000 unknowns
+  const linalg::ScopedParallelism parallelism({processes, 1000});  // this mesh has ≈ 22 000 unknowns
   sim::Simulation s(c);
   Recorder rec(s);
   s.run({&rec});
@@ -65,8 +64,6 @@ std::vector<std::vector<double>> run(const std::string& fluid, const std::string
   if (processes == 2) {
     EXPECT_GT(linalg::solver_workers_peak_memory_bytes(), 0) << "the two-subdomain solver did not split";
   }
-  linalg::set_thread_count(1);
-  linalg::set_split_min_unknowns(-1);
   return rec.steps;
 }
 
