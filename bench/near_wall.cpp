@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
     std::ifstream in(path);
     if (!in) throw std::runtime_error("cannot read the references " + path);
     const json refs = json::parse(in);
-    linalg::set_thread_count(1);
+    const linalg::ScopedParallelism one_process({1});
     std::printf("references: %s (FreeFem++ body-fitted P2/P1); errors are (moldfill - ref) / ref\n",
                 path.c_str());
     if (refs.contains("single_disk_wall")) single_disk(refs);
