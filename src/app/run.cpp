@@ -82,7 +82,7 @@ class Progress final : public sim::Observer {
     const double eta = per * std::max(0, n_steps_ - st.step);
     std::fprintf(
         stderr,
-        "\rstep %d/%d  t = %.4f  particles %d  overlaps %d  dropped %d  picard %d  %.3f s/step  ETA %s   ",
+        "\rstep %d/%d  t = %.6g  particles %d  overlaps %d  dropped %d  picard %d  %.3f s/step  ETA %s   ",
         st.step, n_steps_, st.t, st.n_particles, st.overlaps, st.dropped_points, st.picard_iterations, per,
         format_time(eta).c_str());
     std::fflush(stderr);
@@ -185,7 +185,7 @@ bool may_change_on_restart(const std::string& key) {
 std::optional<std::string> default_value(const std::string& yaml, const std::string& key) {
   try {
     std::map<std::string, std::string> flat;
-    flatten(YAML::Load(io::dump_case(io::parse_case(yaml, "checkpoint", {key + "="}))), "", flat);
+    flatten(YAML::Load(io::dump_case(io::parse_case(yaml, "checkpoint", {key + "=null"}))), "", flat);
     const auto it = flat.find(key);
     return it == flat.end() ? std::nullopt : std::optional<std::string>(it->second);
   } catch (const std::invalid_argument&) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -64,6 +65,11 @@ std::string apply_override(YAML::Node& root, const std::string& text) {
   const std::string key = text.substr(0, eq), value_text = text.substr(eq + 1);
   const auto comps = split_key(key);
   if (comps.empty()) fail("--set", "expected key.path=value, the key is empty");
+  // a forgotten value must not silently remove a key
+  if (value_text.find_first_not_of(" \t") == std::string::npos)
+    fail(key, fmt::format("--set needs a value after '='; write [] for an empty list, {{}} for an empty "
+                          "mapping, or --set {}=null to remove the key (its default applies again)",
+                          key));
   YAML::Node value;
   try {
     value = YAML::Load(value_text);
@@ -156,6 +162,20 @@ std::string description_of(const std::string& text) {
   return "";
 }
 
+/// The line (1-based) where the second of several YAML documents starts: its '---' marker (a line
+/// starting with "---" after the first document's content), else its first content line.
+int second_document_line(const std::string& text, const std::vector<YAML::Node>& documents) {
+  const int first_content = std::max(0, documents[0].Mark().line);  // 0-based; -1 for an empty one
+  std::istringstream in(text);
+  std::string line;
+  for (int k = 0; std::getline(in, line); ++k) {
+    const bool marker = line.rfind("---", 0) == 0 &&
+                        (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    if (marker && k > first_content) return k + 1;
+  }
+  return documents[1].Mark().line >= 0 ? documents[1].Mark().line + 1 : 1;
+}
+
 const embedded::File* find_builtin(const std::string& name) {
   for (const embedded::File* f = embedded::case_files; f->name; ++f)
     if (name == f->name) return f;
@@ -172,7 +192,13 @@ sim::Case parse_case(const std::string& yaml_text, const std::string& source_nam
   try {
     YAML::Node root;
     try {
-      root = YAML::Load(yaml_text);
+      const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+      if (documents.size() > 1)
+        throw std::invalid_argument(
+            fmt::format("{}: line {}: a second YAML document starts here; a case file holds one document "
+                        "(remove the '---' and what follows, or merge it into the first)",
+                        source_name, second_document_line(yaml_text, documents)));
+      if (!documents.empty()) root = documents.front();
     } catch (const YAML::ParserException& e) {
       throw std::invalid_argument(fmt::format("{}: line {}, column {}: YAML syntax error: {}", source_name,
                                               e.mark.line + 1, e.mark.column + 1, e.msg));
@@ -193,7 +219,7 @@ sim::Case parse_case(const std::string& yaml_text, const std::string& source_nam
     }
     return schema::parse_tree(root, stem(source_name));
   } catch (const CaseError& e) {
-    std::string msg = source_name + ": " + e.path + ": " + e.message;
+    std::string msg = source_name + ": " + (e.path.empty() ? "(top level)" : e.path) + ": " + e.message;
     for (auto it = applied.rbegin(); it != applied.rend(); ++it) {
       const std::string& k = it->first;
       const bool related = e.path == k || e.path.rfind(k + ".", 0) == 0 || e.path.rfind(k + "[", 0) == 0;
@@ -218,6 +244,12 @@ sim::Case load_case(const std::string& case_arg, const std::vector<std::string>&
     if (const embedded::File* f = find_builtin(case_arg))
       return parse_case(reinterpret_cast<const char*>(f->text), "builtin:" + case_arg, overrides);
   }
+  std::error_code ec;
+  if (std::filesystem::is_directory(case_arg, ec))
+    throw std::invalid_argument("'" + case_arg +
+                                "' is a directory, not a case file: give a YAML file (e.g. " +
+                                (std::filesystem::path(case_arg) / "case.yaml").string() +
+                                ", the resolved case a run writes) or a built-in case name");
   std::ifstream in(case_arg, std::ios::binary);
   if (!in) {
     if (looks_like_path) throw std::invalid_argument("cannot open case file '" + case_arg + "'");

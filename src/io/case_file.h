@@ -24,9 +24,9 @@ struct BuiltinCase {
 /// @param[in] source_name  prefixes every error message (a path, or "builtin:<name>")
 /// @param[in] overrides    `key.path=value` strings (`--set`), applied in order to the YAML tree
 ///                         before typed parsing; the value is read as a YAML node (`200`, `[1, 0]`,
-///                         `{model: cross, ...}`). An empty value or `null` removes the key (its
-///                         default applies again). Setting `fluid.model` drops the fluid keys that
-///                         the new model does not have. List elements: `lines.0.n` or `lines[0].n`.
+///                         `{model: cross, ...}`). `null` removes the key (its default applies
+///                         again); an empty value is an error. Setting `fluid.model` drops the fluid keys
+///                         that the new model does not have. List elements: `lines.0.n` or `lines[0].n`.
 /// @note A missing `name` defaults to the stem of source_name.
 sim::Case parse_case(const std::string& yaml_text, const std::string& source_name,
                      const std::vector<std::string>& overrides = {});

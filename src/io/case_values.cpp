@@ -132,6 +132,30 @@ std::string vec(const std::array<double, 2>& v) { return fmt::format("[{}, {}]",
 
 // ---- mappings -------------------------------------------------------------------------------
 
+namespace {
+
+/// A key that is not a plain name (a list, a mapping, or nothing before the ':'), named as written
+/// with its line and column: the key path of such a key would be empty or unreadable.
+[[noreturn]] void fail_not_a_name(const std::string& path, const YAML::Node& key,
+                                  const std::vector<std::string>& allowed) {
+  const YAML::Mark mark = key.Mark();
+  const std::string where =
+      mark.line >= 0 ? fmt::format("at line {}, column {} ", mark.line + 1, mark.column + 1) : std::string();
+  std::string what;
+  if (key.IsNull()) {
+    what = "the key " + where + "is empty (nothing before its ':')";
+  } else {
+    YAML::Emitter e;
+    e << YAML::Flow << key;
+    what = "the key " + std::string(e.c_str()) + " " + where + "is not a plain name";
+  }
+  fail(path.empty() ? "(top level)" : path,
+       what + "; allowed " + (path.empty() ? std::string("top-level keys") : "keys of " + path) + ": " +
+           list_str(allowed));
+}
+
+}  // namespace
+
 Map::Map(const YAML::Node& node, std::string path, const std::vector<std::string>& allowed,
          const std::string& context)
     : node_(node), path_(std::move(path)) {
@@ -142,7 +166,7 @@ Map::Map(const YAML::Node& node, std::string path, const std::vector<std::string
   }
   std::set<std::string> seen;
   for (const auto& kv : node_) {
-    if (!kv.first.IsScalar()) fail(path_, "keys must be plain names, got " + describe(kv.first));
+    if (!kv.first.IsScalar()) fail_not_a_name(path_, kv.first, allowed);
     const std::string key = kv.first.Scalar();
     if (!seen.insert(key).second) fail(join(path_, key), "duplicate key");
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {

@@ -31,7 +31,7 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
     const double crossed = 2 * std::numbers::pi * R / he;  // elements along the ring, about
     if (p.collocation_points && *p.collocation_points < crossed) {
       w.push_back(
-          fmt::format("particles.collocation_points: {} is fewer than the about {:.0f} elements a ring of "
+          fmt::format("particles.collocation_points: {} is fewer than the about {:g} elements a ring of "
                       "radius {} crosses: fluid can leak through the ring",
                       *p.collocation_points, std::ceil(crossed), R));
       break;
@@ -65,7 +65,7 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
     const double cfl = c.filling->inlet_velocity * c.time.dt / hx;
     if (cfl > 0.4)
       w.push_back(
-          fmt::format("time.dt: {} gives a CFL number U dt / h = {:.2f} > 0.4 for the inlet speed: the front "
+          fmt::format("time.dt: {} gives a CFL number U dt / h = {:.3g} > 0.4 for the inlet speed: the front "
                       "needs substeps and the particles move far per step",
                       c.time.dt, cfl));
   }

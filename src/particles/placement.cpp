@@ -1,5 +1,7 @@
 #include "particles/placement.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -11,10 +13,10 @@ std::vector<std::array<double, 2>> place_random(int count, const Region& region,
                                                 const std::string& what) {
   const auto &xr = region.x, &yr = region.y;
   if (count > 0 && (xr[1] < xr[0] || yr[1] < yr[0]))
-    throw std::invalid_argument(what + ": the region left for particle centres is empty (x in [" +
-                                std::to_string(xr[0]) + ", " + std::to_string(xr[1]) + "], y in [" +
-                                std::to_string(yr[0]) + ", " + std::to_string(yr[1]) +
-                                "]): use a smaller radius or min_gap");
+    throw std::invalid_argument(fmt::format(
+        "{}: the region left for particle centres is empty (x in [{}, {}], y in [{}, {}]): use a smaller "
+        "radius or min_gap",
+        what, xr[0], xr[1], yr[0], yr[1]));
   // uniform doubles from the raw 64-bit stream: the same sequence on every standard library
   auto uniform = [&](double a, double b) {
     return a + (b - a) * (static_cast<double>(gen() >> 11) * 0x1.0p-53);
@@ -58,9 +60,9 @@ void add_random_particles(ParticleSet& P, const mesh::Grid& grid, const NewParti
   for (const auto& xy : centres) {
     for (int i = 0; i < n_before; ++i)
       if (closer_than(P.shape(i), add.shape, separation(P.centre(i), xy, period), g))
-        throw std::invalid_argument("particles.random: a random particle at (" + std::to_string(xy[0]) +
-                                    ", " + std::to_string(xy[1]) + ") overlaps listed particle " +
-                                    std::to_string(P.id[i]));
+        throw std::invalid_argument(
+            fmt::format("particles.random: a random particle at ({}, {}) overlaps listed particle {}", xy[0],
+                        xy[1], P.id[i]));
     P.add(next_id++, add.set, xy[0], xy[1], add.shape.radius, add.n_points);
   }
 }
@@ -77,10 +79,10 @@ int add_injected_set(ParticleSet& P, const mesh::Grid& grid, const NewParticles&
       if (closer_than(P.shape(i), add.shape, separation(P.centre(i), xy, period), min_gap)) clash = i;
     if (clash >= 0) {
       if (refuse_overlap)
-        throw std::runtime_error("injection of set " + std::to_string(add.set) + " at t = " +
-                                 std::to_string(t) + ": the new particle at (" + std::to_string(xy[0]) +
-                                 ", " + std::to_string(xy[1]) + ") overlaps particle " +
-                                 std::to_string(P.id[clash]) + " (particles.injection.on_overlap: error)");
+        throw std::runtime_error(
+            fmt::format("injection of set {} at t = {:g}: the new particle at ({}, {}) overlaps particle {} "
+                        "(particles.injection.on_overlap: error)",
+                        add.set, t, xy[0], xy[1], P.id[clash]));
       ++skipped;
       continue;
     }

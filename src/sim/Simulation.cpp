@@ -189,9 +189,9 @@ void Simulation::remove_departed() {
       ++state_.totals.particles_removed;
       continue;
     }
-    throw std::runtime_error("particle " + std::to_string(P.id[i]) +
-                             " left the domain through a wall at t = " + std::to_string(state_.t) +
-                             " (centre (" + std::to_string(P.x[i]) + ", " + std::to_string(P.y[i]) + "))");
+    throw std::runtime_error(
+        fmt::format("particle {} left the domain through a wall at t = {:g} (centre ({}, {}))", P.id[i],
+                    state_.t, P.x[i], P.y[i]));
   }
 }
 

@@ -62,6 +62,17 @@ std::vector<fs::path> bad_cases() {
 
 class BadCase : public testing::TestWithParam<fs::path> {};
 
+/// The longest run of digits in s: numbers in messages are written shortest (%g), never as the
+/// hundreds of digits of a %f.
+std::size_t longest_digit_run(const std::string& s) {
+  std::size_t best = 0, run = 0;
+  for (const char c : s) {
+    run = std::isdigit(static_cast<unsigned char>(c)) ? run + 1 : 0;
+    best = std::max(best, run);
+  }
+  return best;
+}
+
 }  // namespace
 
 TEST_P(BadCase, CheckFailsWithTheExpectedMessage) {
@@ -77,6 +88,7 @@ TEST_P(BadCase, CheckFailsWithTheExpectedMessage) {
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(expected), std::string::npos) << "expected: " << expected << "\nstderr: " << r.err;
+  EXPECT_LT(longest_digit_run(r.err), 20u) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, BadCase, testing::ValuesIn(bad_cases()),
@@ -126,6 +138,23 @@ TEST(CaseCli, CommandLineErrors) {
   EXPECT_EQ(no_analysis.exit_code, 1);
   EXPECT_NE(no_analysis.err.find("error: 'no/such/run' is not a directory"), std::string::npos)
       << no_analysis.err;
+  // a directory given as the case file: say so
+  const fs::path dir = fs::path(testing::TempDir()) / fmt::format("moldfill_case_dir_{}", ::getpid());
+  fs::create_directories(dir);
+  for (const std::string& arg : {dir.string(), dir.string() + "/"}) {
+    const Result r = run_moldfill({"check", arg});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("error: '" + arg + "' is a directory, not a case file"), std::string::npos) << r.err;
+  }
+  fs::remove_all(dir);
+  // --set key= (an empty value) is refused, saying how to give an empty list or remove the key
+  const fs::path no_dir = fs::path(testing::TempDir()) / fmt::format("moldfill_empty_set_{}", ::getpid());
+  const Result empty = run_moldfill({"run", "quick", "-o", no_dir.string(), "--set", "time.end="});
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_NE(empty.err.find("time.end: --set needs a value"), std::string::npos) << empty.err;
+  EXPECT_NE(empty.err.find("[]"), std::string::npos) << empty.err;
+  EXPECT_NE(empty.err.find("=null"), std::string::npos) << empty.err;
+  EXPECT_FALSE(fs::exists(no_dir));
   // figures on a directory without a run: a clear error, exit 1
   const Result no_run = run_moldfill({"figures", "no/such/run", "--compare", "out/y"});
   EXPECT_EQ(no_run.exit_code, 1);

@@ -316,9 +316,16 @@ TEST(CaseFile, SetOverrides) {
   // a whole mapping replaced
   EXPECT_TRUE(std::holds_alternative<moldfill::rheology::PowerLaw>(
       parse_case(kMinimal, "m.yaml", {"fluid={model: power-law, k: 1, n: 0.5}"}).fluid));
-  // an empty value removes the key: the default applies again
+  // null removes the key: the default applies again
   const std::string with_air = std::string(kMinimal) + "air: {viscosity: 0.5}\n";
-  EXPECT_EQ(parse_case(with_air, "m.yaml", {"air="}).air_viscosity, 1e-3);
+  EXPECT_EQ(parse_case(with_air, "m.yaml", {"air=null"}).air_viscosity, 1e-3);
+  // an empty value is refused (a forgotten value must not silently remove a key), saying how to
+  // give an empty list or remove the key
+  const std::string empty = error_of(with_air, {"air="});
+  EXPECT_NE(empty.find("x.yaml: air: --set needs a value"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("[] for an empty list"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("air=null"), std::string::npos) << empty;
+  EXPECT_NE(error_of(kMinimal, {"output.probes=  "}).find("--set needs a value"), std::string::npos);
   // errors: unknown keys, bad values, bad paths; they name the --set
   EXPECT_NE(
       error_of(kMinimal, {"mesh.nz=3"}).find("x.yaml: mesh.nz: unknown key; allowed keys of mesh: nx, ny"),
@@ -450,7 +457,7 @@ TEST(CaseFile, GivenKeysAreTheKeysTheUserSet) {
                                           "mesh.nx",         "mesh.ny",       "fluid",         "fluid.model",
                                           "fluid.viscosity", "time",          "time.end"};
   EXPECT_EQ(c.given_keys, expected);
-  const Case q = moldfill::io::load_case("quick", {"particles.injection.until="});
+  const Case q = moldfill::io::load_case("quick", {"particles.injection.until=null"});
   EXPECT_TRUE(q.given_keys.count("particles.injection.per_set"));
   EXPECT_FALSE(q.given_keys.count("particles.injection.until"));
   EXPECT_EQ(q.particles.injection->until, q.time.end);  // the default

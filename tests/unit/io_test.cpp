@@ -1,6 +1,7 @@
 // io/: the .vtu/.pvd writer (parsed back), the CSV tables, summary.json, the output directory.
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -193,6 +194,26 @@ TEST(IoVtk, BiquadraticQuadRoundTrip) {
     EXPECT_DOUBLE_EQ(visc[p], 2.0);  // φ = 1 without φ: pure fluid
   }
   for (int k = 0; k < n_cells; ++k) EXPECT_EQ(pmean[k], s.flow.pressure[3 * k]);
+}
+
+TEST(IoVtk, WriteErrorNamesTheFileAndTheCause) {
+  // the temporary file of the write is /dev/full: every write fails with ENOSPC
+  TempDir tmp;
+  const mesh::Grid g(3, 2, 3.0, 1.0);
+  const sim::Case c = small_case(3, 2, 3.0, 1.0);
+  sim::State s;
+  s.flow = interpolate(g, [](double x, double y) { return std::array<double, 2>{x, y}; });
+  const fs::path file = tmp.path() / "fields_000007.vtu";
+  fs::create_symlink("/dev/full", tmp.path() / "fields_000007.vtu.tmp");
+  try {
+    io::write_fields_vtu(file.string(), c, g, s);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_NE(what.find(std::strerror(ENOSPC)), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(file));
 }
 
 TEST(IoVtk, DiscontinuousFieldsAreAveragedAtSharedNodes) {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +31,11 @@ TEST(CheckWarnings, EachUnwiseCaseWarnsAndPasses) {
     std::stringstream ss;
     ss << std::ifstream(err).rdbuf();
     EXPECT_NE(ss.str().find("warning: " + expected), std::string::npos) << e.path() << "\n" << ss.str();
+    // numbers are written shortest (%g), never as the hundreds of digits of a %f
+    std::size_t run = 0, longest = 0;
+    for (const char c : ss.str())
+      longest = std::max(longest, run = std::isdigit(static_cast<unsigned char>(c)) ? run + 1 : 0);
+    EXPECT_LT(longest, 20u) << e.path() << "\n" << ss.str();
     ++n;
   }
   EXPECT_GE(n, 4);

@@ -1,4 +1,4 @@
-# expect-warning: time.dt: 0.05 gives a CFL number U dt / h = 0.50 > 0.4
+# expect-warning: time.dt: 0.05 gives a CFL number U dt / h = 0.5 > 0.4
 name: w3
 domain: {length: 4, height: 1}
 mesh: {nx: 40, ny: 10}
