@@ -247,14 +247,37 @@ std::string write_list(const Case& c) {
 
 // ---- the section ----------------------------------------------------------------------------
 
+/// collocation_points in [3, max]: max is about four points per element that the largest ring
+/// crosses, max(8, ⌈32 R / h_e⌉) (the default ⌈8 R / h_e⌉ is about one per element crossed; past
+/// about two the rank rule drops the extra points, docs/decisions.md), so that a count the memory
+/// cannot hold is refused with the mesh it is tied to.
+void check_collocation_points(const Case& c, const std::string& given) {
+  if (!c.particles.collocation_points) return;
+  double R = c.particles.radius;
+  for (const auto& s : c.particles.list) R = std::max(R, s.radius.value_or(c.particles.radius));
+  const double he = std::min(c.length / c.nx, c.height / c.ny);
+  const double bound = std::ceil(32 * R / he - 1e-9);
+  const int max = bound > 1 << 30 ? 1 << 30 : std::max(8, static_cast<int>(bound));
+  const int m = *c.particles.collocation_points;
+  if (m < 3 || m > max)
+    fail("particles.collocation_points",
+         fmt::format("must be an integer in [3, {}] on this mesh (at most about four points per element a "
+                     "ring of radius {} crosses: 32 R / h_e with h_e = {}), got {}",
+                     max, num(R), num(he), given));
+}
+
 const Key<Case> kParticleKeys[] = {
     {.name = "radius",
      .read = [](Context&, Case& c, const YAML::Node& n,
                 const std::string& p) { c.particles.radius = radius(c, n, p); },
      .write = [](const Case& c) { return num(c.particles.radius); }},
     {.name = "collocation_points",  // default: ⌈8 R / h_e⌉, resolved by the simulation
-     .read = [](Context&, Case& c, const YAML::Node& n,
-                const std::string& p) { c.particles.collocation_points = to_int_min(n, p, 3, 100000); },
+     .read =
+         [](Context&, Case& c, const YAML::Node& n, const std::string& p) {
+           // the range is checked against the mesh and the radii once the section is read
+           c.particles.collocation_points = static_cast<int>(
+               std::clamp<long long>(to_integer(n, p), -1, 1 << 30));  // 2^30: beyond any bound
+         },
      .write =
          [](const Case& c) {
            return c.particles.collocation_points ? std::to_string(*c.particles.collocation_points) : "";
@@ -322,6 +345,7 @@ void read_particles(Context& ctx, const YAML::Node& node) {
   ctx.c.particles.given = true;
   read_keys<Case>(ctx, m, ctx.c, kParticleKeys);
   check_retraction(ctx.c, m);
+  if (m.has("collocation_points")) check_collocation_points(ctx.c, m["collocation_points"].Scalar());
 }
 
 std::string write_particles(const Case& c) {

@@ -10,6 +10,7 @@
 #include "concentration/concentration.h"
 #include "particles/placement.h"
 #include "particles/retraction.h"
+#include "sim/start_check.h"
 #include "stokes/Picard.h"
 
 namespace moldfill::sim {
@@ -72,6 +73,7 @@ Simulation::Simulation(const Case& c)
         std::max(1, steps_of("output.checkpoint_interval", *c.output.checkpoint_interval, dt));
   stokes_.set_reuse(c.solver.reuse);
   add_initial_particles();
+  check_particles_can_start(c, grid_, state_.particles);  // a case that cannot start is refused now
 }
 
 Simulation::Simulation(const Case& c, State restored) : Simulation(c) {
