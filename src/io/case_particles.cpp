@@ -247,22 +247,23 @@ std::string write_list(const Case& c) {
 
 // ---- the section ----------------------------------------------------------------------------
 
-/// collocation_points in [3, max]: max is about four points per element that the largest ring
-/// crosses, max(8, ⌈32 R / h_e⌉) (the default ⌈8 R / h_e⌉ is about one per element crossed; past
-/// about two the rank rule drops the extra points, docs/decisions.md), so that a count the memory
-/// cannot hold is refused with the mesh it is tied to.
+/// collocation_points in [3, max]: max = max(64, ⌈32 R / h_e⌉) for the largest ring, about four
+/// points per element it crosses once that is more than 64 (the default ⌈8 R / h_e⌉ is about one per
+/// element crossed; past about two the rank rule drops the extra points, docs/decisions.md), so that a
+/// count the memory cannot hold is refused with the mesh it is tied to, and a coarsened case keeps
+/// its count.
 void check_collocation_points(const Case& c, const std::string& given) {
   if (!c.particles.collocation_points) return;
   double R = c.particles.radius;
   for (const auto& s : c.particles.list) R = std::max(R, s.radius.value_or(c.particles.radius));
   const double he = std::min(c.length / c.nx, c.height / c.ny);
   const double bound = std::ceil(32 * R / he - 1e-9);
-  const int max = bound > 1 << 30 ? 1 << 30 : std::max(8, static_cast<int>(bound));
+  const int max = bound > 1 << 30 ? 1 << 30 : std::max(64, static_cast<int>(bound));
   const int m = *c.particles.collocation_points;
   if (m < 3 || m > max)
     fail("particles.collocation_points",
-         fmt::format("must be an integer in [3, {}] on this mesh (at most about four points per element a "
-                     "ring of radius {} crosses: 32 R / h_e with h_e = {}), got {}",
+         fmt::format("must be an integer in [3, {}] on this mesh (64, or about four points per element a "
+                     "ring of radius {} crosses, 32 R / h_e with h_e = {}, where that is more), got {}",
                      max, num(R), num(he), given));
 }
 

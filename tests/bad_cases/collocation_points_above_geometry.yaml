@@ -1,4 +1,4 @@
-# expect: particles.collocation_points: must be an integer in [3, 32] on this mesh
+# expect: particles.collocation_points: must be an integer in [3, 64] on this mesh
 name: many_points
 domain: {length: 4, height: 1}
 mesh: {nx: 80, ny: 20}

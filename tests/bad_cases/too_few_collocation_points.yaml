@@ -1,4 +1,4 @@
-# expect: particles.collocation_points: must be an integer in [3, 8] on this mesh
+# expect: particles.collocation_points: must be an integer in [3, 64] on this mesh
 domain: {length: 4, height: 1}
 mesh: {nx: 8, ny: 4}
 fluid: {model: newtonian, viscosity: 1}
