@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       else
         throw std::invalid_argument("unknown option " + a);
     }
-    linalg::set_thread_count(1);
+    const linalg::ScopedParallelism one_process({1});
     const double ref = tow ? kFref : kTref;
     if (tow)
       std::printf("# towed disk: R = %g at velocity (1, 0), drag F_ref = %.10g (body-fitted)\n", kR, kFref);
