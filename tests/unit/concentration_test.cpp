@@ -9,32 +9,14 @@
 #include <functional>
 #include <random>
 
+#include "../common/dg_util.h"
+
 namespace {
 
 using moldfill::mesh::Grid;
 using moldfill::mesh::Side;
 namespace conc = moldfill::concentration;
 using Velocity = std::vector<double>;  // Q2 nodal velocity, u at [2n], v at [2n + 1]
-
-/// Q2 interpolant of an analytic velocity field.
-Velocity interpolate(const Grid& g, const std::function<std::array<double, 2>(double, double)>& u) {
-  Velocity s(2 * g.n_q2_nodes(), 0.0);
-  for (int J = 0; J < g.n_q2_rows(); ++J)
-    for (int I = 0; I < g.n_q2_cols(); ++I) {
-      const auto x = g.q2_node_position(I, J);
-      const auto v = u(x[0], x[1]);
-      s[2 * g.q2_node(I, J)] = v[0];
-      s[2 * g.q2_node(I, J) + 1] = v[1];
-    }
-  return s;
-}
-
-/// The filling problem's φ inflow: 1 on the inlet x = 0, 0 on any other inflow boundary.
-conc::BoundaryInflow filling() {
-  std::array<double, 4> v{};
-  v[static_cast<int>(Side::left)] = 1;
-  return conc::side_inflow(v);
-}
 
 /// Q1disc nodal interpolant of a function.
 std::vector<double> nodal(const Grid& g, const std::function<double(double, double)>& f) {
@@ -70,7 +52,9 @@ TEST(Concentration, LinearFieldIsAdvectedExactly) {
         return phi_exact(s, 1);
     }
   }};
-  op.set_velocity(interpolate(g, [](double, double) { return std::array<double, 2>{0.7, -0.4}; }));
+  op.set_velocity(moldfill::test::interpolate_velocity(g, [](double, double) {
+    return std::array<double, 2>{0.7, -0.4};
+  }));
   const auto phi = nodal(g, phi_exact);
   std::vector<double> L(phi.size());
   op.rhs(phi, op.inflow_flux(inflow), L);
@@ -89,7 +73,7 @@ TEST(Concentration, ConstantIsPreservedByTranslationAndRotation) {
            [](double x, double y) {
              return std::array<double, 2>{-(y - 0.7), x - 1.1};
            }}) {
-    op.set_velocity(interpolate(g, u));
+    op.set_velocity(moldfill::test::interpolate_velocity(g, u));
     const auto in = op.inflow_flux(conc::uniform_inflow(1.0));
     std::vector<double> phi(op.n_dofs(), 1.0);
     for (int n = 0; n < 20; ++n) conc::advance_field(op, in, phi, 0.05);
@@ -104,7 +88,7 @@ TEST(Concentration, SecondFieldSharesTheOperatorWithItsOwnInflow) {
   // is linear and divergence-free, so θ stays 0.7 to round-off and its inflow per side is exact.
   const Grid g(16, 10, 2.0, 1.0);
   conc::DgAdvection op(g), op_phi(g);
-  const auto u = interpolate(g, [](double x, double y) {
+  const auto u = moldfill::test::interpolate_velocity(g, [](double x, double y) {
     return std::array<double, 2>{1 - 0.5 * (y - 0.5), 0.3 + 0.5 * x};
   });
   op.set_velocity(u);
@@ -112,14 +96,15 @@ TEST(Concentration, SecondFieldSharesTheOperatorWithItsOwnInflow) {
   std::array<double, 4> theta_ext{};
   theta_ext[static_cast<int>(Side::left)] = theta_ext[static_cast<int>(Side::bottom)] = 0.7;
   theta_ext[static_cast<int>(Side::right)] = theta_ext[static_cast<int>(Side::top)] = 99;
-  const auto in_phi = op.inflow_flux(filling()), in_theta = op.inflow_flux(conc::side_inflow(theta_ext));
+  const auto in_phi = op.inflow_flux(moldfill::test::filling_inflow()),
+             in_theta = op.inflow_flux(conc::side_inflow(theta_ext));
   auto phi = conc::project_initial_fill(g, 0.5), phi_alone = phi;
   std::vector<double> theta(op.n_dofs(), 0.7);
   const double dt = 0.05, q_left = 1.0, q_bottom = 1.6;  // ∫ u·n over the inflow sides
   for (int n = 0; n < 30; ++n) {
     const auto rp = conc::advance_field(op, in_phi, phi, dt);
     const auto rt = conc::advance_field(op, in_theta, theta, dt);
-    conc::advance_field(op_phi, op_phi.inflow_flux(filling()), phi_alone, dt);
+    conc::advance_field(op_phi, op_phi.inflow_flux(moldfill::test::filling_inflow()), phi_alone, dt);
     ASSERT_EQ(phi, phi_alone) << "step " << n;  // θ's stages leave φ's step untouched, bit for bit
     EXPECT_NEAR(rt.flux.in[static_cast<int>(Side::left)], 0.7 * q_left * dt, 1e-14);
     EXPECT_NEAR(rt.flux.in[static_cast<int>(Side::bottom)], 0.7 * q_bottom * dt, 1e-14);
@@ -144,7 +129,7 @@ TEST(Concentration, RippleOfConstantUnderQ2InterpolatedCellularFlow) {
   for (const int n : {8, 16, 32}) {
     const Grid g(n, n, 1.0, 1.0);
     conc::DgAdvection op(g);
-    op.set_velocity(interpolate(g, [](double x, double y) {
+    op.set_velocity(moldfill::test::interpolate_velocity(g, [](double x, double y) {
       return std::array<double, 2>{std::sin(M_PI * x) * std::cos(M_PI * y),
                                    -std::cos(M_PI * x) * std::sin(M_PI * y)};
     }));
@@ -164,13 +149,13 @@ TEST(Concentration, VolumeChangesExactlyByBoundaryFluxes) {
   const Grid g(12, 7, 3.0, 1.0);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> d(-1, 1);
-  Velocity flow = interpolate(g, [](double x, double y) {
+  Velocity flow = moldfill::test::interpolate_velocity(g, [](double x, double y) {
     return std::array<double, 2>{1 + 0.5 * std::sin(3 * y), 0.8 * std::cos(2 * x)};
   });
   for (auto& v : flow) v += 0.3 * d(rng);
   conc::DgAdvection op(g);
   op.set_velocity(flow);
-  const auto in = op.inflow_flux(filling());
+  const auto in = op.inflow_flux(moldfill::test::filling_inflow());
   auto phi = conc::project_initial_fill(g, 1.3);
   for (auto& f : phi) f += 0.1 * d(rng);
   for (int n = 0; n < 30; ++n) {
@@ -189,8 +174,10 @@ TEST(Concentration, FillingVolumeIsInitialPlusQtMinusLost) {
   // before the front reaches x = 4 (t = 3), afterwards V → 4 and all the inflow is lost.
   const Grid g(40, 5, 4.0, 1.0);
   conc::DgAdvection op(g);
-  op.set_velocity(interpolate(g, [](double, double) { return std::array<double, 2>{1.0, 0.0}; }));
-  const auto in = op.inflow_flux(filling());
+  op.set_velocity(moldfill::test::interpolate_velocity(g, [](double, double) {
+    return std::array<double, 2>{1.0, 0.0};
+  }));
+  const auto in = op.inflow_flux(moldfill::test::filling_inflow());
   auto phi = conc::project_initial_fill(g, 1.0);
   EXPECT_NEAR(conc::fluid_volume(g, phi), 1.0, 1e-15);
   double lost = 0, t = 0;
@@ -254,7 +241,7 @@ TEST(Concentration, CflFactorIsBelowTheMeasuredStabilityLimit) {
                              }}}) {
     const Grid g(10, 10, 1.0, 1.0, f.periodic);
     conc::DgAdvection op(g);
-    op.set_velocity(interpolate(g, f.u));
+    op.set_velocity(moldfill::test::interpolate_velocity(g, f.u));
     const double C = spectral_dt_limit(op) * 3 * op.cfl_rate();
     std::printf("spectral CFL limit C (%s): %.4f\n", f.name, C);
     EXPECT_GT(C, 1.15 * conc::DgAdvection::cfl_factor) << f.name;
@@ -287,9 +274,13 @@ TEST(Concentration, MeasuredStabilityLimitOfTheRunningScheme) {
   // and uniform inflow/outflow channels 1.33, cellular flow 1.31, rotation 1.94. So 1.15 must be
   // stable everywhere and 1.30 must blow up in the 1D-like case: the test can fail both ways.
   const Grid gp(24, 24, 1.0, 1.0, true), g(24, 24, 1.0, 1.0);
-  const auto xflow = interpolate(gp, [](double, double) { return std::array<double, 2>{1, 0}; });
-  const auto dflow = interpolate(gp, [](double, double) { return std::array<double, 2>{1, 0.6}; });
-  const auto rflow = interpolate(g, [](double x, double y) {
+  const auto xflow = moldfill::test::interpolate_velocity(gp, [](double, double) {
+    return std::array<double, 2>{1, 0};
+  });
+  const auto dflow = moldfill::test::interpolate_velocity(gp, [](double, double) {
+    return std::array<double, 2>{1, 0.6};
+  });
+  const auto rflow = moldfill::test::interpolate_velocity(g, [](double x, double y) {
     return std::array<double, 2>{-(y - 0.5), x - 0.5};
   });
   EXPECT_LT(run_at(1.15, gp, xflow, 1500), 10);
@@ -300,12 +291,12 @@ TEST(Concentration, MeasuredStabilityLimitOfTheRunningScheme) {
 
 TEST(Concentration, SubsteppingKeepsFiveTimesTheLimitStable) {
   const Grid g(32, 8, 4.0, 1.0);
-  const auto flow = interpolate(g, [](double, double y) {
+  const auto flow = moldfill::test::interpolate_velocity(g, [](double, double y) {
     return std::array<double, 2>{1.0 + 4 * y * (1 - y), 0.0};
   });
   conc::DgAdvection op(g);
   op.set_velocity(flow);
-  const auto in = op.inflow_flux(filling());
+  const auto in = op.inflow_flux(moldfill::test::filling_inflow());
   const double dt = 5 * op.stable_dt();
   auto phi = conc::project_initial_fill(g, 0.5), phi_raw = phi;
   for (int n = 0; n < 60; ++n) {

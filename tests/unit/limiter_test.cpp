@@ -9,6 +9,7 @@
 #include <functional>
 #include <random>
 
+#include "../common/dg_util.h"
 #include "concentration/concentration.h"
 #include "io/case_file.h"
 #include "sim/Simulation.h"
@@ -18,26 +19,6 @@ namespace {
 using moldfill::mesh::Grid;
 namespace conc = moldfill::concentration;
 using Form = conc::DgAdvection::Form;
-
-std::vector<double> interpolate(const Grid& g,
-                                const std::function<std::array<double, 2>(double, double)>& u) {
-  std::vector<double> s(2 * g.n_q2_nodes(), 0.0);
-  for (int J = 0; J < g.n_q2_rows(); ++J)
-    for (int I = 0; I < g.n_q2_cols(); ++I) {
-      const auto x = g.q2_node_position(I, J);
-      const auto v = u(x[0], x[1]);
-      s[2 * g.q2_node(I, J)] = v[0];
-      s[2 * g.q2_node(I, J) + 1] = v[1];
-    }
-  return s;
-}
-
-/// The filling problem's φ inflow: 1 on the inlet x = 0, 0 on any other inflow boundary.
-conc::BoundaryInflow filling() {
-  std::array<double, 4> v{};
-  v[static_cast<int>(moldfill::mesh::Side::left)] = 1;
-  return conc::side_inflow(v);
-}
 
 /// Counter-rotating unit cells ψ = 4 s(x) s(y), s(x) = ±(x − k)(k + 1 − x) on [k, k + 1] (C¹), plus
 /// a throughflow (u0, 0): u = (u0 + 4 s(x) s'(y), −4 s'(x) s(y)). On a grid whose lines include
@@ -128,8 +109,9 @@ TEST(Limiter, ForwardEulerUnderTheBoundKeepsEveryMean) {
   std::uniform_int_distribution<int> coin(0, 1);
   for (const Form form : {Form::conservative, Form::mean_conservative}) {
     conc::DgAdvection op(g, form);
-    op.set_velocity(interpolate(g, [](double x, double y) { return cellular(x, y, 0.5); }));
-    const auto inflow = op.inflow_flux(filling());
+    op.set_velocity(
+        moldfill::test::interpolate_velocity(g, [](double x, double y) { return cellular(x, y, 0.5); }));
+    const auto inflow = op.inflow_flux(moldfill::test::filling_inflow());
     EXPECT_LT(op.bound_dt(), 1.5 * op.stable_dt());  // both bounds in play (a + b up to 2r)
     std::vector<double> phi(op.n_dofs()), L(op.n_dofs());
     double worst[2] = {0, 0};  // at bound_dt, at 2 bound_dt
@@ -162,7 +144,7 @@ TEST(Limiter, RoundOffFluxResidualGivesNoDrift) {
   const Grid g(20, 10, 2.0, 1.0);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> d(-1e-13, 1e-13);
-  auto flow = interpolate(g, [](double x, double y) { return cellular(x, y, 0.0); });
+  auto flow = moldfill::test::interpolate_velocity(g, [](double x, double y) { return cellular(x, y, 0.0); });
   for (auto& v : flow) v += d(rng);
   conc::DgAdvection op(g, Form::conservative);
   op.set_velocity(flow);
@@ -206,7 +188,7 @@ TEST(Limiter, MeanConservativeFormIsStableAtTheCflFactor) {
   // step's C = 1: 1500 unlimited RK3 steps at 1.15 stable_dt from random data, in the Q2 interpolant
   // of sin πx cos πy (not divergence-free pointwise, unlike the polynomial cells) with a throughflow.
   const Grid g(24, 24, 1.0, 1.0);
-  const auto flow = interpolate(g, [](double x, double y) {
+  const auto flow = moldfill::test::interpolate_velocity(g, [](double x, double y) {
     return std::array<double, 2>{0.3 + std::sin(M_PI * x) * std::cos(M_PI * y),
                                  -std::cos(M_PI * x) * std::sin(M_PI * y)};
   });
@@ -233,8 +215,9 @@ struct Range {
 Range cellular_run(bool limit, Form form, double& worst_identity) {
   const Grid g(60, 20, 3.0, 1.0);
   conc::DgAdvection op(g, form);
-  op.set_velocity(interpolate(g, [](double x, double y) { return cellular(x, y, 0.5); }));
-  const auto inflow = op.inflow_flux(filling());
+  op.set_velocity(
+      moldfill::test::interpolate_velocity(g, [](double x, double y) { return cellular(x, y, 0.5); }));
+  const auto inflow = op.inflow_flux(moldfill::test::filling_inflow());
   auto phi = step_profile(g, 0.83);
   if (limit) conc::scale_to_bounds(phi, {0, 1});
   Range r;

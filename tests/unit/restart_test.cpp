@@ -3,10 +3,8 @@
 // and ends in the same state bit for bit; SIGINT/SIGTERM stop a run with a restartable
 // checkpoint (exit 130/143); a run killed between a checkpoint's write and rename keeps the
 // previous checkpoint and whole CSV files. Tiny cases (40 × 8, under a second a run in Release).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,12 +21,11 @@
 #include <thread>
 #include <vector>
 
+#include "../common/process_util.h"
 #include "../common/test_util.h"
 #include "io/case_file.h"
 #include "io/checkpoint.h"
 #include "sim/Simulation.h"
-
-extern char** environ;
 
 namespace moldfill {
 namespace {
@@ -50,41 +47,6 @@ time: {dt: 0.01, end: 0.6}
 output: {interval: 0.1, fields: true, figures: false, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
          lines: [{from: [3, 0], to: [3, 1], n: 5}]}
 )";
-
-/// Starts the binary with args (and extra NAME=VALUE environment entries), stdout and stderr to log.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log,
-            const std::vector<std::string>& env = {}) {
-  std::vector<std::string> all = {MOLDFILL_BINARY};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_store(env);
-  for (char** e = environ; *e; ++e) env_store.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_store) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, MOLDFILL_BINARY, &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
-/// The exit code, or −signal when the process was killed by a signal.
-int wait_for(pid_t pid) {
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) != pid) return -1000;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
-
-int run_binary(const std::vector<std::string>& args, const fs::path& log,
-               const std::vector<std::string>& env = {}) {
-  return wait_for(spawn(args, log, env));
-}
 
 /// log.csv without its seconds column (the third).
 std::string log_without_seconds(const fs::path& p) {
@@ -132,8 +94,8 @@ class RestartTest : public ::testing::Test {
     case_file_ = root_ / "tiny.yaml";
     std::ofstream(case_file_) << tiny_case;
     reference_ = root_ / "reference";
-    ASSERT_EQ(run_binary({"run", case_file_.string(), "-o", reference_.string(), "--quiet"},
-                         root_ / "reference.log"),
+    ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "-o", reference_.string(), "--quiet"},
+                                  root_ / "reference.log"),
               0)
         << read_text(root_ / "reference.log");
   }
@@ -156,9 +118,9 @@ TEST_F(RestartTest, ReproducesTheUninterruptedRunByteForByte) {
   std::ofstream(dir / "particles.csv", std::ios::app) << "0.55,3,1,1.2";
   ASSERT_TRUE(fs::exists(dir / "checkpoints" / "checkpoint_000020.h5"));
   const fs::path log = root_ / "restarted.log";
-  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart",
-                        (dir / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet"},
-                       log),
+  ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart",
+                                 (dir / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet"},
+                                log),
             0)
       << read_text(log);
   expect_same_run_files(reference_, dir);
@@ -179,9 +141,9 @@ TEST_F(RestartTest, ReproducesTheUninterruptedRunByteForByte) {
   EXPECT_TRUE(read_text(reference_ / "checkpoints" / "checkpoint_000040.h5") ==
               read_text(dir / "checkpoints" / "checkpoint_000040.h5"));
   // a second restart, from the newest checkpoint named by the directory
-  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart", (dir / "checkpoints" / "latest").string(),
-                        "--quiet"},
-                       log),
+  ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart",
+                                 (dir / "checkpoints" / "latest").string(), "--quiet"},
+                                log),
             0)
       << read_text(log);
   expect_same_run_files(reference_, dir);
@@ -214,36 +176,40 @@ TEST_F(RestartTest, ContinuesAFinishedRunWithALaterEnd) {
   const fs::path dir = root_ / "shorter";
   fs::remove_all(dir);
   const fs::path log = root_ / "shorter.log";
-  ASSERT_EQ(
-      run_binary({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=0.4", "--quiet"}, log),
-      0)
+  ASSERT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=0.4", "--quiet"}, log),
+            0)
       << read_text(log);
   // a different case is refused, naming the key; so is an end time before the checkpoint
-  EXPECT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "mesh.nx=41"}, log),
+  EXPECT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "--restart", dir.string(), "--set", "mesh.nx=41"}, log),
             1);
   EXPECT_NE(read_text(log).find("mesh.nx is 40 in the checkpoint, 41 now"), std::string::npos)
       << read_text(log);
-  EXPECT_EQ(
-      run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "time.dt=0.005"}, log), 1);
+  EXPECT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "--restart", dir.string(), "--set", "time.dt=0.005"}, log),
+            1);
   EXPECT_NE(read_text(log).find("time.dt"), std::string::npos) << read_text(log);
-  EXPECT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set",
-                        "particles.injection.seed=4"},
-                       log),
+  EXPECT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart", dir.string(), "--set",
+                                 "particles.injection.seed=4"},
+                                log),
             1);
   EXPECT_NE(read_text(log).find("particles.injection.seed"), std::string::npos) << read_text(log);
-  EXPECT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "time.end=0.1"}, log),
+  EXPECT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "--restart", dir.string(), "--set", "time.end=0.1"}, log),
             1);
   EXPECT_NE(read_text(log).find("before the checkpoint's time"), std::string::npos) << read_text(log);
-  EXPECT_EQ(
-      run_binary({"run", case_file_.string(), "--restart", dir.string(), "-o", reference_.string()}, log), 1);
+  EXPECT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "--restart", dir.string(), "-o", reference_.string()}, log),
+            1);
   EXPECT_NE(read_text(log).find("in its own directory"), std::string::npos) << read_text(log);
   // a new run into a directory holding one is refused without --overwrite
-  EXPECT_EQ(run_binary({"run", case_file_.string(), "-o", dir.string()}, log), 1);
+  EXPECT_EQ(run_moldfill_logged({"run", case_file_.string(), "-o", dir.string()}, log), 1);
   EXPECT_NE(read_text(log).find("--overwrite"), std::string::npos) << read_text(log);
   // a later end time is allowed: the finished run continues
   ASSERT_EQ(
-      run_binary({"run", case_file_.string(), "--restart", dir.string(), "--set", "time.end=0.6", "--quiet"},
-                 log),
+      run_moldfill_logged(
+          {"run", case_file_.string(), "--restart", dir.string(), "--set", "time.end=0.6", "--quiet"}, log),
       0)
       << read_text(log);
   expect_same_run_files(reference_, dir);
@@ -255,15 +221,15 @@ TEST_F(RestartTest, ContinuesAFinishedRunFromItsLastStep) {
   // equals the uninterrupted run to 0.6 (whose outputs have no row at 0.35).
   const fs::path dir = root_ / "ended_early", log = root_ / "ended_early.log";
   fs::remove_all(dir);
-  ASSERT_EQ(
-      run_binary({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=0.35", "--quiet"}, log),
-      0)
+  ASSERT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=0.35", "--quiet"}, log),
+            0)
       << read_text(log);
   const std::string latest = (dir / "checkpoints" / "latest").string();
   EXPECT_EQ(io::read_checkpoint(io::resolve_checkpoint_path(latest)).state.step, 35);
-  ASSERT_EQ(
-      run_binary({"run", case_file_.string(), "--restart", latest, "--set", "time.end=0.6", "--quiet"}, log),
-      0)
+  ASSERT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "--restart", latest, "--set", "time.end=0.6", "--quiet"}, log),
+            0)
       << read_text(log);
   EXPECT_EQ(nlohmann::json::parse(read_text(dir / "summary.json"))["resumed_at_step"], 35);
   expect_same_run_files(reference_, dir);
@@ -296,49 +262,40 @@ output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2,
     const fs::path ref = root_ / ("neat_whole_" + threads), dir = root_ / ("neat_continued_" + threads);
     const fs::path log = root_ / ("neat_" + threads + ".log");
     fs::remove_all(ref), fs::remove_all(dir);
+    ASSERT_EQ(run_moldfill_logged({"run", neat.string(), "-o", ref.string(), "--quiet", "--threads", threads},
+                                  log, env),
+              0)
+        << read_text(log);
+    ASSERT_EQ(run_moldfill_logged({"run", neat.string(), "-o", dir.string(), "--set", "time.end=0.35",
+                                   "--quiet", "--threads", threads},
+                                  log, env),
+              0)
+        << read_text(log);
     ASSERT_EQ(
-        run_binary({"run", neat.string(), "-o", ref.string(), "--quiet", "--threads", threads}, log, env), 0)
-        << read_text(log);
-    ASSERT_EQ(run_binary({"run", neat.string(), "-o", dir.string(), "--set", "time.end=0.35", "--quiet",
-                          "--threads", threads},
-                         log, env),
-              0)
-        << read_text(log);
-    ASSERT_EQ(run_binary({"run", neat.string(), "--restart", (dir / "checkpoints" / "latest").string(),
-                          "--set", "time.end=0.6", "--quiet", "--threads", threads},
-                         log, env),
-              0)
+        run_moldfill_logged({"run", neat.string(), "--restart", (dir / "checkpoints" / "latest").string(),
+                             "--set", "time.end=0.6", "--quiet", "--threads", threads},
+                            log, env),
+        0)
         << read_text(log);
     EXPECT_EQ(nlohmann::json::parse(read_text(dir / "summary.json"))["resumed_at_step"], 35) << threads;
     expect_same_run_files(ref, dir);
   }
 }
 
-/// Waits for a file to appear; false after timeout_s.
-bool wait_for_file(const fs::path& p, double timeout_s) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(p)) {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s)
-      return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
-
 TEST_F(RestartTest, SigintLeavesARestartableCheckpoint) {
   const fs::path dir = root_ / "interrupted", log = root_ / "interrupted.log";
   fs::remove_all(dir);
   // a long run (end 50), interrupted once its first checkpoint is on disk
-  const pid_t pid =
-      spawn({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=50", "--quiet"}, log);
+  const pid_t pid = spawn_moldfill(
+      {"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=50", "--quiet"}, log);
   ASSERT_GT(pid, 0);
-  if (!wait_for_file(dir / "checkpoints" / "checkpoint_000020.h5", 300)) {
+  if (!wait_until([&] { return fs::exists(dir / "checkpoints" / "checkpoint_000020.h5"); }, 300)) {
     kill(pid, SIGKILL);
-    wait_for(pid);
+    wait_for_exit(pid);
     FAIL() << "no checkpoint appeared: " << read_text(log);
   }
   ASSERT_EQ(kill(pid, SIGINT), 0);
-  ASSERT_EQ(wait_for(pid), 130) << read_text(log);
+  ASSERT_EQ(wait_for_exit(pid), 130) << read_text(log);
   const std::string out = read_text(log);
   EXPECT_NE(out.find("stopped by SIGINT"), std::string::npos) << out;
   const auto at = out.find("continue with:\n  ");
@@ -364,7 +321,9 @@ TEST_F(RestartTest, SigintLeavesARestartableCheckpoint) {
   ASSERT_EQ(std::system(shell.c_str()), 0) << shell << "\n" << read_text(root_ / "continued.log");
   const fs::path ref = root_ / "reference_to_end";
   fs::remove_all(ref);
-  ASSERT_EQ(run_binary({"run", case_file_.string(), "-o", ref.string(), "--set", end_arg, "--quiet"}, log), 0)
+  ASSERT_EQ(
+      run_moldfill_logged({"run", case_file_.string(), "-o", ref.string(), "--set", end_arg, "--quiet"}, log),
+      0)
       << read_text(log);
   expect_same_run_files(ref, dir);
 }
@@ -372,16 +331,16 @@ TEST_F(RestartTest, SigintLeavesARestartableCheckpoint) {
 TEST_F(RestartTest, SigtermExits143WithACheckpoint) {
   const fs::path dir = root_ / "terminated", log = root_ / "terminated.log";
   fs::remove_all(dir);
-  const pid_t pid =
-      spawn({"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=50", "--quiet"}, log);
+  const pid_t pid = spawn_moldfill(
+      {"run", case_file_.string(), "-o", dir.string(), "--set", "time.end=50", "--quiet"}, log);
   ASSERT_GT(pid, 0);
-  if (!wait_for_file(dir / "checkpoints" / "checkpoint_000020.h5", 300)) {
+  if (!wait_until([&] { return fs::exists(dir / "checkpoints" / "checkpoint_000020.h5"); }, 300)) {
     kill(pid, SIGKILL);
-    wait_for(pid);
+    wait_for_exit(pid);
     FAIL() << "no checkpoint appeared: " << read_text(log);
   }
   ASSERT_EQ(kill(pid, SIGTERM), 0);
-  ASSERT_EQ(wait_for(pid), 143) << read_text(log);
+  ASSERT_EQ(wait_for_exit(pid), 143) << read_text(log);
   EXPECT_NE(read_text(log).find("stopped by SIGTERM"), std::string::npos) << read_text(log);
   EXPECT_GE(io::read_checkpoint(io::resolve_checkpoint_path(dir.string())).state.step, 20);
 }
@@ -390,8 +349,8 @@ TEST_F(RestartTest, AbortBetweenWriteAndRenameKeepsThePreviousCheckpoint) {
   const fs::path dir = root_ / "aborted", log = root_ / "aborted.log";
   fs::remove_all(dir);
   // killed while writing the second checkpoint (t = 0.4), after the write, before the rename
-  EXPECT_EQ(run_binary({"run", case_file_.string(), "-o", dir.string(), "--quiet"}, log,
-                       {"MOLDFILL_TEST_ABORT_AFTER_WRITE=checkpoint:2"}),
+  EXPECT_EQ(run_moldfill_logged({"run", case_file_.string(), "-o", dir.string(), "--quiet"}, log,
+                                {"MOLDFILL_TEST_ABORT_AFTER_WRITE=checkpoint:2"}),
             -SIGABRT)
       << read_text(log);
   const fs::path ck = dir / "checkpoints";
@@ -402,7 +361,7 @@ TEST_F(RestartTest, AbortBetweenWriteAndRenameKeepsThePreviousCheckpoint) {
   EXPECT_EQ(io::read_checkpoint(newest).state.step, 20);
   for (const char* f : {"particles.csv", "front.csv", "probes.csv", "log.csv"}) expect_whole_csv(dir / f);
   // and the run continues from it to the uninterrupted run's files
-  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart", dir.string(), "--quiet"}, log), 0)
+  ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart", dir.string(), "--quiet"}, log), 0)
       << read_text(log);
   expect_same_run_files(reference_, dir);
   EXPECT_TRUE(fs::exists(ck / "checkpoint_000040.h5"));
@@ -446,7 +405,7 @@ TEST_F(RestartTest, RandomKillsAndRestartsEqualTheUninterruptedRun) {
     const int from = std::max(0, steps_done());
     if (from >= 58) break;
     const int target = std::uniform_int_distribution<int>(from + 1, 58)(gen);
-    const pid_t pid = spawn(command(), log);
+    const pid_t pid = spawn_moldfill(command(), log);
     ASSERT_GT(pid, 0);
     int status = 0;
     bool exited = false;
@@ -463,12 +422,12 @@ TEST_F(RestartTest, RandomKillsAndRestartsEqualTheUninterruptedRun) {
       break;  // finished before the signal
     }
     kill(pid, sig);
-    const int rc = wait_for(pid);
+    const int rc = wait_for_exit(pid);
     EXPECT_TRUE(rc == -sig || rc == 0 || (sig == SIGINT && rc == 130) || (sig == SIGTERM && rc == 143))
         << "exit " << rc << history << "\n"
         << read_text(log);
   }
-  ASSERT_EQ(run_binary(command(), log), 0) << history << "\n" << read_text(log);
+  ASSERT_EQ(run_moldfill_logged(command(), log), 0) << history << "\n" << read_text(log);
   SCOPED_TRACE(history);
   expect_same_run_files(reference_, dir);
 }
@@ -479,8 +438,8 @@ TEST_F(RestartTest, TwoProcessSolverRestartsByteForByte) {
   const std::vector<std::string> env = {"MOLDFILL_SPLIT_MIN=100"};
   const fs::path ref = root_ / "split_reference", dir = root_ / "split_restarted";
   fs::remove_all(ref);
-  ASSERT_EQ(run_binary({"run", case_file_.string(), "-o", ref.string(), "--quiet", "--threads", "2"},
-                       root_ / "split_reference.log", env),
+  ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "-o", ref.string(), "--quiet", "--threads", "2"},
+                                root_ / "split_reference.log", env),
             0)
       << read_text(root_ / "split_reference.log");
   // the split changes round-off only: the particles' table differs from one process's
@@ -488,9 +447,10 @@ TEST_F(RestartTest, TwoProcessSolverRestartsByteForByte) {
       << "MOLDFILL_SPLIT_MIN did not make the solver split";
   fs::remove_all(dir);
   fs::copy(ref, dir, fs::copy_options::recursive);
-  ASSERT_EQ(run_binary({"run", case_file_.string(), "--restart",
-                        (dir / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet", "--threads", "2"},
-                       root_ / "split_restarted.log", env),
+  ASSERT_EQ(run_moldfill_logged(
+                {"run", case_file_.string(), "--restart",
+                 (dir / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet", "--threads", "2"},
+                root_ / "split_restarted.log", env),
             0)
       << read_text(root_ / "split_restarted.log");
   expect_same_run_files(ref, dir);
@@ -507,20 +467,21 @@ TEST_F(RestartTest, ExtendsTheEndTimeOfACaseWithTheDefaultInjectionEnd) {
   std::ofstream(case_file) << text;
   fs::remove_all(dir);
   const fs::path log = root_ / "default_until.log";
-  ASSERT_EQ(
-      run_binary({"run", case_file.string(), "-o", dir.string(), "--set", "time.end=0.4", "--quiet"}, log), 0)
+  ASSERT_EQ(run_moldfill_logged(
+                {"run", case_file.string(), "-o", dir.string(), "--set", "time.end=0.4", "--quiet"}, log),
+            0)
       << read_text(log);
   // a value the user sets is still compared
-  EXPECT_EQ(run_binary({"run", case_file.string(), "--restart", dir.string(), "--set", "time.end=0.6",
-                        "--set", "particles.injection.until=0.5"},
-                       log),
+  EXPECT_EQ(run_moldfill_logged({"run", case_file.string(), "--restart", dir.string(), "--set",
+                                 "time.end=0.6", "--set", "particles.injection.until=0.5"},
+                                log),
             1);
   EXPECT_NE(read_text(log).find("particles.injection.until is 0.4 in the checkpoint, 0.5 now"),
             std::string::npos)
       << read_text(log);
   ASSERT_EQ(
-      run_binary({"run", case_file.string(), "--restart", dir.string(), "--set", "time.end=0.6", "--quiet"},
-                 log),
+      run_moldfill_logged(
+          {"run", case_file.string(), "--restart", dir.string(), "--set", "time.end=0.6", "--quiet"}, log),
       0)
       << read_text(log);
   expect_same_run_files(reference_, dir);
