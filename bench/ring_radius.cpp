@@ -116,8 +116,8 @@ int main(int argc, char** argv) {
                 as == "d" ? std::nullopt : std::optional<double>(std::stod(as));
             const Torque t = solve(n, std::stoi(ms), 0.5 + off[k][0] * h, 0.5 + off[k][1] * h, alpha, tow);
             std::printf("%g %d %zu %.4f %.4f %s %.10g %.4f %.6f %d\n", ratio, t.m, k, off[k][0], off[k][1],
-                        as.c_str(), t.torque, 100 * (t.torque - ref) / ref, tow ? 0.0 : std::sqrt(t.torque / ref),
-                        t.active);
+                        as.c_str(), t.torque, 100 * (t.torque - ref) / ref,
+                        tow ? 0.0 : std::sqrt(t.torque / ref), t.active);
             std::fflush(stdout);
           }
     }
