@@ -65,9 +65,12 @@ DgAdvection::DgAdvection(const mesh::Grid& grid, Form form)
       edge_v_(grid.n_elements()),
       form_(form) {
   constexpr double B[2][2] = {{2, -1}, {-1, 2}};
-  const double c = 4 / (grid.hx() * grid.hy());
-  for (int k1 = 0; k1 < 4; ++k1)
-    for (int l = 0; l < 4; ++l) Minv_[4 * k1 + l] = c * B[k1 % 2][l % 2] * B[k1 / 2][l / 2];
+  Minv_.resize(grid.n_row_kinds());
+  for (int j = 0; j < grid.n_row_kinds(); ++j) {  // kind j is row j
+    const double c = 4 / (grid.hx() * grid.hy(j));
+    for (int k1 = 0; k1 < 4; ++k1)
+      for (int l = 0; l < 4; ++l) Minv_[j][4 * k1 + l] = c * B[k1 % 2][l % 2] * B[k1 / 2][l / 2];
+  }
 
   const int nx = grid.nx(), ny = grid.ny();
   const bool per = grid.periodic_x();
@@ -106,20 +109,24 @@ DgAdvection::DgAdvection(const mesh::Grid& grid, Form form)
 
 void DgAdvection::set_velocity(std::span<const double> velocity) {
   const auto& T = tables();
-  const double hx = grid_.hx(), hy = grid_.hy(), J = 0.25 * hx * hy;
+  const double hx = grid_.hx();
   if (velocity.size() != 2 * static_cast<size_t>(grid_.n_q2_nodes()))
     throw std::invalid_argument("transport: velocity has " + std::to_string(velocity.size()) +
                                 " values, the grid needs " + std::to_string(2 * grid_.n_q2_nodes()));
   const auto U = velocity;
   double rate = 0;
-  auto track = [&](double u, double v) { rate = std::max(rate, std::abs(u) / hx + std::abs(v) / hy); };
+  // hy: the row's height (on a horizontal edge between rows, the smaller of the two)
+  auto track = [&](double u, double v, double hy) {
+    rate = std::max(rate, std::abs(u) / hx + std::abs(v) / hy);
+  };
 
   // Volume: V[k][l] = Σ_q ω_q J f_l (u ∂x w_k + v ∂y w_k) at the 3×3 points; with
   // Form::mean_conservative also + Σ_q ω_q J (w_k − 1/4) f_l ∇·u (w̄_k = 1/4 for every Q1 node).
   // The extra integrand has degree 1+1+1 = 3 in each direction: 3-point Gauss is exact.
-  const double cx = 2 / hx, cy = 2 / hy;
   const bool advective = form_ == Form::mean_conservative;
   for (int e = 0; e < grid_.n_elements(); ++e) {
+    const double hy = grid_.hy(grid_.element_j(e)), J = 0.25 * hx * hy;
+    const double cx = 2 / hx, cy = 2 / hy;
     const auto nodes = grid_.element_q2_nodes(e);
     double ua[9], va[9], V[16] = {};
     for (int a = 0; a < 9; ++a) {
@@ -132,7 +139,7 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
         u += T.q2_vol[q][a] * ua[a];
         v += T.q2_vol[q][a] * va[a];
       }
-      track(u, v);
+      track(u, v, hy);
       const double wq = T.w[q % n_g] * T.w[q / n_g] * J;
       double div = 0;
       if (advective)
@@ -153,6 +160,8 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
     const int e = E.m >= 0 ? E.m : E.p;
     const int local = (E.vertical ? 0 : 1) + (E.m >= 0 ? 0 : 2);
     const auto nodes = grid_.element_q2_nodes(e);
+    const double hy = grid_.hy(grid_.element_j(e));
+    const double hy_track = E.m >= 0 && E.p >= 0 ? std::min(hy, grid_.hy(grid_.element_j(E.p))) : hy;
     const double len = E.vertical ? hy : hx;
     BoundaryEdge* B = E.boundary >= 0 ? &boundary_[E.boundary] : nullptr;
     // Position of the edge start along its side's coordinate.
@@ -166,7 +175,7 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
         u += T.q2_edge[local][q][a] * U[2 * nodes[a]];
         v += T.q2_edge[local][q][a] * U[2 * nodes[a] + 1];
       }
-      track(u, v);
+      track(u, v, hy_track);
       const double un = E.vertical ? u : v, wq = 0.5 * len * T.w[q];
       auto& edge_max = E.vertical ? edge_u_ : edge_v_;
       for (const int side_el : {E.m, E.p})
@@ -187,7 +196,7 @@ void DgAdvection::set_velocity(std::span<const double> velocity) {
   cfl_rate_ = rate;
   bound_rate_ = 0;
   for (int e = 0; e < grid_.n_elements(); ++e)
-    bound_rate_ = std::max(bound_rate_, edge_u_[e] / hx + edge_v_[e] / hy);
+    bound_rate_ = std::max(bound_rate_, edge_u_[e] / hx + edge_v_[e] / grid_.hy(grid_.element_j(e)));
   ++velocity_version_;
 }
 
@@ -261,8 +270,9 @@ void DgAdvection::rhs(std::span<const double> field, const InflowFlux& inflow, s
   for (int e = 0; e < n_el; ++e) {
     double* r = &L[4 * e];
     const double r0 = r[0], r1 = r[1], r2 = r[2], r3 = r[3];
+    const auto& Minv = Minv_[grid_.row_kind(grid_.element_j(e))];
     for (int k1 = 0; k1 < 4; ++k1)
-      r[k1] = Minv_[4 * k1] * r0 + Minv_[4 * k1 + 1] * r1 + Minv_[4 * k1 + 2] * r2 + Minv_[4 * k1 + 3] * r3;
+      r[k1] = Minv[4 * k1] * r0 + Minv[4 * k1 + 1] * r1 + Minv[4 * k1 + 2] * r2 + Minv[4 * k1 + 3] * r3;
   }
 }
 

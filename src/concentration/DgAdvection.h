@@ -20,8 +20,8 @@
 // Since u is frozen, L(f) = M⁻¹ r(f) is affine in f: set_velocity() builds, once per step, the 4×4
 // volume matrix of each element and the 2×2 upwind matrices of each edge, shared by every field;
 // inflow_flux() turns one field's inflow values into the constant part (an InflowFlux), and the
-// three RK stages then apply both. The element mass matrix is the same on the regular grid and
-// inverted in closed form:
+// three RK stages then apply both. The element mass matrix is the same on every element of a row
+// (hy the row's height on graded rows) and inverted in closed form:
 // M = (hx hy/36) A⊗A with A = [[2,1],[1,2]]  ⇒  M⁻¹ = 4/(hx hy) B⊗B with B = [[2,−1],[−1,2]].
 #pragma once
 
@@ -96,12 +96,13 @@ class DgAdvection {
   void rhs(std::span<const double> f, const InflowFlux& inflow, std::span<double> L,
            SideFluxes* flux = nullptr) const;
 
-  /// max over the quadrature points of |u|/hx + |v|/hy.
+  /// max over the quadrature points of |u|/hx + |v|/hy (hy of the point's row; on a horizontal edge
+  /// the smaller of its two rows).
   double cfl_rate() const { return cfl_rate_; }
   /// C / (3 cfl_rate) with C = cfl_factor (infinite for u = 0).
   double stable_dt() const;
   /// max over the elements K of max|u| on K's vertical edges / hx + max|v| on its horizontal edges
-  /// / hy, at the edge quadrature points (the points the fluxes use).
+  /// / hy (K's row height), at the edge quadrature points (the points the fluxes use).
   double bound_rate() const { return bound_rate_; }
   /// 1 / (2 bound_rate): the forward-Euler (RK stage) step under which the cell means of the next
   /// stage are convex combinations of traces and inflow values (docs/limiter.md §2), infinite for
@@ -134,8 +135,8 @@ class DgAdvection {
     double w[n_edge_points][2] = {};
   };
   mesh::Grid grid_;
-  std::array<double, 16> Minv_{};
-  std::vector<std::array<double, 16>> V_;  // ∫_K f_l u·∇w_k, V[4k + l]
+  std::vector<std::array<double, 16>> Minv_;  // per row kind (mesh::Grid::row_kind)
+  std::vector<std::array<double, 16>> V_;     // ∫_K f_l u·∇w_k, V[4k + l]
   std::vector<Edge> edges_;
   std::vector<BoundaryEdge> boundary_;
   double cfl_rate_ = 0, bound_rate_ = 0;

@@ -72,9 +72,20 @@ std::vector<double> project_initial_fill(const mesh::Grid& grid, double fill_len
 }
 
 double fluid_volume(const mesh::Grid& grid, std::span<const double> phi) {
-  double sum = 0;
-  for (const double f : phi) sum += f;
-  return 0.25 * grid.hx() * grid.hy() * sum;  // ∫_K Q1 = |K| × mean of the 4 nodal values
+  // ∫_K Q1 = |K| × mean of the 4 nodal values
+  if (!grid.graded()) {
+    double sum = 0;
+    for (const double f : phi) sum += f;
+    return 0.25 * grid.hx() * grid.hy(0) * sum;
+  }
+  const std::size_t per_row = 4 * static_cast<std::size_t>(grid.nx());
+  double volume = 0;
+  for (int j = 0; j < grid.ny(); ++j) {
+    double sum = 0;
+    for (std::size_t k = j * per_row; k < (j + 1) * per_row; ++k) sum += phi[k];
+    volume += 0.25 * grid.element_area(j) * sum;
+  }
+  return volume;
 }
 
 std::pair<double, double> phi_range(std::span<const double> phi) {

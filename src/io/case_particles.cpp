@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "io/case_schema.h"
+#include "mesh/Grid.h"
 #include "particles/ParticleSet.h"
 #include "particles/geometry.h"
 #include "particles/retraction.h"
@@ -297,8 +298,9 @@ const Key<Case> kParticleKeys[] = {
      .comment =
          [](const Case& c) {
            const double hx = c.length / c.nx, R = c.particles.radius;
-           const int m = c.particles.collocation_points.value_or(
-               particles::default_collocation_points(R, hx, c.height / c.ny));
+           const double hy = mesh::Grid(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell).hy_max();
+           const int m =
+               c.particles.collocation_points.value_or(particles::default_collocation_points(R, hx, hy));
            return fmt::format(
                "collocation_retraction: default, alpha(R / h_x, M) as measured (docs/decisions.md): {} "
                "for R = {}, M = {}",

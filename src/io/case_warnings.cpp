@@ -15,7 +15,9 @@ namespace moldfill::io {
 
 std::vector<std::string> case_warnings(const sim::Case& c) {
   std::vector<std::string> w;
-  const double hx = c.length / c.nx, hy = c.height / c.ny, he = std::min(hx, hy);
+  // graded rows: the ring's resolution is that of the core rows (the largest), not the wall row's
+  const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell);
+  const double hx = g.hx(), he = std::min(hx, g.hy_max());
   const auto& p = c.particles;
   std::vector<double> radii;
   if (p.injection || p.random) radii.push_back(p.radius);
@@ -42,7 +44,6 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
   for (double R : radii) {
     const int m = p.collocation_points.value_or(0);
     if (m <= 0) break;
-    const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x);
     const double inset = particles::collocation_inset(p.collocation_retraction, R, hx, m);
     if (const int kept = stokes::points_kept_alone(g, particles::Circle{R}, m, inset);
         kept >= 0 && kept < m) {

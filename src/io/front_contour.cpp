@@ -4,8 +4,12 @@
 
 namespace moldfill::io {
 
-std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, int n_rows, double dx, double dy,
-                                   double level) {
+namespace {
+
+/// Marching squares; row J spans [row_y(J), row_y(J) + row_h(J)].
+template <class RowY, class RowH>
+std::vector<Segment> contour(const std::vector<double>& f, int n_cols, int n_rows, double dx, RowY row_y,
+                             RowH row_h, double level) {
   std::vector<Segment> r;
   if (n_cols < 2 || n_rows < 2 || f.size() < static_cast<std::size_t>(n_cols) * n_rows) return r;
   for (int J = 0; J + 1 < n_rows; ++J)
@@ -15,7 +19,7 @@ std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, int
                            f[I + n_cols * (J + 1)]};
       const int code = (c[0] >= level) | (c[1] >= level) << 1 | (c[2] >= level) << 2 | (c[3] >= level) << 3;
       if (code == 0 || code == 15) continue;
-      const double x0 = I * dx, y0 = J * dy;
+      const double x0 = I * dx, y0 = row_y(J), dy = row_h(J);
       // the crossing on edge k (edge k joins corner k and corner k+1)
       auto crossing = [&](int k) -> std::array<double, 2> {
         static constexpr double cx[4] = {0, 1, 1, 0}, cy[4] = {0, 0, 1, 1};
@@ -44,6 +48,21 @@ std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, int
       }
     }
   return r;
+}
+
+}  // namespace
+
+std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, int n_rows, double dx, double dy,
+                                   double level) {
+  return contour(
+      f, n_cols, n_rows, dx, [dy](int J) { return J * dy; }, [dy](int) { return dy; }, level);
+}
+
+std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, double dx,
+                                   const std::vector<double>& ys, double level) {
+  return contour(
+      f, n_cols, static_cast<int>(ys.size()), dx, [&ys](int J) { return ys[J]; },
+      [&ys](int J) { return ys[J + 1] - ys[J]; }, level);
 }
 
 }  // namespace moldfill::io

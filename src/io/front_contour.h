@@ -14,5 +14,8 @@ struct Segment {
 /// spacing dx, dy) by marching squares; saddles resolved by the cell mean.
 std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, int n_rows, double dx, double dy,
                                    double level = 0.5);
+/// The same on a lattice of rows at ys (n_rows increasing values: graded rows).
+std::vector<Segment> level_contour(const std::vector<double>& f, int n_cols, double dx,
+                                   const std::vector<double>& ys, double level = 0.5);
 
 }  // namespace moldfill::io

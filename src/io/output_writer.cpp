@@ -239,9 +239,13 @@ void OutputWriter::write_particles_and_figure_data(const sim::State& s) {
     if (append_) drop_csv_rows_from(path, 0, s.t - 1e-9 * std::max(1.0, std::abs(s.t)));
     contours_csv_.emplace(path, std::vector<std::string>{"t", "x0", "y0", "x1", "y1"}, append_);
   }
-  if (!f.phi.empty())
-    for (const auto& sg : level_contour(f.phi, f.n_cols, f.n_rows, 0.5 * grid_.hx(), 0.5 * grid_.hy()))
+  if (!f.phi.empty()) {
+    const std::vector<double> ys(grid_.q2_row_ys().begin(), grid_.q2_row_ys().end());
+    for (const auto& sg : grid_.graded()
+                              ? level_contour(f.phi, f.n_cols, 0.5 * grid_.hx(), ys)
+                              : level_contour(f.phi, f.n_cols, f.n_rows, 0.5 * grid_.hx(), 0.5 * grid_.hy(0)))
       contours_csv_->row({s.t, sg.x0, sg.y0, sg.x1, sg.y1});
+  }
   contours_csv_->flush();
   if (!case_.output.figures) return;  // last_state.bin is the figures' data only
   const double U = case_.filling ? case_.filling->inlet_velocity : 0.0;

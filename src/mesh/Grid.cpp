@@ -2,11 +2,61 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace moldfill::mesh {
 
-Grid::Grid(int nx, int ny, double length, double height, bool periodic_x)
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+/// Σ_{j<ny} r^min(j, ny−1−j), summed from the walls inward (the small terms first).
+double row_sum(int ny, double r) {
+  double s = 0, p = 1;
+  for (int k = 0; k < ny / 2; ++k, p *= r) s += 2 * p;
+  if (ny % 2 == 1) s += p;
+  return s;
+}
+
+bool uniform_rows(int ny, double height, double wall_cell) {
+  return std::abs(wall_cell * ny - height) <= 1e-12 * height;
+}
+
+}  // namespace
+
+double graded_ratio(int ny, double height, double wall_cell) {
+  if (!(wall_cell > 0) || !std::isfinite(wall_cell))
+    throw std::invalid_argument("grid: the wall cell must be > 0, got " + num(wall_cell));
+  if (uniform_rows(ny, height, wall_cell)) return 1;
+  if (wall_cell * ny > height)
+    throw std::invalid_argument(
+        "grid: the wall cell " + num(wall_cell) + " times ny = " + std::to_string(ny) +
+        " exceeds the height " + num(height) +
+        ": graded rows are finer at the walls, wall_cell <= height/ny = " + num(height / ny));
+  if (ny <= 2)
+    throw std::invalid_argument("grid: " + std::to_string(ny) +
+                                " row(s) cannot be graded (no row between the wall rows): wall_cell must "
+                                "be height/ny = " +
+                                num(height / ny) + " or ny >= 3");
+  // Σ grows strictly with r from ny (r = 1) past H/h₀ at r_hi, where the largest term alone is H/h₀.
+  const double target = height / wall_cell;
+  const int e_max = (ny - 1) / 2;
+  double lo = 1, hi = std::pow(target, 1.0 / e_max);
+  while (row_sum(ny, hi) < target) hi *= 2;  // (only round-off can make r_hi short)
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (row_sum(ny, mid) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Grid::Grid(int nx, int ny, double length, double height, bool periodic_x, std::optional<double> wall_cell)
     : nx_(nx), ny_(ny), length_(length), height_(height), periodic_x_(periodic_x) {
   if (nx < 1 || ny < 1)
     throw std::invalid_argument("grid: nx and ny must be >= 1, got " + std::to_string(nx) + " x " +
@@ -14,7 +64,36 @@ Grid::Grid(int nx, int ny, double length, double height, bool periodic_x)
   if (!(length > 0) || !(height > 0)) throw std::invalid_argument("grid: length and height must be > 0");
   if (periodic_x && nx < 2) throw std::invalid_argument("grid: periodic_x needs nx >= 2");
   hx_ = length / nx;
-  hy_ = height / ny;
+  edge_.resize(ny + 1);
+  row_h_.resize(ny);
+  node_y_.resize(2 * ny + 1);
+  if (wall_cell) ratio_ = graded_ratio(ny, height, *wall_cell);
+  graded_ = ratio_ != 1;
+  if (!graded_) {
+    hy_ = height / ny;
+    for (int J = 0; J <= 2 * ny; ++J) node_y_[J] = 0.5 * J * hy_;
+    for (int j = 0; j <= ny; ++j) edge_[j] = node_y_[2 * j];
+    std::fill(row_h_.begin(), row_h_.end(), hy_);
+    hy_min_ = hy_max_ = hy_;
+    return;
+  }
+  // the lower half from the wall, the upper half its mirror image (exactly symmetric); with ny even
+  // the centre edge is H/2, with ny odd the centre row spans the rest
+  wall_cell_ = *wall_cell;
+  const int m = ny / 2;
+  edge_[0] = 0;
+  for (int k = 0; k < m; ++k) edge_[k + 1] = edge_[k] + wall_cell_ * std::pow(ratio_, k);
+  if (ny % 2 == 0) edge_[m] = 0.5 * height;
+  for (int k = 0; k <= m; ++k) edge_[ny - k] = height - edge_[k];
+  for (int j = 0; j < ny; ++j) {
+    row_h_[j] = edge_[j + 1] - edge_[j];
+    if (!(row_h_[j] > 0)) throw std::logic_error("grid: graded rows are not increasing");
+    node_y_[2 * j] = edge_[j];
+    node_y_[2 * j + 1] = 0.5 * (edge_[j] + edge_[j + 1]);
+  }
+  node_y_[2 * ny] = height;
+  hy_min_ = *std::min_element(row_h_.begin(), row_h_.end());
+  hy_max_ = *std::max_element(row_h_.begin(), row_h_.end());
 }
 
 std::array<int, 9> Grid::element_q2_nodes(int e) const {
@@ -40,20 +119,53 @@ bool Grid::contains(double x, double y) const {
   return x >= -tx && x <= length_ + tx;
 }
 
+int Grid::row_estimate(double y) const {
+  if (!graded_) return std::clamp(static_cast<int>(std::floor(y / hy_)), 0, ny_ - 1);
+  // the wall distance d = min(y, H − y) lies k rows in where h₀ (r^k − 1)/(r − 1) = d:
+  // k = log(1 + d (r − 1)/h₀) / log r (log1p keeps r → 1 accurate)
+  const bool lower = y <= 0.5 * height_;
+  const double d = std::max(0.0, lower ? y : height_ - y), q = ratio_ - 1;
+  const double k = std::log1p(d * q / wall_cell_) / std::log1p(q);
+  const int kf = static_cast<int>(std::min(std::floor(k), static_cast<double>(ny_)));
+  return std::clamp(lower ? kf : ny_ - 1 - kf, 0, ny_ - 1);
+}
+
+int Grid::row_of(double y) const {
+  int j = row_estimate(y);
+  if (!graded_) return j;
+  // the stored edges decide: y on an interior edge belongs to the row above it
+  while (j > 0 && y < edge_[j]) --j;
+  while (j < ny_ - 1 && y >= edge_[j + 1]) ++j;
+  return j;
+}
+
+int Grid::row_floor(double y) const {
+  if (!graded_) return static_cast<int>(std::floor(y / hy_));
+  if (y < 0) return -1;
+  if (y >= height_) return ny_;
+  return row_of(y);
+}
+
 Location Grid::locate(double x, double y) const {
   if (!contains(x, y))
     throw std::out_of_range("point (" + std::to_string(x) + ", " + std::to_string(y) +
                             ") is outside the domain");
   x = wrap_x(x);
-  const double sx = x / hx_, sy = y / hy_;
-  int i = static_cast<int>(std::floor(sx)), j = static_cast<int>(std::floor(sy));
+  const double sx = x / hx_;
+  int i = static_cast<int>(std::floor(sx));
   i = std::clamp(i, 0, nx_ - 1);
-  j = std::clamp(j, 0, ny_ - 1);
   Location loc;
   loc.i = i;
-  loc.j = j;
   loc.xi = 2 * (sx - i) - 1;
-  loc.eta = 2 * (sy - j) - 1;
+  if (!graded_) {
+    const double sy = y / hy_;
+    const int j = std::clamp(static_cast<int>(std::floor(sy)), 0, ny_ - 1);
+    loc.j = j;
+    loc.eta = 2 * (sy - j) - 1;
+    return loc;
+  }
+  loc.j = row_of(y);
+  loc.eta = 2 * (y - edge_[loc.j]) / row_h_[loc.j] - 1;
   return loc;
 }
 

@@ -40,7 +40,8 @@ struct ParticleSet {
 inline double x_period(const mesh::Grid& grid) { return grid.periodic_x() ? grid.length() : 0.0; }
 
 /// Default number of collocation points: M = ⌈8 R / h_e⌉ (about one per element crossed), h_e the
-/// smaller element side, at least 4.
+/// smaller element side, at least 4. On graded rows hy is the largest row (so h_e = h_x unless every
+/// row is finer than h_x), not the wall row.
 int default_collocation_points(double radius, double hx, double hy);
 
 /// X^{n+1} = X^n + Δt (3/2 U^n − 1/2 U^{n−1}) (AB2), forward Euler on a particle's first step;

@@ -112,6 +112,9 @@ struct Case {
   double length = 1, height = 1;
   bool periodic_x = false;
   int nx = 10, ny = 10;
+  /// mesh.wall_cell: the first row's height at both walls, rows graded toward the centre line
+  /// (docs/method.md "Graded rows"); absent: uniform rows.
+  std::optional<double> wall_cell;
   rheology::FluidModel fluid = rheology::Newtonian{1.0};
   double air_viscosity = 1e-3;
   std::array<double, 2> body_force{0, 0};

@@ -42,7 +42,9 @@ linalg::Backend backend_of(const Case& c) {
 }  // namespace
 
 Simulation::Simulation(const Case& c)
-    : case_(c), grid_(c.nx, c.ny, c.length, c.height, c.periodic_x), stokes_(grid_, backend_of(c)) {
+    : case_(c),
+      grid_(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell),
+      stokes_(grid_, backend_of(c)) {
   const double dt = c.time.dt;
   if (!(dt > 0)) throw std::invalid_argument(fmt::format("time.dt: must be positive, got {}", dt));
   n_steps_ = c.time.end > 0 ? steps_of("time.end", c.time.end, dt) : 0;
@@ -85,7 +87,7 @@ Simulation::Simulation(const Case& c, State restored) : Simulation(c) {
 namespace {
 int collocation_points(const Case& c, const mesh::Grid& g, double radius) {
   return c.particles.collocation_points.value_or(
-      particles::default_collocation_points(radius, g.hx(), g.hy()));
+      particles::default_collocation_points(radius, g.hx(), g.hy_max()));  // graded: h_x (docs/decisions.md)
 }
 }  // namespace
 

@@ -79,7 +79,11 @@ std::vector<int> dissection(const DofLayout& dofs, const RigidRings* rr, TopSpli
       order.push_back(n_u + 3 * e + 1), order.push_back(n_u + 3 * e + 2);
       return inside;
     }
-    const bool cut_x = (i1 - i0) * grid.hx() >= (j1 - j0) * grid.hy() && i1 - i0 > 1 ? true : j1 - j0 == 1;
+    // the longer side is cut (by length on uniform rows; on graded rows by the element count, the
+    // separator's size: thin wall rows would otherwise always be cut across)
+    const bool longer_x =
+        grid.graded() ? i1 - i0 >= j1 - j0 : (i1 - i0) * grid.hx() >= (j1 - j0) * grid.hy(0);
+    const bool cut_x = longer_x && i1 - i0 > 1 ? true : j1 - j0 == 1;
     const int k = cut_x ? (i0 + i1) / 2 : (j0 + j1) / 2;
     std::vector<Box> lo, hi, here;
     for (const Box& b : inside) {

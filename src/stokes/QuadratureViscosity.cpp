@@ -23,15 +23,22 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
   const double eta_const = newtonian ? rheology::fluid_viscosity(fluid, 0.0) : 0.0;
   // the shape-function gradients at the quadrature points, scaled as evaluate() does (same
   // arithmetic, so the same γ̇ to the bit, without evaluate()'s shape functions per point)
-  std::array<std::array<double, 9>, n_quad> GX{}, GY{};
-  const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
-  for (int q = 0; q < n_quad; ++q) {
-    std::array<double, 9> gx{}, gy{};
-    fe::Q2::gradients(quad.xi[q], quad.eta[q], gx, gy);
-    for (int a = 0; a < 9; ++a) GX[q][a] = jx * gx[a], GY[q][a] = jy * gy[a];
+  // (per row kind: graded rows differ in jy)
+  using Table = std::array<std::array<double, 9>, n_quad>;
+  std::vector<Table> GXr(grid.n_row_kinds()), GYr(grid.n_row_kinds());
+  for (int j = 0; j < grid.ny(); ++j) {
+    const double jx = 2 / grid.hx(), jy = 2 / grid.hy(j);
+    Table &GX = GXr[grid.row_kind(j)], &GY = GYr[grid.row_kind(j)];
+    for (int q = 0; q < n_quad; ++q) {
+      std::array<double, 9> gx{}, gy{};
+      fe::Q2::gradients(quad.xi[q], quad.eta[q], gx, gy);
+      for (int a = 0; a < 9; ++a) GX[q][a] = jx * gx[a], GY[q][a] = jy * gy[a];
+    }
   }
   auto elements = [&](int e0, int e1) {
     for (int e = e0; e < e1; ++e) {
+      const int kind = grid.row_kind(grid.element_j(e));
+      const Table &GX = GXr[kind], &GY = GYr[kind];
       std::array<double, 9> ua{}, va{};
       if (!newtonian && have_u) {
         const auto nodes = grid.element_q2_nodes(e);

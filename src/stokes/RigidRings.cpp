@@ -16,12 +16,16 @@ namespace moldfill::stokes {
 
 namespace {
 
-/// The three P1disc divergence rows of one element, ∫ psi_q ∂N_a/∂x and ∫ psi_q ∂N_a/∂y, over
-/// the local dofs 2a (x) and 2a + 1 (y). The same for every element of the uniform grid.
-std::array<std::array<double, 18>, 3> element_div_rows(const mesh::Grid& grid) {
-  std::array<std::array<double, 18>, 3> rows{};
+using DivRows = std::array<std::array<double, 18>, 3>;
+/// Per row kind (mesh::Grid::row_kind), the divergence rows of an element of that row.
+using DivTable = std::vector<DivRows>;
+
+/// The three P1disc divergence rows of one element of row j, ∫ psi_q ∂N_a/∂x and ∫ psi_q ∂N_a/∂y,
+/// over the local dofs 2a (x) and 2a + 1 (y). The same for every element of a row.
+DivRows element_div_rows(const mesh::Grid& grid, int j) {
+  DivRows rows{};
   const auto rule = fe::gauss_square(3);
-  const double hx = grid.hx(), hy = grid.hy();
+  const double hx = grid.hx(), hy = grid.hy(j);
   for (int q = 0; q < rule.size(); ++q) {
     std::array<double, 9> gx{}, gy{};
     fe::Q2::gradients(rule.xi[q], rule.eta[q], gx, gy);
@@ -34,6 +38,12 @@ std::array<std::array<double, 18>, 3> element_div_rows(const mesh::Grid& grid) {
       }
   }
   return rows;
+}
+
+DivTable element_div_table(const mesh::Grid& grid) {
+  DivTable t(grid.n_row_kinds());
+  for (int j = 0; j < grid.n_row_kinds(); ++j) t[j] = element_div_rows(grid, j);  // kind j is row j
+  return t;
 }
 
 int find_root(std::vector<int>& parent, int i) {
@@ -84,7 +94,7 @@ Eigen::MatrixXd near_null_space(const Eigen::SparseMatrix<double>& G, double bel
 /// number of points dropped.
 int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
                         const std::vector<int>& cluster_points, const std::vector<int>& elements,
-                        const std::array<std::array<double, 18>, 3>& div, double tol) {
+                        const DivTable& div_table, double tol) {
   using Row = std::vector<std::pair<int, double>>;  // (column, value), normalised
   std::unordered_map<int, int> col;                 // free global velocity dof -> column
   for (int e : elements)
@@ -101,6 +111,7 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
   std::vector<Row> div_rows;  // fixed for the cluster
   for (int e : elements) {
     const auto nodes = grid.element_q2_nodes(e);
+    const DivRows& div = div_table[grid.row_kind(grid.element_j(e))];
     for (int r = 0; r < 3; ++r) {
       Row row;
       for (int a = 0; a < 9; ++a)
@@ -241,11 +252,11 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
     const double cx = p.x - p.rx, cy = p.y - p.ry;
     const int i0 = static_cast<int>(std::floor((cx - e[0]) / grid.hx())),
               i1 = static_cast<int>(std::floor((cx + e[0]) / grid.hx()));
-    const int j0 = static_cast<int>(std::floor((cy - e[1]) / grid.hy())),
-              j1 = static_cast<int>(std::floor((cy + e[1]) / grid.hy()));
+    const int j0 = std::max(0, grid.row_floor(cy - e[1])),
+              j1 = std::min(grid.ny() - 1, grid.row_floor(cy + e[1]));
     for (int i = i0; i <= i1; ++i)
       for (int j = j0; j <= j1; ++j)
-        if (shape.contains((i + 0.5) * grid.hx() - cx, (j + 0.5) * grid.hy() - cy)) add(i, j);
+        if (shape.contains((i + 0.5) * grid.hx() - cx, grid.q2_row_y(2 * j + 1) - cy)) add(i, j);
   }
   std::sort(el.begin(), el.end());
   el.erase(std::unique(el.begin(), el.end()), el.end());
@@ -254,15 +265,15 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
 
 /// The fewest points the cluster rule (with tolerance tol) keeps of a ring of this shape with these
 /// point offsets lying alone in the grid's interior, over a 12 × 12 lattice of centres in one
-/// element; -1 when such a ring does not fit in the grid. With first_drop, stops at the first centre
-/// where a point goes.
+/// element of the middle column and row j; -1 when such a ring does not fit in the grid. With
+/// first_drop, stops at the first centre where a point goes.
 int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, double inset,
-                      std::span<const std::array<double, 2>> offsets,
-                      const std::array<std::array<double, 18>, 3>& div, double tol, bool first_drop) {
+                      std::span<const std::array<double, 2>> offsets, const DivTable& div, double tol,
+                      bool first_drop, int j) {
   const int m = static_cast<int>(offsets.size());
   int fewest = m;
   const std::vector<char> fixed(2 * static_cast<std::size_t>(grid.n_q2_nodes()), 0);
-  const double x0 = grid.hx() * (grid.nx() / 2), y0 = grid.hy() * (grid.ny() / 2);
+  const double x0 = grid.hx() * (grid.nx() / 2), y0 = grid.y_edge(j), hy = grid.hy(j);
   for (int a = 0; a < 12; ++a)
     for (int b = 0; b < 12; ++b) {
       RigidRings one;
@@ -275,7 +286,7 @@ int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, do
         RingPoint pt;
         pt.rx = offsets[k][0], pt.ry = offsets[k][1];
         pt.x = x0 + (a + 0.5) / 12 * grid.hx() + pt.rx;
-        pt.y = y0 + (b + 0.5) / 12 * grid.hy() + pt.ry;
+        pt.y = y0 + (b + 0.5) / 12 * hy + pt.ry;
         if (!grid.contains(pt.x, pt.y) || (grid.periodic_x() && (pt.x < 0 || pt.x > grid.length())))
           return -1;
         one.points.push_back(pt);
@@ -294,24 +305,35 @@ int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, do
 /// centre (the element set jumps when a point crosses a grid line), but for 16 points on R = h it
 /// measures ≥ 0.075 over 200 random centres against the tolerance 0.01. Memoised per grid spacing
 /// and ring shape, so the rule costs nothing for isolated rings (measured 0.3 s per step for 450
-/// rings when each was tested).
+/// rings when each was tested). On graded rows the answer depends on the rows around the ring: the
+/// lattice lies in the row of the ring's centre, memoised per the heights of the rows it can reach.
 bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, const Ring& ring,
-                                 const std::array<std::array<double, 18>, 3>& div) {
+                                 const DivTable& div) {
   struct Key {
-    double hx, hy;
+    double hx;
+    std::vector<double> rows;  // uniform: {h_y}; graded: the heights of the rows within reach
     particles::Circle shape;
     double inset;
     std::vector<std::array<double, 2>> offsets;
     bool operator==(const Key&) const = default;
   };
   static std::vector<std::pair<Key, bool>> memo;
-  Key key{grid.hx(), grid.hy(), ring.shape, ring.inset, {}};
+  int j = grid.ny() / 2;
+  Key key{grid.hx(), {grid.hy(0)}, ring.shape, ring.inset, {}};
+  if (grid.graded()) {
+    const RingPoint& p = rr.points[ring.first_point];
+    j = grid.row_of(p.y - p.ry);
+    const double reach = ring.shape.half_extent()[1] + grid.hy_max();
+    const int j0 = grid.row_floor(grid.y_edge(j) - reach), j1 = grid.row_floor(grid.y_edge(j + 1) + reach);
+    key.rows.clear();
+    for (int k = j0; k <= j1; ++k) key.rows.push_back(k >= 0 && k < grid.ny() ? grid.hy(k) : -1.0);
+  }
   for (int k = 0; k < ring.n_points; ++k)
     key.offsets.push_back({rr.points[ring.first_point + k].rx, rr.points[ring.first_point + k].ry});
   for (const auto& m : memo)
     if (m.first == key) return m.second;
   const bool safe = fewest_kept_alone(grid, ring.shape, ring.inset, key.offsets, div,
-                                      3 * cluster_rank_tolerance, true) == ring.n_points;
+                                      3 * cluster_rank_tolerance, true, j) == ring.n_points;
   memo.emplace_back(std::move(key), safe);
   return safe;
 }
@@ -417,7 +439,7 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
     if (!ring_points[i].empty()) ++cluster_size[find_root(parent, i)];
   for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
     if (rr.points[k].active) cluster_points[find_root(parent, rr.points[k].particle)].push_back(k);
-  const auto div = element_div_rows(grid);
+  const auto div = element_div_table(grid);
   for (auto& entry : cluster_points) {
     const auto elements =
         cluster_size[entry.first] == 1 ? ring_elements[entry.first] : elements_of(grid, rr, entry.second);
@@ -437,8 +459,16 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
 int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points, double inset) {
   std::vector<std::array<double, 2>> offsets;
   for (int k = 0; k < n_points; ++k) offsets.push_back(shape.boundary_point(n_points, k, inset));
-  return fewest_kept_alone(grid, shape, inset, offsets, element_div_rows(grid), cluster_rank_tolerance,
-                           false);
+  const auto div = element_div_table(grid);
+  if (!grid.graded())
+    return fewest_kept_alone(grid, shape, inset, offsets, div, cluster_rank_tolerance, false, grid.ny() / 2);
+  // graded: the fewest over the rows of the lower half (the upper half mirrors it) where the ring fits
+  int fewest = -1;
+  for (int j = 0; j <= (grid.ny() - 1) / 2; ++j) {
+    const int kept = fewest_kept_alone(grid, shape, inset, offsets, div, cluster_rank_tolerance, false, j);
+    if (kept >= 0) fewest = fewest < 0 ? kept : std::min(fewest, kept);
+  }
+  return fewest;
 }
 
 }  // namespace moldfill::stokes

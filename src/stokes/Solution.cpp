@@ -15,7 +15,7 @@ PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, int i, int j,
   const auto N = fe::Q2::values(xi, eta);
   std::array<double, 9> gx{}, gy{};
   fe::Q2::gradients(xi, eta, gx, gy);
-  const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
+  const double jx = 2 / grid.hx(), jy = 2 / grid.hy(j);
   PointValue r;
   for (int a = 0; a < 9; ++a) {
     const double ua = s.velocity[2 * nodes[a]], va = s.velocity[2 * nodes[a] + 1];
@@ -27,7 +27,7 @@ PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, int i, int j,
     r.dvdy += jy * gy[a] * va;
   }
   if (!s.pressure.empty()) {
-    const double dx = 0.5 * xi * grid.hx(), dy = 0.5 * eta * grid.hy();
+    const double dx = 0.5 * xi * grid.hx(), dy = 0.5 * eta * grid.hy(j);
     r.p = s.pressure[3 * e] + s.pressure[3 * e + 1] * dx + s.pressure[3 * e + 2] * dy;
   }
   return r;

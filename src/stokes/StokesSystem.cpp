@@ -25,23 +25,30 @@ StokesSystem::StokesSystem(const mesh::Grid& grid, linalg::Backend backend, int 
       solver_(linalg::make_solver(backend, mumps_ordering)),
       mumps_ordering_(mumps_ordering),
       quad_(fe::gauss_square(n_quad_1d)) {
-  const double jx = 2 / grid.hx(), jy = 2 / grid.hy();
-  const double detJ = 0.25 * grid.hx() * grid.hy();
-  for (int q = 0; q < n_quad; ++q) {
-    std::array<double, 9> gx{}, gy{};
-    N_[q] = fe::Q2::values(quad_.xi[q], quad_.eta[q]);
-    fe::Q2::gradients(quad_.xi[q], quad_.eta[q], gx, gy);
-    for (int a = 0; a < 9; ++a) {
-      Nx_[q][a] = jx * gx[a];
-      Ny_[q][a] = jy * gy[a];
-    }
-    const auto psi = fe::P1disc::values(0.5 * quad_.xi[q] * grid.hx(), 0.5 * quad_.eta[q] * grid.hy());
-    const double w = quad_.w[q] * detJ;
-    for (int k = 0; k < 3; ++k)
+  for (int q = 0; q < n_quad; ++q) N_[q] = fe::Q2::values(quad_.xi[q], quad_.eta[q]);
+  rows_.resize(grid.n_row_kinds());
+  for (int j = 0; j < grid.ny(); ++j) {
+    RowKernel& R = rows_[grid.row_kind(j)];
+    if (R.detJ > 0) continue;
+    const double hy = grid.hy(j);
+    const double jx = 2 / grid.hx(), jy = 2 / hy;
+    R.detJ = 0.25 * grid.hx() * hy;
+    R.area = grid.hx() * hy;
+    for (int q = 0; q < n_quad; ++q) {
+      std::array<double, 9> gx{}, gy{};
+      fe::Q2::gradients(quad_.xi[q], quad_.eta[q], gx, gy);
       for (int a = 0; a < 9; ++a) {
-        B_[k][2 * a] -= w * psi[k] * Nx_[q][a];
-        B_[k][2 * a + 1] -= w * psi[k] * Ny_[q][a];
+        R.Nx[q][a] = jx * gx[a];
+        R.Ny[q][a] = jy * gy[a];
       }
+      const auto psi = fe::P1disc::values(0.5 * quad_.xi[q] * grid.hx(), 0.5 * quad_.eta[q] * hy);
+      const double w = quad_.w[q] * R.detJ;
+      for (int k = 0; k < 3; ++k)
+        for (int a = 0; a < 9; ++a) {
+          R.B[k][2 * a] -= w * psi[k] * R.Nx[q][a];
+          R.B[k][2 * a + 1] -= w * psi[k] * R.Ny[q][a];
+        }
+    }
   }
 }
 
@@ -95,14 +102,13 @@ void StokesSystem::assemble_fluid(std::span<const double> eta_q, const BodyForce
   std::fill(rhs_.begin(), rhs_.end(), 0.0);
 
   auto vals = A_.values();
-  const double detJ = 0.25 * grid_.hx() * grid_.hy();
-  const double area = grid_.hx() * grid_.hy();
   auto element = [&](int e) {
+    const RowKernel& R = row_kernel(e);
     std::array<double, n_local * n_local> K{};
     // 2η D(φ_a e_c) : D(φ_b e_d) summed over quadrature points
     for (int q = 0; q < n_quad; ++q) {
-      const double we = quad_.w[q] * detJ * eta_q[n_quad * e + q];
-      const auto &X = Nx_[q], &Y = Ny_[q];
+      const double we = quad_.w[q] * R.detJ * eta_q[n_quad * e + q];
+      const auto &X = R.Nx[q], &Y = R.Ny[q];
       for (int a = 0; a < 9; ++a) {
         const double xa = we * X[a], ya = we * Y[a];
         double* Kux = &K[(2 * a) * n_local];
@@ -117,14 +123,14 @@ void StokesSystem::assemble_fluid(std::span<const double> eta_q, const BodyForce
     }
     for (int k = 0; k < 3; ++k)
       for (int l = 0; l < 18; ++l) {
-        K[l * n_local + 18 + k] = B_[k][l];
-        K[(18 + k) * n_local + l] = B_[k][l];
+        K[l * n_local + 18 + k] = R.B[k][l];
+        K[(18 + k) * n_local + l] = R.B[k][l];
       }
     const int* pos = &elem_pos_[static_cast<std::size_t>(e) * n_local * n_local];
     for (int l = 0; l < n_local * n_local; ++l)
       if (pos[l] >= 0) vals[pos[l]] += K[l];
     if (!f.empty()) add_body_force(e, f, rhs_);
-    if (pattern_nullspace_) vals[mu_pos_[e]] = area;  // Σ_e |K| p_e0 = 0: mean-zero pressure
+    if (pattern_nullspace_) vals[mu_pos_[e]] = R.area;  // Σ_e |K| p_e0 = 0: mean-zero pressure
   };
   for_each_element(element);
   // Dirichlet dofs: move their columns to the rhs, keep the assembled diagonal (its scale).
@@ -309,7 +315,7 @@ std::vector<double> StokesSystem::frozen_correction(std::span<const double> eta_
 
 // ∫ f · φ_a over element e, added to v at the element's velocity dofs.
 void StokesSystem::add_body_force(int e, const BodyForce& f, std::span<double> v) const {
-  const double detJ = 0.25 * grid_.hx() * grid_.hy();
+  const double detJ = row_kernel(e).detJ;
   const auto nodes = grid_.element_q2_nodes(e);
   for (int q = 0; q < n_quad; ++q) {
     const double w = quad_.w[q] * detJ;
@@ -340,15 +346,14 @@ void StokesSystem::fluid_residual(std::span<const double> eta_q, const BodyForce
         fmt::format("fluid_residual: eta_q holds {} values, {} expected (9 per element, {} elements)",
                     eta_q.size(), n_quad * n_el, n_el));
   std::fill(r.begin(), r.begin() + n_dofs_, 0.0);
-  const double detJ = 0.25 * grid_.hx() * grid_.hy();
-  const double area = grid_.hx() * grid_.hy();
   auto element = [&](int e) {
+    const RowKernel& R = row_kernel(e);
     const auto nodes = grid_.element_q2_nodes(e);
     std::array<double, 18> u{}, ru{};
     for (int a = 0; a < 9; ++a) u[2 * a] = x[2 * nodes[a]], u[2 * a + 1] = x[2 * nodes[a] + 1];
     for (int q = 0; q < n_quad; ++q) {
-      const double we = quad_.w[q] * detJ * eta_q[n_quad * e + q];
-      const auto &X = Nx_[q], &Y = Ny_[q];
+      const double we = quad_.w[q] * R.detJ * eta_q[n_quad * e + q];
+      const auto &X = R.Nx[q], &Y = R.Ny[q];
       double ux = 0, uy = 0, vx = 0, vy = 0;
       for (int a = 0; a < 9; ++a) {
         ux += X[a] * u[2 * a], uy += Y[a] * u[2 * a];
@@ -364,17 +369,17 @@ void StokesSystem::fluid_residual(std::span<const double> eta_q, const BodyForce
     double* rp = &r[n_u + 3 * e];
     for (int k = 0; k < 3; ++k) {
       double div = 0;
-      for (int l = 0; l < 18; ++l) ru[l] += B_[k][l] * p[k], div += B_[k][l] * u[l];
+      for (int l = 0; l < 18; ++l) ru[l] += R.B[k][l] * p[k], div += R.B[k][l] * u[l];
       rp[k] -= div;
     }
-    if (pattern_nullspace_) rp[0] -= area * x[mu_dof_];
+    if (pattern_nullspace_) rp[0] -= R.area * x[mu_dof_];
     for (int a = 0; a < 9; ++a) r[2 * nodes[a]] -= ru[2 * a], r[2 * nodes[a] + 1] -= ru[2 * a + 1];
     if (!f.empty()) add_body_force(e, f, r);
   };
   for_each_element(element);
   if (pattern_nullspace_) {
     double s = 0;
-    for (int e = 0; e < n_el; ++e) s += area * x[n_u + 3 * e];
+    for (int e = 0; e < n_el; ++e) s += row_kernel(e).area * x[n_u + 3 * e];
     r[mu_dof_] = -s;
   }
   for (int d = 0; d < n_u; ++d)

@@ -130,11 +130,18 @@ class StokesSystem {
   std::vector<int> elem_pos_;
   std::vector<int> mu_pos_;  // position of (p_e0, μ) per element
   int mu_diag_pos_ = -1;
-  // Reference data on the uniform element, per quadrature point q: Q2 values and physical gradients.
+  // Reference data per quadrature point q: Q2 values; per row kind (Grid::row_kind: one on uniform
+  // rows, one per graded row) the physical gradients, the Jacobian and the divergence block.
   fe::QuadratureRule quad_;
-  std::array<std::array<double, 9>, n_quad> N_, Nx_, Ny_;
-  // Divergence block B[k][l] = −∫ ψ_k ∂_c φ_a (l = 2a + c), identical on every element.
-  std::array<std::array<double, 18>, 3> B_{};
+  std::array<std::array<double, 9>, n_quad> N_;
+  struct RowKernel {
+    std::array<std::array<double, 9>, n_quad> Nx, Ny;
+    // Divergence block B[k][l] = −∫ ψ_k ∂_c φ_a (l = 2a + c), identical on every element of the row.
+    std::array<std::array<double, 18>, 3> B{};
+    double detJ = 0, area = 0;
+  };
+  std::vector<RowKernel> rows_;
+  const RowKernel& row_kernel(int e) const { return rows_[grid_.row_kind(grid_.element_j(e))]; }
 };
 
 }  // namespace moldfill::stokes

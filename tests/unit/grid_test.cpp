@@ -45,3 +45,149 @@ TEST(Grid, LocateUpperRightOnEdgesAndInsideOnBoundary) {
   EXPECT_THROW(g.locate(2.1, 0.5), std::out_of_range);
   EXPECT_THROW(g.locate(1.0, -0.01), std::out_of_range);
 }
+
+// ---- graded rows (mesh.wall_cell) --------------------------------------------------------------
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace {
+
+/// The row owning y by the stored edges (binary search): the last edge <= y, the top row at y = H.
+int row_by_search(const Grid& g, double y) {
+  const auto e = g.row_edges();
+  const int j = static_cast<int>(std::upper_bound(e.begin(), e.end(), y) - e.begin()) - 1;
+  return std::clamp(j, 0, g.ny() - 1);
+}
+
+}  // namespace
+
+TEST(GradedGrid, RowsAreSymmetricGeometricAndFillTheHeight) {
+  for (const int ny : {3, 4, 7, 8, 40, 41, 80}) {
+    const double H = 1.0, h0 = 0.25 * H / ny;
+    const Grid g(10, ny, 10.0, H, false, h0);
+    ASSERT_TRUE(g.graded()) << ny;
+    EXPECT_GT(g.ratio(), 1) << ny;
+    EXPECT_EQ(g.y_edge(0), 0.0);
+    EXPECT_EQ(g.y_edge(ny), H);
+    EXPECT_NEAR(g.hy(0), h0, 1e-14);
+    EXPECT_NEAR(g.hy(ny - 1), h0, 1e-14);
+    double sum = 0;
+    for (int j = 0; j < ny; ++j) {
+      sum += g.hy(j);
+      EXPECT_NEAR(g.hy(j), g.hy(ny - 1 - j), 1e-14) << "mirror row " << j;
+      // geometric toward the centre line with the one ratio
+      const int k = std::min(j, ny - 1 - j);
+      EXPECT_NEAR(g.hy(j), h0 * std::pow(g.ratio(), k), 1e-12) << "row " << j << " of " << ny;
+    }
+    EXPECT_NEAR(sum, H, 1e-13);
+    for (int k = 0; k <= ny / 2; ++k) EXPECT_EQ(g.y_edge(ny - k), H - g.y_edge(k)) << "mirror edge " << k;
+    EXPECT_NEAR(g.hy_max(), h0 * std::pow(g.ratio(), (ny - 1) / 2), 1e-12);
+    EXPECT_NEAR(g.hy_min(), h0, 1e-14);
+    if (ny % 2 == 0)
+      EXPECT_EQ(g.y_edge(ny / 2), 0.5 * H);
+    else
+      EXPECT_NEAR(g.q2_row_y(ny), 0.5 * H, 1e-15);  // the centre row's middle
+    // the Q2 lattice: edges at even J, row middles at odd J
+    for (int j = 0; j < ny; ++j) {
+      EXPECT_EQ(g.q2_row_y(2 * j), g.y_edge(j));
+      EXPECT_NEAR(g.q2_row_y(2 * j + 1), g.y_edge(j) + 0.5 * g.hy(j), 1e-15);
+    }
+  }
+}
+
+TEST(GradedGrid, RatioOfAKnownSum) {
+  // ny = 4, h0 = 0.1, H = 1: 2 · 0.1 (1 + r) = 1 → r = 4
+  EXPECT_NEAR(moldfill::mesh::graded_ratio(4, 1.0, 0.1), 4.0, 1e-14);
+  // ny = 5: 0.1 (2 + 2r + r²) = 1 → r = −1 + √9 = 2
+  EXPECT_NEAR(moldfill::mesh::graded_ratio(5, 1.0, 0.1), 2.0, 1e-14);
+  // a strong grading: 40 rows, the wall row 1/100 of uniform
+  const double r = moldfill::mesh::graded_ratio(40, 1.0, 0.025 / 100);
+  double s = 0;
+  for (int j = 0; j < 40; ++j) s += 0.025 / 100 * std::pow(r, std::min(j, 39 - j));
+  EXPECT_NEAR(s, 1.0, 1e-13);
+}
+
+TEST(GradedGrid, UniformWallCellIsTheUniformGrid) {
+  const Grid a(10, 8, 5.0, 1.0), b(10, 8, 5.0, 1.0, false, 1.0 / 8);
+  EXPECT_FALSE(b.graded());
+  EXPECT_EQ(b.ratio(), 1.0);
+  for (int J = 0; J < a.n_q2_rows(); ++J) EXPECT_EQ(a.q2_row_y(J), b.q2_row_y(J));
+  for (int j = 0; j < a.ny(); ++j) EXPECT_EQ(a.hy(j), b.hy(j));
+}
+
+TEST(GradedGrid, RefusesCoarserThanUniformAndNonPositive) {
+  EXPECT_THROW(Grid(4, 8, 1.0, 1.0, false, 0.0), std::invalid_argument);
+  EXPECT_THROW(Grid(4, 8, 1.0, 1.0, false, -0.01), std::invalid_argument);
+  EXPECT_THROW(Grid(4, 8, 1.0, 1.0, false, 0.2), std::invalid_argument);  // 0.2 · 8 > 1
+  EXPECT_THROW(Grid(4, 2, 1.0, 1.0, false, 0.2), std::invalid_argument);  // two rows cannot grade
+  EXPECT_NO_THROW(Grid(4, 2, 1.0, 1.0, false, 0.5));
+  try {
+    Grid(4, 8, 1.0, 1.0, false, 0.2);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("height/ny = 0.125"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GradedGrid, LocationOnEveryEdgeFollowsTheStoredEdges) {
+  for (const int ny : {3, 8, 9, 40, 41}) {
+    for (const double frac : {0.9, 0.25, 0.01}) {
+      const double H = 1.3;
+      const Grid g(7, ny, 2.0, H, false, frac * H / ny);
+      for (int j = 0; j <= ny; ++j) {
+        const double y = g.y_edge(j);
+        const int expect = std::min(j, ny - 1);  // an interior edge belongs to the row above
+        EXPECT_EQ(g.row_of(y), expect) << "edge " << j << " ny " << ny << " frac " << frac;
+        EXPECT_LE(std::abs(g.row_estimate(y) - expect), 1) << "edge " << j;
+        const auto l = g.locate(0.3, y);
+        EXPECT_EQ(l.j, expect);
+        EXPECT_DOUBLE_EQ(l.eta, j < ny ? -1.0 : 1.0);
+        // the neighbouring doubles: below an interior edge is the row below
+        if (j > 0 && j < ny) {
+          const double below = std::nextafter(y, -1.0), above = std::nextafter(y, 2.0);
+          EXPECT_EQ(g.row_of(below), j - 1) << "just below edge " << j;
+          EXPECT_EQ(g.row_of(above), j) << "just above edge " << j;
+          EXPECT_EQ(g.row_of(below), row_by_search(g, below));
+        }
+      }
+    }
+  }
+}
+
+TEST(GradedGrid, LocationOfRandomPointsMatchesASearchAndInvertsToPhysical) {
+  std::mt19937_64 rng(7);
+  for (const int ny : {5, 16, 41, 80}) {
+    const double H = 1.0;
+    const Grid g(20, ny, 10.0, H, false, 0.1 * H / ny);
+    std::uniform_real_distribution<double> ux(0, 10.0), uy(0, H);
+    int max_off = 0;
+    for (int n = 0; n < 20000; ++n) {
+      const double x = ux(rng), y = uy(rng);
+      const int j = row_by_search(g, y);
+      ASSERT_EQ(g.row_of(y), j) << "y " << y;
+      max_off = std::max(max_off, std::abs(g.row_estimate(y) - j));
+      const auto l = g.locate(x, y);
+      ASSERT_EQ(l.j, j);
+      ASSERT_GE(l.eta, -1.0);
+      ASSERT_LT(l.eta, 1.0);
+      const auto p = g.to_physical(l.i, l.j, l.xi, l.eta);
+      EXPECT_NEAR(p[0], x, 1e-12);
+      EXPECT_NEAR(p[1], y, 1e-14);
+    }
+    EXPECT_LE(max_off, 1) << "the closed form is more than one row off, ny " << ny;
+  }
+}
+
+TEST(GradedGrid, RowFloorOutsideAndElementCentres) {
+  const Grid g(4, 9, 1.0, 1.0, false, 0.02);
+  EXPECT_EQ(g.row_floor(-0.01), -1);
+  EXPECT_EQ(g.row_floor(1.0), 9);
+  EXPECT_EQ(g.row_floor(0.5), 4);
+  for (int e = 0; e < g.n_elements(); ++e) {
+    const int j = g.element_j(e);
+    EXPECT_NEAR(g.element_center(e)[1], 0.5 * (g.y_edge(j) + g.y_edge(j + 1)), 1e-15);
+    EXPECT_NEAR(g.element_area(j), g.hx() * g.hy(j), 1e-17);
+  }
+  EXPECT_DOUBLE_EQ(g.rows_height(2, 5), g.y_edge(5) - g.y_edge(2));
+}

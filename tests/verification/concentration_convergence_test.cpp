@@ -85,7 +85,7 @@ struct Problem {
           if (ref) fr += N[k] * (*ref)[4 * e + k];
         }
         const double d = f - (ref ? fr : exact(x[0] - 1, x[1] - 1, t));
-        sum += q.w[p] * 0.25 * g.hx() * g.hy() * d * d;
+        sum += q.w[p] * 0.25 * g.hx() * g.hy(g.element_j(e)) * d * d;
       }
     return std::sqrt(sum);
   }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "stokes/Picard.h"
 #include "stokes/StokesSystem.h"
@@ -56,8 +57,11 @@ struct Errors {
 
 namespace {
 
-Errors manufactured_errors(int n, bool variable_eta) {
-  const mesh::Grid grid(n, n, 1.0, 1.0);
+/// On n × n elements of the unit square; wall_fraction > 0 grades the rows with a wall row of
+/// wall_fraction / n (the same mapping at every n: the ratio tends to 1 like 1/n).
+Errors manufactured_errors(int n, bool variable_eta, double wall_fraction = 0) {
+  const mesh::Grid grid(n, n, 1.0, 1.0, false,
+                        wall_fraction > 0 ? std::optional<double>(wall_fraction / n) : std::nullopt);
   Exact ex;
   ex.eta = variable_eta ? std::function<double(double, double)>(
                               [](double x, double y) { return 1 + 0.5 * std::sin(2 * x + y); })
@@ -90,11 +94,11 @@ Errors manufactured_errors(int n, bool variable_eta) {
   const auto sol = sys.solve(eta_q, problem);
   // errors with 5 × 5 Gauss
   const auto q5 = fe::gauss_square(5);
-  const double detJ = 0.25 * grid.hx() * grid.hy();
   double eu = 0, eg = 0, ep = 0;
   for (int e = 0; e < grid.n_elements(); ++e)
     for (int q = 0; q < q5.size(); ++q) {
       const int i = grid.element_i(e), j = grid.element_j(e);
+      const double detJ = 0.25 * grid.hx() * grid.hy(j);
       const auto v = stokes::evaluate(grid, sol, i, j, q5.xi[q], q5.eta[q]);
       const auto xy = grid.to_physical(i, j, q5.xi[q], q5.eta[q]);
       const auto u = Exact::u(xy[0], xy[1]);
@@ -108,9 +112,10 @@ Errors manufactured_errors(int n, bool variable_eta) {
   return {std::sqrt(eu), std::sqrt(eg), std::sqrt(ep)};
 }
 
-void check_rates(bool variable_eta) {
-  const Errors e1 = manufactured_errors(8, variable_eta), e2 = manufactured_errors(16, variable_eta),
-               e3 = manufactured_errors(32, variable_eta);
+void check_rates(bool variable_eta, double wall_fraction = 0) {
+  const Errors e1 = manufactured_errors(8, variable_eta, wall_fraction),
+               e2 = manufactured_errors(16, variable_eta, wall_fraction),
+               e3 = manufactured_errors(32, variable_eta, wall_fraction);
   const double r_u1 = std::log2(e1.u_l2 / e2.u_l2), r_u2 = std::log2(e2.u_l2 / e3.u_l2);
   const double r_g1 = std::log2(e1.u_h1 / e2.u_h1), r_g2 = std::log2(e2.u_h1 / e3.u_h1);
   const double r_p1 = std::log2(e1.p_l2 / e2.p_l2), r_p2 = std::log2(e2.p_l2 / e3.p_l2);
@@ -126,6 +131,9 @@ void check_rates(bool variable_eta) {
 
 TEST(StokesVerification, ManufacturedRatesConstantViscosity) { check_rates(false); }
 TEST(StokesVerification, ManufacturedRatesVariableViscosity) { check_rates(true); }
+// Graded rows (wall row h/4, growth toward the centre): the same rates, velocity L2 3, H1 2, pressure 2.
+TEST(StokesVerification, ManufacturedRatesGradedRows) { check_rates(false, 0.25); }
+TEST(StokesVerification, ManufacturedRatesGradedRowsVariableViscosity) { check_rates(true, 0.25); }
 
 namespace {
 
@@ -166,6 +174,22 @@ TEST(StokesVerification, CouetteExactToRoundOff) {
   const mesh::Grid g(6, 5, 3.0, 1.0, true);
   const auto s = solve_channel(g, rheology::Newtonian{2.0}, 0.0, {1.5, 0});
   EXPECT_LT(max_node_error(g, s, [](double y) { return 1.5 * y; }), 1e-12);
+}
+
+// Quadratic profiles lie in Q2 on any rows: exact on graded rows too.
+TEST(StokesVerification, CouetteAndPoiseuilleExactOnGradedRows) {
+  for (const int ny : {7, 8}) {
+    const mesh::Grid g(6, ny, 3.0, 1.0, true, 0.02);
+    ASSERT_TRUE(g.graded());
+    const auto c = solve_channel(g, rheology::Newtonian{2.0}, 0.0, {1.5, 0});
+    EXPECT_LT(max_node_error(g, c, [](double y) { return 1.5 * y; }), 1e-12) << "Couette, ny " << ny;
+    const double eta = 0.7, f = 3.0, H = 2.0;
+    const mesh::Grid gp(8, ny, 4.0, H, true, 0.05);
+    const auto p = solve_channel(gp, rheology::Newtonian{eta}, f, {0, 0});
+    EXPECT_LT(max_node_error(gp, p, [&](double y) { return f / (2 * eta) * y * (H - y); }), 1e-12)
+        << "Poiseuille, ny " << ny;
+    for (double v : p.pressure) EXPECT_NEAR(v, 0.0, 1e-10);
+  }
 }
 
 TEST(StokesVerification, PoiseuilleExactToRoundOff) {
