@@ -54,7 +54,7 @@ std::optional<Starved> starved_at_start(const Case& c, const mesh::Grid& g, cons
     r.free = P.motion[i] == particles::Motion::free;
     r.first_point = static_cast<int>(rr.points.size());
     r.n_points = c.particles.collocation_points.value_or(
-        particles::default_collocation_points(P.radius[i], g.hx(), g.hy()));
+        particles::default_collocation_points(P.radius[i], g.hx(), g.hy_max()));
     r.inset =
         particles::collocation_inset(c.particles.collocation_retraction, r.shape.radius, g.hx(), r.n_points);
     for (int k = 0; k < r.n_points; ++k) {
@@ -97,16 +97,18 @@ void check_particles_can_start(const Case& c, const mesh::Grid& grid, const part
         "motion; use mesh.ny >= 2");
   const auto starved = starved_at_start(c, grid, P);
   if (!starved) return;
-  const double aspect = std::max(grid.hx() / grid.hy(), grid.hy() / grid.hx());
+  const double aspect = std::max(grid.hx() / grid.hy_min(), grid.hy_max() / grid.hx());  // the worst row
   const std::string remedy =
       aspect > 4 ? fmt::format("use elements closer to square (mesh.nx about {:g} for mesh.ny = {})",
                                std::ceil(c.length / c.height * c.ny), c.ny)
                  : std::string("use a finer mesh, fewer particles.collocation_points or larger particles");
   throw std::invalid_argument(fmt::format(
       "mesh: particle {} (radius {}) keeps only {} of its {} collocation points after the rank rule of "
-      "docs/method.md §2 on this {} x {} mesh (elements {:g} x {:g}) at t = 0: at least 2 are needed to "
+      "docs/method.md §2 on this {} x {} mesh (elements {:g} x {}) at t = 0: at least 2 are needed to "
       "determine its motion; {}",
-      starved->id, starved->radius, starved->kept, starved->n_points, c.nx, c.ny, grid.hx(), grid.hy(),
+      starved->id, starved->radius, starved->kept, starved->n_points, c.nx, c.ny, grid.hx(),
+      grid.graded() ? fmt::format("{:g} to {:g}", grid.hy_min(), grid.hy_max())
+                    : fmt::format("{:g}", grid.hy_max()),
       remedy));
 }
 
