@@ -39,6 +39,11 @@ std::string failure(int infog1, int infog2, const char* what) {
   std::string msg = std::string("MUMPS ") + what + " failed: INFOG(1) = " + std::to_string(infog1) +
                     ", INFOG(2) = " + std::to_string(infog2);
   if (infog1 == -10) msg += " (the matrix is numerically singular)";
+  if (infog1 == -13)
+    msg +=
+        " (out of memory: MUMPS could not allocate " +
+        (infog2 < 0 ? std::to_string(-static_cast<long long>(infog2)) + " million" : std::to_string(infog2)) +
+        " entries; the mesh or particles.collocation_points is too large for the memory available)";
   return msg;
 }
 

@@ -4,8 +4,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
+#include <string>
 
 #include "concentration/concentration.h"
 #include "particles/placement.h"
@@ -295,10 +298,32 @@ void Simulation::run(const std::vector<Observer*>& observers) {
   // the checkpoints written so far stay.
   try {
     run_steps(observers);
+  } catch (const std::bad_alloc&) {
+    // what was being allocated: the stage, and the sizes that make it large
+    long points = 0;
+    for (const int m : state_.particles.n_points) points += m;
+    throw std::runtime_error(fmt::format(
+        "step {} (t = {:g}): out of memory (std::bad_alloc) in {}: the mesh ({} x {} elements, {} velocity "
+        "and pressure unknowns) or particles.collocation_points ({} points on {} particles) is too large "
+        "for the memory available",
+        state_.step, state_.t, stage_, case_.nx, case_.ny,
+        stokes_.n_velocity_dofs() + stokes_.n_pressure_dofs(), points, state_.particles.size()));
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("step {} (t = {:g}): {}", state_.step, state_.t, e.what()));
   }
 }
+
+namespace {
+/// MOLDFILL_TEST_BAD_ALLOC=step:N: std::bad_alloc in the flow solve of step N (the out-of-memory
+/// message of a step, tested without exhausting the machine's memory).
+int test_bad_alloc_step() {
+  static const int step = [] {
+    const char* env = std::getenv("MOLDFILL_TEST_BAD_ALLOC");
+    return env && std::string(env).rfind("step:", 0) == 0 ? std::atoi(env + 5) : -1;
+  }();
+  return step;
+}
+}  // namespace
 
 void Simulation::run_steps(const std::vector<Observer*>& observers) {
   for (auto* o : observers) o->on_start(state_);
@@ -307,6 +332,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
   const int first = state_.step;
   for (int n = first;; ++n) {
     const double t0 = now();
+    stage_ = "the checkpoint";
     if (n != first && stop_request_ && stop_request_()) {  // stop: a checkpoint of this step's start
       for (auto* o : observers) o->on_checkpoint(state_);
       stopped_ = true;
@@ -327,9 +353,13 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
     StepStats st;
     st.step = n;
     st.t = state_.t;
+    stage_ = "the wetting marks";
     update_wetting();  // 0
-    solve_flow(st);    // 1
+    stage_ = "the flow solve (assembly and sparse factorization of the Stokes system with the rings)";
+    if (n == test_bad_alloc_step()) throw std::bad_alloc();
+    solve_flow(st);  // 1
     if (is_output_step(n)) {
+      stage_ = "the output (probes, fields, particles, figure data)";
       const double to = now();
       update_front();
       for (auto* o : observers) o->on_output(state_);
@@ -342,6 +372,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       break;
     }
     if (dg_) {  // 2
+      stage_ = "the concentration transport (phi)";
       const double tc = now();
       dg_->set_velocity(state_.flow.velocity);
       const auto r = concentration::advance_field(
@@ -355,6 +386,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
           std::max(state_.totals.max_concentration_substeps, r.n_substeps);
       st.t_concentration = now() - tc;
     }
+    stage_ = "the particle motion and injection";
     const double tp = now();
     particles::advance_positions(state_.particles, dt, grid_);  // 3
     state_.step = n + 1;
@@ -371,6 +403,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
     all.push_back(st);
     for (auto* o : observers) o->on_step(st);
   }
+  stage_ = "the summary and the figures";
   for (auto* o : observers) o->on_finish(state_, all);
 }
 

@@ -71,6 +71,7 @@ class Simulation {
   int inject_every_ = 0, checkpoint_every_ = 0;
   std::function<bool()> stop_request_;
   bool stopped_ = false;
+  const char* stage_ = "the set-up";  // what the running step is doing, for an out-of-memory message
 };
 
 }  // namespace moldfill::sim

@@ -113,6 +113,31 @@ TEST(Figures, FalseWritesNoFigureData) {
   EXPECT_FALSE(fs::exists(d / "figures" / "last_state.bin"));
 }
 
+// --- out of memory during a step -------------------------------------------------------------------
+
+TEST(OutOfMemory, DuringAStepNamesTheStageTheStepAndTheLastCheckpoint) {
+  // MOLDFILL_TEST_BAD_ALLOC=step:N throws std::bad_alloc in the flow solve of step N, as an
+  // allocation past the memory available would
+  TempDir tmp;
+  const fs::path d = tmp.path() / "d", log = tmp.path() / "log", case_file = tmp.path() / "small.yaml";
+  std::ofstream(case_file) << small_case;
+  const int rc = run_moldfill_logged({"run", case_file.string(), "-o", d.string(), "--quiet"}, log,
+                                     {"MOLDFILL_TEST_BAD_ALLOC=step:30"});
+  const std::string out = read_text(log);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("error: step 30 (t = 0.3): out of memory (std::bad_alloc) in the flow solve"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("mesh"), std::string::npos) << out;
+  EXPECT_NE(out.find("particles.collocation_points"), std::string::npos) << out;
+  const std::string tag = "the last checkpoint: ";
+  const auto at = out.find(tag);
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::string checkpoint = out.substr(at + tag.size(), out.find('\n', at) - at - tag.size());
+  EXPECT_NO_THROW(io::read_checkpoint(checkpoint)) << checkpoint;
+  EXPECT_NEAR(io::read_checkpoint(checkpoint).state.t, 0.2, 1e-12);
+}
+
 // --- a file-size limit (ulimit -f): EFBIG like a full disk, never a silent SIGXFSZ death ----------
 
 TEST(FileSizeLimit, EndsTheRunWithAMessageAndKeepsTheLastCheckpoint) {
