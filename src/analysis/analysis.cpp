@@ -432,6 +432,7 @@ RunAnalysis analyze(const RunData& d, const Options& opt) {
   r.case_name = d.info.name;
   r.label = d.info.label;
   r.particle_radius = d.info.particle_radius;
+  r.data_warnings = d.warnings;
   if (!times.empty()) {  // the particle findings (a run without particles has only its shear rate)
     ParticleFindings pf;
     const double t = resolve_time(times, opt.at);

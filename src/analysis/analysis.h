@@ -196,6 +196,7 @@ struct RunAnalysis {
   double particle_radius = 0;
   std::optional<ParticleFindings> particles;  ///< empty for a run without particles
   std::optional<ShearFindings> shear;         ///< empty without a last state
+  std::vector<std::string> data_warnings;     ///< RunData::warnings: what incomplete data left out
   bool has_particles() const { return particles.has_value(); }
 };
 

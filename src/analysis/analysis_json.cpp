@@ -136,6 +136,7 @@ json to_json(const RunAnalysis& a) {
   j["has_particles"] = a.has_particles();
   j["particle_radius"] = a.particle_radius;
   j["definitions"] = definitions();
+  if (!a.data_warnings.empty()) j["data_warnings"] = a.data_warnings;  // the data were incomplete
   if (a.particles) add_particle_findings(j, *a.particles);
   if (a.shear) {
     const ShearStats& st = a.shear->stats;

@@ -26,7 +26,8 @@ void print_headline(const RunAnalysis& a) {
     std::printf("%s (no particles)\n", a.label.c_str());
   } else {
     const auto& pf = *a.particles;
-    std::printf("%s (analysis at t = %g)\n", a.label.c_str(), pf.analysis_time);
+    std::printf("%s (analysis at t = %g%s)\n", a.label.c_str(), pf.analysis_time,
+                a.data_warnings.empty() ? "" : "; the run's data are incomplete, see the warnings");
     for (const auto& e : pf.near_front_at) {
       if (e.value)
         std::printf("  first set within H behind the front at t = %g: %d of %d\n", e.t, e.value->n_near,
@@ -75,6 +76,7 @@ int analyze_command(const std::string& outdir, const std::optional<std::string>&
   std::vector<std::string> dirs = {outdir};
   runs.push_back(rundata::load_run(outdir));
   if (compare) runs.push_back(rundata::load_run(*compare)), dirs.push_back(*compare);
+  for (const auto& r : runs) rundata::print_warnings(r);
   if (runs[0].particles.empty())
     throw std::invalid_argument("analyze: '" + outdir +
                                 "' has no particles (particles.csv missing or empty): the analysis is of "

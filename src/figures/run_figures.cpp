@@ -672,7 +672,9 @@ void FiguresAtFinish::on_finish(const sim::State&, const std::vector<sim::StepSt
   if (!enabled_) return;
   // drawn from the files just written, as `moldfill figures` does
   try {
-    draw_run_figures(rundata::load_run(outdir_, info_), (fs::path(outdir_) / "figures").string());
+    const RunData d = rundata::load_run(outdir_, info_);
+    rundata::print_warnings(d);
+    draw_run_figures(d, (fs::path(outdir_) / "figures").string());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "warning: figures of %s not drawn: %s\n", outdir_.c_str(), e.what());
   }
@@ -680,10 +682,12 @@ void FiguresAtFinish::on_finish(const sim::State&, const std::vector<sim::StepSt
 
 int figures_command(const std::string& outdir, const std::optional<std::string>& compare) {
   const RunData d = rundata::load_run(outdir);
+  rundata::print_warnings(d);
   const std::string figdir = (fs::path(outdir) / "figures").string();
   std::vector<std::string> written = draw_run_figures(d, figdir);
   if (compare) {
     const RunData o = rundata::load_run(*compare);
+    rundata::print_warnings(o);
     RunInfo both = d.info;
     both.length = std::max(d.info.length, o.info.length);
     std::vector<TrajectorySet> runs = {first_set_trajectories(d, {0.86, 0.08, 0.08}),

@@ -1,9 +1,14 @@
 #include "rundata/RunData.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -70,46 +75,199 @@ RunInfo run_info(const nlohmann::json& j) {
 
 namespace {
 
-/// A CSV file as a header → column index map and rows of numbers.
+/// A CSV file as a header → column index map and rows of numbers, with the line of each row.
 struct Table {
+  std::string path;
   std::map<std::string, int> column;
   std::vector<std::vector<double>> rows;
-  int col(const std::string& name, const std::string& path) const {
+  std::vector<int> line;  ///< of each row, 1-based (the header is line 1)
+  int torn_line = 0;      ///< a last line cut short (dropped), 0 if none
+  std::string torn_what;
+  int col(const std::string& name) const {
     const auto it = column.find(name);
     if (it == column.end()) throw std::runtime_error("'" + path + "' has no column '" + name + "'");
     return it->second;
   }
+  bool has(const std::string& name) const { return column.count(name) > 0; }
+  /// Keeps the rows whose value in column c is below t_end.
+  void keep_before(int c, double t_end) {
+    std::size_t k = 0;
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      if (rows[r][c] < t_end) {
+        if (k != r) rows[k] = std::move(rows[r]), line[k] = line[r];
+        ++k;
+      }
+    rows.resize(k), line.resize(k);
+  }
 };
 
+/// The table of a file that does not exist: no columns, no rows.
+Table absent_table(const std::string& path) {
+  Table t;
+  t.path = path;
+  return t;
+}
+
+/// Why a line is not a row of n numbers ("" if it is one); the numbers go to row.
+std::string parse_row(const std::string& text, std::size_t n, std::vector<double>& row) {
+  row.clear();
+  const char* p = text.c_str();
+  while (true) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p || (*end != ',' && *end != '\0' && *end != '\r'))
+      return fmt::format("field {} is not a number", row.size() + 1);
+    row.push_back(v);
+    if (*end != ',') break;
+    p = end + 1;
+  }
+  if (row.size() != n) return fmt::format("{} fields, the header has {}", row.size(), n);
+  return "";
+}
+
+/// Reads a table; its last line when cut short (no line end, or not a row of numbers: what a run
+/// killed while writing it, or a cut copy, leaves) is dropped and noted. A line before the last
+/// that is not a row is an error naming it.
 Table read_table(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open '" + path + "'");
   Table t;
+  t.path = path;
   std::string line;
   if (!std::getline(in, line)) return t;
   {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     int k = 0;
     std::string name;
     std::stringstream ss(line);
     while (std::getline(ss, name, ',')) t.column[name] = k++;
   }
   const std::size_t n = t.column.size();
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    row.reserve(n);
-    const char* p = line.c_str();
-    while (*p) {
-      char* end = nullptr;
-      row.push_back(std::strtod(p, &end));
-      p = end;
-      if (*p == ',')
-        ++p;
-      else
-        break;
+  std::vector<double> row;
+  for (int number = 2; std::getline(in, line); ++number) {
+    const bool no_line_end = in.eof();  // getline stopped at the end of the file, not at a '\n'
+    const bool last = no_line_end || in.peek() == std::char_traits<char>::eof();
+    std::string why = parse_row(line, n, row);
+    if (why.empty() && no_line_end) why = "no line end";  // cut inside its last number, maybe
+    if (why.empty()) {
+      t.rows.push_back(row);
+      t.line.push_back(number);
+      continue;
     }
-    if (row.size() == n) t.rows.push_back(std::move(row));  // a torn last line is skipped
+    if (!last)
+      throw std::invalid_argument(
+          fmt::format("'{}' line {}: not a row of the table ({}); the file is damaged before its end (a "
+                      "cut or edited copy?): use the run's own files",
+                      path, number, why));
+    t.torn_line = number;
+    t.torn_what = why;
   }
   return t;
+}
+
+/// The rows of column c (a time) in blocks of one value each: (value, first row, row count).
+struct TimeBlock {
+  double t;
+  std::size_t first, count;
+};
+std::vector<TimeBlock> time_blocks(const Table& t, int c) {
+  std::vector<TimeBlock> b;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (b.empty() || !same_time(b.back().t, t.rows[r][c])) b.push_back({t.rows[r][c], r, 0});
+    ++b.back().count;
+  }
+  return b;
+}
+
+std::string quoted(const std::string& path) { return "'" + path + "'"; }
+
+/// What is wrong with the output at time t (empty: it is complete).
+struct Gap {
+  double t;
+  std::string what;
+};
+
+/// The completeness rules of load_run on the tables read (any may be empty: the file is absent).
+/// Returns the bound below which rows are kept (+inf: all), adding the warnings.
+double complete_until(const fs::path& dir, const Table& particles, const Table& front, const Table& log,
+                      const std::optional<nlohmann::json>& summary, std::vector<std::string>& warnings) {
+  constexpr double none = std::numeric_limits<double>::infinity();
+  // the output times: front.csv has a row at every one, particles.csv at those with particles
+  const auto pb =
+      particles.column.empty() ? std::vector<TimeBlock>{} : time_blocks(particles, particles.col("t"));
+  const auto fb = front.column.empty() ? std::vector<TimeBlock>{} : time_blocks(front, front.col("t"));
+  std::vector<double> times;
+  for (const auto* blocks : {&pb, &fb})
+    for (const auto& b : *blocks) times.push_back(b.t);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end(), same_time), times.end());
+  // a log without rows (written by something other than a run's steps) cannot say what is complete
+  const bool with_log = !log.rows.empty() && log.has("t") && log.has("n_particles");
+  auto find = [](const std::vector<TimeBlock>& blocks, double t) -> const TimeBlock* {
+    const auto it = std::lower_bound(blocks.begin(), blocks.end(), t - 1e-9 * std::max(1.0, std::abs(t)),
+                                     [](const TimeBlock& b, double v) { return b.t < v; });
+    return it != blocks.end() && same_time(it->t, t) ? &*it : nullptr;
+  };
+  const auto lb = with_log ? time_blocks(log, log.col("t")) : std::vector<TimeBlock>{};
+  const std::string pname = quoted(particles.path), fname = quoted(front.path), lname = quoted(log.path);
+  auto gap_at = [&](double t) -> std::string {
+    const TimeBlock* p = find(pb, t);
+    const std::size_t n_rows = p ? p->count : 0;
+    const std::string rows =
+        p ? fmt::format("{} has {} rows at t = {:g} (lines {}–{})", pname, n_rows, t,
+                        particles.line[p->first], particles.line[p->first + p->count - 1])
+          : fmt::format("{} has no rows at t = {:g}", pname, t);
+    if (!fb.empty() && !find(fb, t)) return fmt::format("{} has no row at t = {:g}", fname, t);
+    if (with_log) {
+      const TimeBlock* l = find(lb, t);
+      if (!l)
+        return fmt::format("{} has no row at t = {:g} (the run stopped while writing that output)", lname, t);
+      const int n = static_cast<int>(log.rows[l->first][log.col("n_particles")]);
+      if (!particles.column.empty() && static_cast<int>(n_rows) != n)
+        return fmt::format("{}, {} says {} particles then (line {})", rows, lname, n, log.line[l->first]);
+    }
+    return "";
+  };
+  double cut = none;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const std::string what = gap_at(times[k]);
+    if (what.empty()) {
+      if (cut != none)  // complete outputs after an incomplete one: rows are missing inside the file
+        throw std::invalid_argument(fmt::format(
+            "'{}': the output at t = {:g} is incomplete ({}) but later ones are not: the files are damaged "
+            "before their end (a cut or edited copy?): use the run's own files",
+            dir.string(), cut, warnings.back()));
+      continue;
+    }
+    if (cut == none) {
+      cut = times[k];
+      warnings.push_back(what);
+    }
+  }
+  double keep_below = cut == none ? none : cut - 1e-9 * std::max(1.0, std::abs(cut));
+  for (const Table* t : {&particles, &front, &log})
+    if (t->torn_line)
+      warnings.push_back(
+          fmt::format("{} line {} is cut short ({}): left out", quoted(t->path), t->torn_line, t->torn_what));
+  // a continuation (--restart to a later end) killed after the earlier run's summary.json
+  if (summary && summary->contains("simulated_time") && (*summary)["simulated_time"].is_number()) {
+    const double end = (*summary)["simulated_time"].get<double>();
+    const bool past = with_log ? !lb.empty() && lb.back().t > end && !same_time(lb.back().t, end)
+                               : !times.empty() && times.back() > end && !same_time(times.back(), end);
+    if (past) {
+      const double after = end + 1e-9 * std::max(1.0, std::abs(end));
+      warnings.push_back(
+          with_log ? fmt::format("{} runs to t = {:g} (line {}), past summary.json's end t = {:g}: a "
+                                 "continuation (--restart to a later end) that did not finish; its data "
+                                 "after t = {:g} are left out",
+                                 lname, lb.back().t, log.line.back(), end, end)
+                   : fmt::format("the tables run past summary.json's end t = {:g}: a continuation that did "
+                                 "not finish; its data after t = {:g} are left out",
+                                 end, end));
+      keep_below = std::min(keep_below, after);
+    }
+  }
+  return keep_below;
 }
 
 }  // namespace
@@ -125,13 +283,14 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
                                 "' holds no run (no summary.json, front.csv or particles.csv); give the "
                                 "output directory of `moldfill run`");
   RunData d;
+  nlohmann::json summary_json;
   if (info) {
     d.info = *info;
   } else {
     if (!has_summary)
       throw std::invalid_argument("'" + outdir +
                                   "' has no summary.json (the run did not finish); rerun it or wait");
-    nlohmann::json j;
+    nlohmann::json& j = summary_json;
     try {
       j = nlohmann::json::parse(io::read_file((dir / "summary.json").string()));
     } catch (const nlohmann::json::exception& e) {
@@ -143,38 +302,63 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
       d.info.label = d.info.name;
     }
   }
-  if (const auto p = dir / "particles.csv"; fs::exists(p)) {
-    const Table t = read_table(p.string());
-    if (!t.column.empty()) {
-      const int ct = t.col("t", p), ci = t.col("id", p), cs = t.col("set", p), cx = t.col("x", p),
-                cy = t.col("y", p);
-      d.particles.reserve(t.rows.size());
-      for (const auto& r : t.rows)
-        d.particles.push_back({r[ct], static_cast<int>(r[ci]), static_cast<int>(r[cs]), r[cx], r[cy]});
-    }
+  auto table = [&](const fs::path& p) {
+    return fs::exists(p) ? read_table(p.string()) : absent_table(p.string());
+  };
+  Table particles = table(dir / "particles.csv"), front = table(dir / "front.csv"),
+        contours = table(dir / "figures" / "front_contours.csv"), log = table(dir / "log.csv");
+  // a summary of the run that wrote these tables (not checked at the end of a run: info given)
+  std::optional<nlohmann::json> summary;
+  if (!info && has_summary) summary = summary_json;
+  const double keep_below = complete_until(dir, particles, front, log, summary, d.warnings);
+  if (contours.torn_line)
+    d.warnings.push_back(fmt::format("'{}' line {} is cut short ({}): left out", contours.path,
+                                     contours.torn_line, contours.torn_what));
+  if (keep_below < std::numeric_limits<double>::infinity()) {
+    for (Table* t : {&particles, &front, &contours})
+      if (!t->column.empty()) t->keep_before(t->col("t"), keep_below);
   }
-  if (const auto p = dir / "front.csv"; fs::exists(p)) {
-    const Table t = read_table(p.string());
-    if (!t.column.empty()) {
-      const int ct = t.col("t", p), cv = t.col("fluid_volume", p), cc = t.col("front_x_center", p),
-                cw = t.col("front_x_wall", p);
-      for (const auto& r : t.rows) d.front.push_back({r[ct], r[cv], r[cc], r[cw]});
-    }
+  if (!particles.column.empty()) {
+    const int ct = particles.col("t"), ci = particles.col("id"), cs = particles.col("set"),
+              cx = particles.col("x"), cy = particles.col("y");
+    d.particles.reserve(particles.rows.size());
+    for (const auto& r : particles.rows)
+      d.particles.push_back({r[ct], static_cast<int>(r[ci]), static_cast<int>(r[cs]), r[cx], r[cy]});
   }
-  if (const auto p = dir / "figures" / "front_contours.csv"; fs::exists(p)) {
-    const Table t = read_table(p.string());
-    if (!t.column.empty()) {
-      const int ct = t.col("t", p), a = t.col("x0", p), b = t.col("y0", p), c = t.col("x1", p),
-                e = t.col("y1", p);
-      for (const auto& r : t.rows) {
-        if (d.contours.empty() || !same_time(d.contours.back().t, r[ct])) d.contours.push_back({r[ct], {}});
-        d.contours.back().segments.push_back({r[a], r[b], r[c], r[e]});
-      }
+  if (!front.column.empty()) {
+    const int ct = front.col("t"), cv = front.col("fluid_volume"), cc = front.col("front_x_center"),
+              cw = front.col("front_x_wall");
+    for (const auto& r : front.rows) d.front.push_back({r[ct], r[cv], r[cc], r[cw]});
+  }
+  if (!contours.column.empty()) {
+    const int ct = contours.col("t"), a = contours.col("x0"), b = contours.col("y0"), c = contours.col("x1"),
+              e = contours.col("y1");
+    for (const auto& r : contours.rows) {
+      if (d.contours.empty() || !same_time(d.contours.back().t, r[ct])) d.contours.push_back({r[ct], {}});
+      d.contours.back().segments.push_back({r[a], r[b], r[c], r[e]});
     }
   }
   if (const auto p = dir / "figures" / "last_state.bin"; fs::exists(p))
     d.last = io::read_field_snapshot(p.string());
+  if (keep_below < std::numeric_limits<double>::infinity()) {
+    double kept = -std::numeric_limits<double>::infinity();
+    for (const auto& f : d.front) kept = std::max(kept, f.t);
+    for (const auto& r : d.particles) kept = std::max(kept, r.t);
+    if (d.last && !(d.last->t <= kept || same_time(d.last->t, kept))) {
+      d.warnings.push_back(fmt::format(
+          "'{}' is of t = {:g}, after the data kept: left out (no shear-rate findings or shear_rate.png)",
+          (dir / "figures" / "last_state.bin").string(), d.last->t));
+      d.last.reset();
+    }
+    if (kept > -std::numeric_limits<double>::infinity())
+      d.warnings.push_back(
+          fmt::format("'{}': the data are used up to t = {:g}, the last complete output time", outdir, kept));
+  }
   return d;
+}
+
+void print_warnings(const RunData& d) {
+  for (const auto& w : d.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
 }  // namespace moldfill::rundata

@@ -62,6 +62,9 @@ struct RunData {
   std::vector<FrontContour> contours;  ///< by time
   std::vector<FrontRow> front;
   std::optional<FieldSnapshot> last;
+  /// What was left out of incomplete data (load_run), each naming the file and line: empty for a
+  /// finished run's whole files.
+  std::vector<std::string> warnings;
 };
 
 /// The same output time (1e-9 relative): times read back from the CSV tables.
@@ -72,9 +75,21 @@ RunInfo run_info(const sim::Case& c);
 /// The same from summary.json's resolved_case (the case dumped as JSON).
 RunInfo run_info(const nlohmann::json& resolved_case);
 
-/// Reads the data of a run in outdir (summary.json needed unless info is given).
+/// Reads the data of a run in outdir (summary.json needed unless info is given), complete output
+/// times only (docs/decisions.md, "Incomplete run data"): an output time is complete when log.csv
+/// has its step (written after the step's outputs) with as many particles as particles.csv has
+/// rows then, and front.csv has its row. From the first incomplete one on (a table cut in a row or
+/// short of rows at its end, a run killed while writing an output) the rows of every table are left
+/// out, and so is what lies past summary.json's end (a continuation, --restart to a later end, that
+/// did not finish; checked only without info), and a last state after the data kept; each with a
+/// warning in RunData::warnings.
 /// @throws std::invalid_argument when outdir holds no run (neither summary.json nor particles.csv
-///         nor front.csv), or without info and summary.json.
+///         nor front.csv), or without info and summary.json; when a table is damaged before its end
+///         (a row that is not a row of numbers, or an incomplete output time followed by complete
+///         ones), naming the file and line.
 RunData load_run(const std::string& outdir, std::optional<RunInfo> info = std::nullopt);
+
+/// Prints d.warnings to stderr, "warning: <each>".
+void print_warnings(const RunData& d);
 
 }  // namespace moldfill::rundata
