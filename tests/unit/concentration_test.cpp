@@ -383,3 +383,97 @@ TEST(Concentration, NodalMeanPhiQ2) {
 }
 
 }  // namespace
+
+// ---- graded rows ---------------------------------------------------------------------------------
+
+namespace {
+
+/// A graded grid: the wall rows a tenth of uniform (aspect ratio up to 10 and ratio > 1).
+Grid graded(int nx, int ny, double L, double H, bool periodic = false) {
+  return Grid(nx, ny, L, H, periodic, 0.1 * H / ny);
+}
+
+}  // namespace
+
+TEST(ConcentrationGraded, LinearFieldIsAdvectedExactly) {
+  const Grid g = graded(5, 7, 2.0, 1.0);
+  const auto phi_exact = [](double x, double y) { return 1 + 2 * x - 3 * y; };
+  conc::DgAdvection op(g);
+  conc::BoundaryInflow inflow{[&](Side side, double s) {
+    switch (side) {
+      case Side::left:
+        return phi_exact(0, s);
+      case Side::right:
+        return phi_exact(2, s);
+      case Side::bottom:
+        return phi_exact(s, 0);
+      default:
+        return phi_exact(s, 1);
+    }
+  }};
+  op.set_velocity(moldfill::test::interpolate_velocity(g, [](double, double) {
+    return std::array<double, 2>{0.7, -0.4};
+  }));
+  const auto phi = nodal(g, phi_exact);
+  std::vector<double> L(phi.size());
+  op.rhs(phi, op.inflow_flux(inflow), L);
+  EXPECT_LT(max_abs_diff(L, -(0.7 * 2 + 0.4 * 3)), 1e-11);
+}
+
+TEST(ConcentrationGraded, ConstantIsPreservedAndVolumeChangesExactlyByBoundaryFluxes) {
+  const Grid g = graded(12, 9, 3.0, 1.0);
+  conc::DgAdvection op(g);
+  op.set_velocity(moldfill::test::interpolate_velocity(g, [](double x, double y) {
+    return std::array<double, 2>{-(y - 0.5), x - 1.1};
+  }));
+  {
+    const auto in = op.inflow_flux(conc::uniform_inflow(1.0));
+    std::vector<double> phi(op.n_dofs(), 1.0);
+    for (int n = 0; n < 20; ++n) conc::advance_field(op, in, phi, 0.01);
+    EXPECT_LT(max_abs_diff(phi, 1.0), 1e-13);
+    EXPECT_NEAR(conc::fluid_volume(g, phi), 3.0, 1e-13);
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> d(-1, 1);
+  Velocity flow = moldfill::test::interpolate_velocity(g, [](double x, double y) {
+    return std::array<double, 2>{1 + 0.5 * std::sin(3 * y), 0.8 * std::cos(2 * x)};
+  });
+  for (auto& v : flow) v += 0.3 * d(rng);
+  op.set_velocity(flow);
+  const auto in = op.inflow_flux(moldfill::test::filling_inflow());
+  auto phi = conc::project_initial_fill(g, 1.3);
+  EXPECT_NEAR(conc::fluid_volume(g, phi), 1.3, 1e-14);
+  for (auto& f : phi) f += 0.1 * d(rng);
+  for (int n = 0; n < 30; ++n) {
+    const double v0 = conc::fluid_volume(g, phi);
+    const auto r = conc::advance_field(op, in, phi, 0.02);
+    EXPECT_GE(r.n_substeps, 1);
+    EXPECT_NEAR(conc::fluid_volume(g, phi) - v0, r.flux.net_in(), 1e-13 * v0);
+  }
+}
+
+TEST(ConcentrationGraded, StepBoundsUseTheRowHeights) {
+  // v = 1 everywhere: the CFL rate is |v| / (thinnest row), the means' bound |v| / (its row).
+  const Grid g = graded(4, 8, 1.0, 1.0);
+  conc::DgAdvection op(g);
+  op.set_velocity(moldfill::test::interpolate_velocity(g, [](double, double) {
+    return std::array<double, 2>{0.0, 1.0};
+  }));
+  EXPECT_NEAR(op.cfl_rate(), 1 / g.hy_min(), 1e-9 / g.hy_min());
+  EXPECT_NEAR(op.bound_rate(), 1 / g.hy_min(), 1e-9 / g.hy_min());
+  // and the CFL factor stays below the measured (spectral) limit on graded rows, periodic in x
+  for (const auto& u : std::vector<std::function<std::array<double, 2>(double, double)>>{
+           [](double, double) {
+             return std::array<double, 2>{1, 0.5};
+           },
+           [](double x, double y) {
+             return std::array<double, 2>{-(y - 0.5), x - 0.5};
+           }}) {
+    const Grid gp = graded(10, 10, 1.0, 1.0, true);
+    conc::DgAdvection o(gp);
+    o.set_velocity(moldfill::test::interpolate_velocity(gp, u));
+    const double C = spectral_dt_limit(o) * 3 * o.cfl_rate();
+    std::printf("graded rows: spectral CFL limit C %.4f\n", C);
+    EXPECT_GT(C, 1.15 * conc::DgAdvection::cfl_factor);
+  }
+}

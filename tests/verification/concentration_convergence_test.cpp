@@ -38,9 +38,14 @@ struct Problem {
   conc::DgAdvection op;
   conc::InflowFlux inflow;
   std::optional<conc::Bounds> bounds;
+  /// wall_fraction > 0: graded rows, the wall row wall_fraction × the uniform one (the same mapping
+  /// at every n).
   explicit Problem(int n, conc::DgAdvection::Form form = conc::DgAdvection::Form::conservative,
-                   std::optional<conc::Bounds> b = std::nullopt)
-      : g(n, n, 2.0, 2.0), op(g, form), bounds(b) {
+                   std::optional<conc::Bounds> b = std::nullopt, double wall_fraction = 0)
+      : g(n, n, 2.0, 2.0, false,
+          wall_fraction > 0 ? std::optional<double>(wall_fraction * 2.0 / n) : std::nullopt),
+        op(g, form),
+        bounds(b) {
     std::vector<double> s(2 * g.n_q2_nodes(), 0.0);
     for (int J = 0; J < g.n_q2_rows(); ++J)
       for (int I = 0; I < g.n_q2_cols(); ++I) {
@@ -90,10 +95,14 @@ struct Problem {
     return std::sqrt(sum);
   }
   /// Integrate to T with n_steps equal steps (each within the CFL limit: one substep).
-  std::vector<double> run(int n_steps) {
+  /// net_in: the boundary fluxes' time integral, net inflow (the volume identity's right-hand side).
+  std::vector<double> run(int n_steps, double* net_in = nullptr) {
     auto phi = project(0);
-    for (int n = 0; n < n_steps; ++n)
-      EXPECT_EQ(conc::advance_field(op, inflow, phi, T / n_steps, bounds).n_substeps, 1);
+    for (int n = 0; n < n_steps; ++n) {
+      const auto r = conc::advance_field(op, inflow, phi, T / n_steps, bounds);
+      EXPECT_EQ(r.n_substeps, 1);
+      if (net_in) *net_in += r.flux.net_in();
+    }
     return phi;
   }
 };
@@ -114,15 +123,21 @@ TEST(ConcentrationConvergence, SpatialL2RateIsTwo) {
 
 /// L2 errors at n = 20, 40, 80 (Δt = 1/4 of the step bound) and the range of φ at the end.
 std::vector<double> spatial_errors(conc::DgAdvection::Form form, std::optional<conc::Bounds> b, double* lo,
-                                   double* hi) {
+                                   double* hi, double wall_fraction = 0, double* volume_drift = nullptr) {
   std::vector<double> err;
   *lo = 1, *hi = 0;
   for (const int n : {20, 40, 80}) {
-    Problem pb(n, form, b);
+    Problem pb(n, form, b, wall_fraction);
     const double dt_max = b ? std::min(pb.op.stable_dt(), pb.op.bound_dt()) : pb.op.stable_dt();
     const int n_steps = static_cast<int>(std::ceil(4 * T / dt_max));
-    const auto phi = pb.run(n_steps);
+    const auto phi0 = pb.project(0);
+    double net_in = 0;
+    const auto phi = pb.run(n_steps, &net_in);
     err.push_back(pb.l2(phi, T));
+    // ∫φ changes by the boundary fluxes only (the numerical tails that reach the boundary), to round-off
+    if (volume_drift)
+      *volume_drift = std::max(
+          *volume_drift, std::abs(conc::fluid_volume(pb.g, phi) - conc::fluid_volume(pb.g, phi0) - net_in));
     const auto [l, h] = conc::phi_range(phi);
     *lo = std::min(*lo, l), *hi = std::max(*hi, h);
   }
@@ -163,6 +178,31 @@ TEST(ConcentrationConvergence, TimeRateOfTvdRk3IsThree) {
               T / n0, r1, r2);
   EXPECT_NEAR(r2, 3.0, 0.2);
   EXPECT_NEAR(r1, 3.0, 0.3);
+}
+
+}  // namespace
+
+namespace {
+
+// Graded rows (wall row a quarter of uniform): the same rates, the same bounds, the volume identity.
+TEST(ConcentrationConvergence, GradedRowsKeepTheRatesBoundsAndVolume) {
+  using F = conc::DgAdvection::Form;
+  for (const auto& [form, b] : std::vector<std::pair<F, std::optional<conc::Bounds>>>{
+           {F::conservative, std::nullopt}, {F::mean_conservative, conc::Bounds{0, 1}}}) {
+    double lo = 0, hi = 0, drift = 0;
+    const auto err = spatial_errors(form, b, &lo, &hi, 0.25, &drift);
+    const double r1 = std::log2(err[0] / err[1]), r2 = std::log2(err[1] / err[2]);
+    std::printf(
+        "graded rows, form %d, limiter %d: L2 errors %.3e %.3e %.3e, rates %.3f %.3f, phi in [%.2e, 1 "
+        "%+.2e], volume drift %.1e\n",
+        static_cast<int>(form), b.has_value(), err[0], err[1], err[2], r1, r2, lo, hi - 1, drift);
+    EXPECT_GE(r2, 1.9);
+    EXPECT_LT(drift, 1e-12);
+    if (b) {
+      EXPECT_GE(lo, -1e-12);
+      EXPECT_LE(hi, 1 + 1e-12);
+    }
+  }
 }
 
 }  // namespace
