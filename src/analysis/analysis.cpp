@@ -273,11 +273,11 @@ std::vector<Arrival> wall_arrivals(const RunData& d) {
 }
 
 double lattice_value(const FieldSnapshot& s, const std::vector<double>& f, double x, double y) {
-  const double dx = s.length / (s.n_cols - 1), dy = s.height / (s.n_rows - 1);
-  const double gx = std::clamp(x / dx, 0.0, s.n_cols - 1.0), gy = std::clamp(y / dy, 0.0, s.n_rows - 1.0);
-  const int i = std::min(static_cast<int>(gx), s.n_cols - 2),
-            j = std::min(static_cast<int>(gy), s.n_rows - 2);
-  const double a = gx - i, b = gy - j;
+  const double dx = s.length / (s.n_cols - 1);
+  const double gx = std::clamp(x / dx, 0.0, s.n_cols - 1.0);
+  const int i = std::min(static_cast<int>(gx), s.n_cols - 2);
+  const auto [j, b] = s.row_at(y);  // the true rows (graded rows too)
+  const double a = gx - i;
   auto at = [&](int I, int J) { return f[static_cast<std::size_t>(I + s.n_cols * J)]; };
   return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) +
          a * b * at(i + 1, j + 1);
@@ -297,11 +297,13 @@ struct FluidMask {
     for (const auto& p : s.particles) {
       const int i0 = std::max(0, static_cast<int>(std::floor((p.x - p.r) / dx))),
                 i1 = std::min(s.n_cols - 1, static_cast<int>(std::ceil((p.x + p.r) / dx)));
-      const int j0 = std::max(0, static_cast<int>(std::floor((p.y - p.r) / dy))),
-                j1 = std::min(s.n_rows - 1, static_cast<int>(std::ceil((p.y + p.r) / dy)));
+      int j0 = std::max(0, static_cast<int>(std::floor((p.y - p.r) / dy))),
+          j1 = std::min(s.n_rows - 1, static_cast<int>(std::ceil((p.y + p.r) / dy)));
+      if (!s.ys.empty())  // graded rows: the rows around the disc by their true y
+        j0 = s.row_at(p.y - p.r).first, j1 = std::min(s.n_rows - 1, s.row_at(p.y + p.r).first + 1);
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i)
-          if (std::hypot(i * dx - p.x, j * dy - p.y) <= p.r)
+          if (std::hypot(i * dx - p.x, s.row_y(j) - p.y) <= p.r)
             inside_particle[static_cast<std::size_t>(i + s.n_cols * j)] = 1;
     }
   }
@@ -314,7 +316,39 @@ struct FluidMask {
 
 }  // namespace
 
-ShearStats shear_stats(const FieldSnapshot& s, const RunInfo& info) {
+namespace {
+
+/// The lattice of s resampled on uniform rows as fine as its finest row spacing: each column's
+/// values linearly interpolated in y (the lattice's own interpolant), so that lattice points count
+/// alike for the area again.
+FieldSnapshot on_uniform_rows(const FieldSnapshot& s) {
+  double finest = s.height;
+  for (int J = 0; J + 1 < s.n_rows; ++J) finest = std::min(finest, s.ys[J + 1] - s.ys[J]);
+  FieldSnapshot r = s;
+  r.ys.clear();
+  r.n_rows = static_cast<int>(std::ceil(s.height / finest * (1 - 1e-12))) + 1;
+  const std::size_t n = static_cast<std::size_t>(r.n_cols) * r.n_rows;
+  for (auto* f : {&r.u, &r.v, &r.shear_rate, &r.phi}) f->assign(n, 0.0);
+  for (int J = 0; J < r.n_rows; ++J) {
+    const auto [j, b] = s.row_at(J == r.n_rows - 1 ? s.height : J * (s.height / (r.n_rows - 1)));
+    for (int I = 0; I < r.n_cols; ++I) {
+      const std::size_t k = I + static_cast<std::size_t>(r.n_cols) * J,
+                        lo = I + static_cast<std::size_t>(s.n_cols) * j, hi = lo + s.n_cols;
+      r.u[k] = (1 - b) * s.u[lo] + b * s.u[hi];
+      r.v[k] = (1 - b) * s.v[lo] + b * s.v[hi];
+      r.shear_rate[k] = (1 - b) * s.shear_rate[lo] + b * s.shear_rate[hi];
+      r.phi[k] = (1 - b) * s.phi[lo] + b * s.phi[hi];
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+ShearStats shear_stats(const FieldSnapshot& s, const RunInfo& info, bool area_weighted) {
+  // graded rows crowd the lattice at the walls: the statistics of the area are those of the lattice
+  // resampled on uniform rows
+  if (area_weighted && !s.ys.empty()) return shear_stats(on_uniform_rows(s), info);
   ShearStats st;
   st.t = s.t;
   const FluidMask mask(s, info);

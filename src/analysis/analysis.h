@@ -130,9 +130,14 @@ struct ShearStats {
   double t = 0;
   int n_points = 0;
   double mean = 0, p10 = 0, p50 = 0, p90 = 0, p99 = 0, max = 0;
-  std::vector<double> log10_edges, fraction;  ///< histogram of log10 γ̇ (fractions of n_points)
+  std::vector<double> log10_edges, fraction;  ///< histogram of log10 γ̇ (fractions of the fluid area)
 };
-ShearStats shear_stats(const FieldSnapshot& s, const RunInfo& info);
+/// γ̇ over the lattice points in the fluid (φ ≥ 0.5, outside particles, past the buffer), the points
+/// counted alike. On graded rows the lattice is first resampled on uniform rows as fine as its finest
+/// spacing (linear in y between its rows), so that the statistics are those of the area;
+/// area_weighted = false counts the graded lattice's own points alike (for tests: that
+/// over-represents the walls).
+ShearStats shear_stats(const FieldSnapshot& s, const RunInfo& info, bool area_weighted = true);
 
 struct RingMaxima {
   int n_particles_used = 0, n_maxima = 0;

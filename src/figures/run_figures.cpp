@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 
 #include "figures/plot.h"
@@ -279,19 +280,17 @@ std::array<double, 3> viridis(double s) {
           anchor[k][3] + w * (anchor[k + 1][3] - anchor[k][3])};
 }
 
-/// Bilinear interpolation of a lattice field at (x, y).
+/// Bilinear interpolation of a lattice field at (x, y), on the lattice's true rows (graded rows too):
+/// the pictures are resampled in y, never drawn row by row.
 struct Lattice {
   const FieldSnapshot& s;
-  double dx, dy;
-  explicit Lattice(const FieldSnapshot& snap)
-      : s(snap),
-        dx(snap.length / std::max(1, snap.n_cols - 1)),
-        dy(snap.height / std::max(1, snap.n_rows - 1)) {}
+  double dx;
+  explicit Lattice(const FieldSnapshot& snap) : s(snap), dx(snap.length / std::max(1, snap.n_cols - 1)) {}
   double at(const std::vector<double>& f, double x, double y) const {
-    const double fi = std::clamp(x / dx, 0.0, s.n_cols - 1.0), fj = std::clamp(y / dy, 0.0, s.n_rows - 1.0);
-    const int I = std::min(static_cast<int>(fi), s.n_cols - 2),
-              J = std::min(static_cast<int>(fj), s.n_rows - 2);
-    const double a = fi - I, b = fj - J;
+    const double fi = std::clamp(x / dx, 0.0, s.n_cols - 1.0);
+    const int I = std::min(static_cast<int>(fi), s.n_cols - 2);
+    const auto [J, b] = s.row_at(y);
+    const double a = fi - I;
     const int n = I + s.n_cols * J;
     return (1 - a) * (1 - b) * f[n] + a * (1 - b) * f[n + 1] + (1 - a) * b * f[n + s.n_cols] +
            a * b * f[n + 1 + s.n_cols];
@@ -327,7 +326,7 @@ void draw_shear_rate(const std::string& png, const RunInfo& info, const FieldSna
   const Lattice lat(s);
   const double U = s.inlet_velocity;
   // colour scale: clipped at the percentile of γ̇ over the fluid nodes
-  std::vector<double> g, speed;
+  std::vector<double> g, speed, area;  // area: the height each node stands for (graded rows only)
   double x_fluid = 0;
   for (int J = 0; J < s.n_rows; ++J)
     for (int I = 0; I < s.n_cols; ++I) {
@@ -335,10 +334,22 @@ void draw_shear_rate(const std::string& png, const RunInfo& info, const FieldSna
       if (s.phi[n] < 0.5) continue;
       g.push_back(s.shear_rate[n]);
       speed.push_back(std::hypot(s.u[n] - U, s.v[n]));
+      if (!s.ys.empty()) area.push_back(s.row_weight(J));
       x_fluid = std::max(x_fluid, I * lat.dx);
     }
-  auto pct = [](std::vector<double> v, double q) {
+  auto pct = [&](std::vector<double> v, double q) {
     if (v.empty()) return 0.0;
+    if (!area.empty()) {
+      // graded rows crowd the nodes at the walls: the percentile of the area, not of the nodes
+      std::vector<std::size_t> order(v.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+      const double total = std::accumulate(area.begin(), area.end(), 0.0);
+      double cum = 0;
+      for (const std::size_t k : order)
+        if ((cum += area[k]) >= q / 100 * total) return v[k];
+      return v[order.back()];
+    }
     const std::size_t k =
         std::min(v.size() - 1, static_cast<std::size_t>(std::floor(q / 100 * (v.size() - 1))));
     std::nth_element(v.begin(), v.begin() + k, v.end());

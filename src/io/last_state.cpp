@@ -1,5 +1,6 @@
 #include "io/last_state.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -20,12 +21,33 @@ FieldSnapshot field_snapshot(const NodalFields& f, double t, int step, double le
   s.v = f.v;
   s.shear_rate = f.shear_rate;
   s.phi = f.phi.empty() ? std::vector<double>(f.n_points(), 1.0) : f.phi;
+  s.ys = f.ys;
   for (int i = 0; i < p.size(); ++i) s.particles.push_back({p.id[i], p.set[i], p.x[i], p.y[i], p.radius[i]});
   return s;
 }
 
+std::pair<int, double> FieldSnapshot::row_at(double y) const {
+  if (ys.empty()) {  // (the arithmetic of the uniform lattice, kept to the bit)
+    const double dy = height / (n_rows - 1);
+    const double fj = std::clamp(y / dy, 0.0, n_rows - 1.0);
+    const int J = std::min(static_cast<int>(fj), n_rows - 2);
+    return {J, fj - J};
+  }
+  y = std::clamp(y, ys.front(), ys.back());
+  const int J =
+      std::clamp(static_cast<int>(std::upper_bound(ys.begin(), ys.end(), y) - ys.begin()) - 1, 0, n_rows - 2);
+  return {J, (y - ys[J]) / (ys[J + 1] - ys[J])};
+}
+
+double FieldSnapshot::row_weight(int J) const {
+  const double below = J > 0 ? row_y(J) - row_y(J - 1) : 0,
+               above = J + 1 < n_rows ? row_y(J + 1) - row_y(J) : 0;
+  return 0.5 * (below + above);
+}
+
 namespace {
 constexpr char kSnapshotMagic[9] = "MFSTATE1";
+constexpr char kGradedSnapshotMagic[9] = "MFSTATE2";  // + the rows' y
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -68,13 +90,17 @@ void write_field_snapshot(const std::string& path, const FieldSnapshot& s) {
   const std::size_t n = s.n_points();
   if (s.u.size() != n || s.v.size() != n || s.shear_rate.size() != n || s.phi.size() != n)
     throw std::invalid_argument("last state: the fields do not have " + std::to_string(n) + " points");
+  if (!s.ys.empty() && s.ys.size() != static_cast<std::size_t>(s.n_rows))
+    throw std::invalid_argument("last state: " + std::to_string(s.ys.size()) + " row positions for " +
+                                std::to_string(s.n_rows) + " rows");
   std::string out;
-  out.append(kSnapshotMagic, 8);
+  out.append(s.ys.empty() ? kSnapshotMagic : kGradedSnapshotMagic, 8);
   put(out, static_cast<std::int32_t>(s.step));
   put(out, static_cast<std::int32_t>(s.n_cols));
   put(out, static_cast<std::int32_t>(s.n_rows));
   put(out, static_cast<std::int32_t>(s.particles.size()));
   put(out, s.t), put(out, s.length), put(out, s.height), put(out, s.inlet_velocity);
+  put_all(out, s.ys);
   put_all(out, s.u), put_all(out, s.v), put_all(out, s.shear_rate), put_all(out, s.phi);
   for (const auto& d : s.particles) put(out, static_cast<std::int32_t>(d.id));
   for (const auto& d : s.particles) put(out, static_cast<std::int32_t>(d.set));
@@ -88,7 +114,8 @@ FieldSnapshot read_field_snapshot(const std::string& path) {
   Reader r(read_file(path), path);
   char magic[8];
   r.take(magic, 8);
-  if (std::memcmp(magic, kSnapshotMagic, 8) != 0)
+  const bool graded = std::memcmp(magic, kGradedSnapshotMagic, 8) == 0;
+  if (!graded && std::memcmp(magic, kSnapshotMagic, 8) != 0)
     throw std::runtime_error("'" + path + "' is not a moldfill last-state file");
   FieldSnapshot s;
   s.step = r.get<std::int32_t>();
@@ -100,6 +127,11 @@ FieldSnapshot read_field_snapshot(const std::string& path) {
   s.length = r.get<double>();
   s.height = r.get<double>();
   s.inlet_velocity = r.get<double>();
+  if (graded) {
+    s.ys = r.get_all<double>(s.n_rows);
+    if (s.n_rows < 2 || !std::is_sorted(s.ys.begin(), s.ys.end()) || s.ys.front() != 0)
+      throw std::runtime_error("'" + path + "' is corrupt (row positions)");
+  }
   const std::size_t n = s.n_points();
   s.u = r.get_all<double>(n);
   s.v = r.get_all<double>(n);

@@ -5,10 +5,12 @@
 // Layout (host byte order): "MFSTATE1", int32 step, n_cols, n_rows, n_particles, float64 t,
 // length, height, inlet_velocity; float64 u, v, shear_rate, phi [n_cols·n_rows each, point
 // I + n_cols·J at (I·L/(n_cols−1), J·H/(n_rows−1))]; int32 id, set [n_particles]; float64 x, y,
-// radius [n_particles].
+// radius [n_particles]. On graded rows (mesh.wall_cell) "MFSTATE2": the same with float64
+// y [n_rows] (the lattice rows' true y) after inlet_velocity; point I + n_cols·J at (I·L/(n_cols−1), y_J).
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/vtk.h"
@@ -22,7 +24,8 @@ struct Disc {
   double x = 0, y = 0, r = 0;
 };
 
-/// Nodal fields on the regular lattice of n_cols × n_rows points covering [0, L] × [0, H].
+/// Nodal fields on the lattice of n_cols × n_rows points covering [0, L] × [0, H]: uniform columns,
+/// rows uniform or (graded rows) at ys.
 struct FieldSnapshot {
   double t = 0;
   int step = 0;
@@ -30,7 +33,16 @@ struct FieldSnapshot {
   int n_cols = 0, n_rows = 0;
   std::vector<double> u, v, shear_rate, phi;  ///< phi ≡ 1 without filling
   std::vector<Disc> particles;
+  /// The rows' y on graded rows (n_rows increasing values from 0 to H); empty: J·H/(n_rows−1).
+  std::vector<double> ys;
   int n_points() const { return n_cols * n_rows; }
+  /// y of lattice row J.
+  double row_y(int J) const { return ys.empty() ? J * (height / (n_rows - 1)) : ys[J]; }
+  /// The lattice row J ≤ n_rows − 2 at or below y and the fraction of the way to row J + 1, y clamped
+  /// into [0, H] (the bilinear interpolation's row and weight).
+  std::pair<int, double> row_at(double y) const;
+  /// The share of the height that lattice row J stands for: half the spacings to its neighbours.
+  double row_weight(int J) const;
 };
 
 /// The snapshot of nodal fields (from nodal_fields) and particles at one output time.

@@ -111,6 +111,7 @@ NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::
   NodalFields f;
   f.n_cols = 2 * grid.nx() + 1;
   f.n_rows = 2 * grid.ny() + 1;
+  if (grid.graded()) f.ys.assign(grid.q2_row_ys().begin(), grid.q2_row_ys().end());
   const int n_points = f.n_points();
   f.u.resize(n_points);
   f.v.resize(n_points);

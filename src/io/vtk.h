@@ -46,6 +46,8 @@ struct NodalFields {
   std::vector<double> u, v, pressure, shear_rate, viscosity;
   /// Empty when State::phi is empty.
   std::vector<double> phi;
+  /// The rows' y on graded rows (n_rows values), empty on uniform rows.
+  std::vector<double> ys;
   int n_points() const { return n_cols * n_rows; }
 };
 

@@ -196,6 +196,42 @@ TEST(IoVtk, BiquadraticQuadRoundTrip) {
   for (int k = 0; k < n_cells; ++k) EXPECT_EQ(pmean[k], s.flow.pressure[3 * k]);
 }
 
+// Graded rows (mesh.wall_cell): the points sit at the rows' true y, so ParaView shows the true
+// geometry, and the nodal values are those of the field there.
+TEST(IoVtk, GradedRowsAreWrittenAtTheirTrueHeights) {
+  TempDir tmp;
+  const mesh::Grid g(3, 6, 3.0, 1.0, false, 0.05);
+  ASSERT_TRUE(g.graded());
+  sim::Case c = small_case(3, 6, 3.0, 1.0);
+  c.wall_cell = 0.05;
+  sim::State s;
+  s.flow = interpolate(g, [](double x, double y) { return std::array<double, 2>{x * x + y * y, x * y}; });
+  const fs::path file = tmp.path() / "g.vtu";
+  io::write_fields_vtu(file.string(), c, g, s);
+  const Vtu vtu(read_text(file));
+  const int n_cols = 7, n_rows = 13;
+  ASSERT_EQ(vtu.attribute("NumberOfPoints"), n_cols * n_rows);
+  const auto pts = vtu.points();
+  const auto vel = vtu.named<double>("velocity", "Float64");
+  const auto gam = vtu.named<double>("shear_rate", "Float64");
+  EXPECT_EQ(pts[3 * (n_cols * 1) + 1], 0.025);  // the middle of the 0.05 wall row
+  EXPECT_EQ(pts[3 * (n_cols * 2) + 1], 0.05);
+  for (int J = 0; J < n_rows; ++J)
+    for (int I = 0; I < n_cols; ++I) {
+      const int p = I + n_cols * J;
+      EXPECT_EQ(pts[3 * p], 0.5 * I);
+      EXPECT_EQ(pts[3 * p + 1], g.q2_row_y(J)) << "row " << J;
+      const double x = pts[3 * p], y = pts[3 * p + 1];
+      EXPECT_NEAR(vel[3 * p], x * x + y * y, 1e-13);
+      // ux = 2x, uy = 2y, vx = y, vy = x
+      EXPECT_NEAR(gam[p], std::sqrt(8 * x * x + 2 * x * x + 9 * y * y), 1e-12);
+    }
+  // the cells: corner 2 of cell (0, 0) is lattice point (2, 2) (VTK type-28 order)
+  const auto conn = vtu.named<std::int64_t>("connectivity", "Int64");
+  EXPECT_EQ(conn[2], 2 + n_cols * 2);
+  EXPECT_EQ(io::nodal_fields(c, g, s).ys, std::vector<double>(g.q2_row_ys().begin(), g.q2_row_ys().end()));
+}
+
 TEST(IoVtk, WriteErrorNamesTheFileAndTheCause) {
   // the temporary file of the write is /dev/full: every write fails with ENOSPC
   TempDir tmp;
