@@ -103,6 +103,8 @@ add_executable(solver_orderings bench/solver_orderings.cpp)
 target_link_libraries(solver_orderings PRIVATE moldfill_lib)
 add_executable(ring_radius bench/ring_radius.cpp)
 target_link_libraries(ring_radius PRIVATE moldfill_lib)
+add_executable(graded_rows bench/graded_rows.cpp)
+target_link_libraries(graded_rows PRIVATE moldfill_lib)
 add_executable(near_wall bench/near_wall.cpp)
 target_link_libraries(near_wall PRIVATE moldfill_lib)
 target_compile_definitions(near_wall PRIVATE
