@@ -9,6 +9,7 @@
 
 #include "io/case_file.h"
 #include "io/case_schema.h"
+#include "mesh/Grid.h"
 
 namespace moldfill::io::schema {
 
@@ -51,7 +52,38 @@ const Key<Case> kMeshKeys[] = {
      .read = [](Context&, Case& c, const YAML::Node& n, const std::string& p) { c.ny = to_int_min(n, p, 1); },
      .write = [](const Case& c) { return std::to_string(c.ny); },
      .required = true},
+    {.name = "wall_cell",
+     .read =
+         [](Context&, Case& c, const YAML::Node& n, const std::string& p) {
+           const double h0 = positive(n, p), uniform = c.height / c.ny;
+           if (h0 * c.ny > c.height * (1 + 1e-12))
+             fail(p,
+                  fmt::format("must be <= domain.height / mesh.ny = {} (graded rows are finer at the walls "
+                              "than uniform rows, never coarser), got {}",
+                              num(uniform), num(h0)));
+           if (c.ny <= 2 && h0 * c.ny < c.height * (1 - 1e-12))
+             fail(p, fmt::format("mesh.ny = {} has no row between the wall rows to grow: graded rows need "
+                                 "mesh.ny >= 3 (or wall_cell = domain.height / mesh.ny = {}), got {}",
+                                 c.ny, num(uniform), num(h0)));
+           c.wall_cell = h0;
+         },
+     .write = [](const Case& c) { return c.wall_cell ? num(*c.wall_cell) : std::string(); }},
 };
+
+/// On graded rows, the comment line after `mesh:` that `moldfill check` and case.yaml show: the ratio,
+/// the rows' range and the worst aspect ratio.
+std::string graded_rows_note(const Case& c) {
+  if (!c.wall_cell) return "";
+  const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell);
+  if (!g.graded()) return "";
+  const double thin = g.hx() / g.hy_min(), tall = g.hy_max() / g.hx();
+  return fmt::format(
+      "# graded rows: ratio {:.6g}, rows from {:.6g} at the walls to {:.6g} at the centre line, h_x = "
+      "{:.6g}, "
+      "worst aspect ratio {:.3g} ({})\n",
+      g.ratio(), g.hy_min(), g.hy_max(), g.hx(), std::max(thin, tall),
+      thin >= tall ? "h_x / wall row" : "centre row / h_x");
+}
 
 const Key<Case> kAirKeys[] = {
     {.name = "viscosity",
@@ -406,7 +438,7 @@ const Section kSections[] = {
            if (static_cast<long long>(ctx.c.nx) * ctx.c.ny > 100'000'000)
              fail("mesh", fmt::format("nx * ny must be <= 1e8, got {} x {}", ctx.c.nx, ctx.c.ny));
          },
-     .write = [](const Case& c) { return "mesh: " + flow<Case>(c, kMeshKeys) + "\n"; },
+     .write = [](const Case& c) { return "mesh: " + flow<Case>(c, kMeshKeys) + "\n" + graded_rows_note(c); },
      .required = true},
     {.name = "fluid",
      .stage = 0,

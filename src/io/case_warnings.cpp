@@ -18,6 +18,28 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
   // graded rows: the ring's resolution is that of the core rows (the largest), not the wall row's
   const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell);
   const double hx = g.hx(), he = std::min(hx, g.hy_max());
+  // graded rows: the core no coarser than h_x, every row within the aspect ratio Q2/P1disc keeps stable
+  if (g.graded() && g.hy_max() > g.hx() * (1 + 1e-9)) {
+    int ny = c.ny;  // the smallest ny that brings the centre row down to h_x with this wall row
+    while (ny < 64 * c.ny && mesh::Grid(1, ny, c.length, c.height, false, c.wall_cell).hy_max() > hx) ++ny;
+    w.push_back(
+        fmt::format("mesh.wall_cell: the centre row ({:.4g} high) is coarser than h_x = domain.length / "
+                    "mesh.nx = {:.4g}: graded rows take resolution from the core; mesh.ny = {} keeps "
+                    "it within h_x",
+                    g.hy_max(), hx, ny));
+  }
+  if (g.graded()) {
+    const double thin = hx / g.hy_min(), tall = g.hy_max() / hx;
+    if (std::max(thin, tall) > mesh::kStableRowAspectRatio * (1 + 1e-9))
+      w.push_back(fmt::format(
+          "mesh.wall_cell: rows of aspect ratio {:.3g} ({}) exceed {:g}, beyond which the Q2/P1disc "
+          "pressure loses accuracy (docs/decisions.md \"Graded rows\"); {}",
+          std::max(thin, tall), thin >= tall ? "h_x / wall row" : "centre row / h_x",
+          mesh::kStableRowAspectRatio,
+          thin >= tall ? fmt::format("use a wall_cell of at least h_x / {:g} = {:.4g}",
+                                     mesh::kStableRowAspectRatio, hx / mesh::kStableRowAspectRatio)
+                       : std::string("use more rows (mesh.ny)")));
+  }
   const auto& p = c.particles;
   std::vector<double> radii;
   if (p.injection || p.random) radii.push_back(p.radius);

@@ -31,6 +31,11 @@ struct Location {
 
 enum class Side { bottom = 0, right = 1, top = 2, left = 3 };
 
+/// The largest row aspect ratio (h_x / h_y or h_y / h_x) at which Q2/P1disc keeps its pressure
+/// accuracy: measured with bench/graded_rows (docs/decisions.md "Graded rows"); `moldfill check`
+/// warns beyond it.
+inline constexpr double kStableRowAspectRatio = 16;
+
 /// The ratio r of the symmetric geometric rows: Σ_{j<ny} wall_cell r^min(j, ny−1−j) = height.
 /// 1 for wall_cell·ny = height (uniform rows).
 /// @throws std::invalid_argument unless 0 < wall_cell ≤ height/ny (and = height/ny for ny ≤ 2,

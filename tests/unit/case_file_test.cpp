@@ -28,7 +28,7 @@ fluid: {model: newtonian, viscosity: 2}
 const char* kAllKeys = R"(
 name: all-keys
 domain: {length: 10, height: 1, periodic_x: false}
-mesh: {nx: 400, ny: 40}
+mesh: {nx: 400, ny: 40, wall_cell: 0.0125}
 fluid: {model: carreau-yasuda, eta0: 1, eta_inf: 0.2, lambda: 1.6, n: 0.2, a: 1.25}
 air: {viscosity: 1.0e-3}
 body_force: [0.5, -0.25]
@@ -99,6 +99,7 @@ void expect_case_eq(const Case& a, const Case& b) {
   EXPECT_EQ(a.periodic_x, b.periodic_x);
   EXPECT_EQ(a.nx, b.nx);
   EXPECT_EQ(a.ny, b.ny);
+  EXPECT_EQ(a.wall_cell, b.wall_cell);
   EXPECT_EQ(fluid_params(a.fluid), fluid_params(b.fluid));
   EXPECT_EQ(a.air_viscosity, b.air_viscosity);
   EXPECT_EQ(a.body_force, b.body_force);
@@ -198,6 +199,12 @@ TEST(CaseFile, RoundTripAllKeys) {
   EXPECT_FALSE(c.solver.reuse);
   EXPECT_FALSE(c.solver.phi_limiter);
   EXPECT_EQ(c.filling->dry_walls, moldfill::sim::DryWalls::free_slip);
+  EXPECT_EQ(c.wall_cell, 0.0125);
+  // the graded rows' ratio and range as a comment after mesh:
+  EXPECT_NE(dump_case(c).find("mesh: {nx: 400, ny: 40, wall_cell: 0.0125}\n# graded rows: ratio "),
+            std::string::npos)
+      << dump_case(c);
+  EXPECT_EQ(dump_case(parse_case(kMinimal, "minimal.yaml")).find("graded"), std::string::npos);
   expect_round_trip(c);
 }
 
