@@ -1,8 +1,10 @@
 #include "io/last_state.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 
 namespace moldfill::io {
@@ -129,8 +131,13 @@ FieldSnapshot read_field_snapshot(const std::string& path) {
   s.inlet_velocity = r.get<double>();
   if (graded) {
     s.ys = r.get_all<double>(s.n_rows);
-    if (s.n_rows < 2 || !std::is_sorted(s.ys.begin(), s.ys.end()) || s.ys.front() != 0)
-      throw std::runtime_error("'" + path + "' is corrupt (row positions)");
+    // strictly increasing from 0 to the height
+    const bool increasing =
+        std::adjacent_find(s.ys.begin(), s.ys.end(), std::greater_equal<>()) == s.ys.end();
+    if (s.n_rows < 2 || !increasing || s.ys.front() != 0 ||
+        !(std::abs(s.ys.back() - s.height) <= 1e-12 * s.height))
+      throw std::runtime_error("'" + path +
+                               "' is corrupt (the lattice rows' y do not increase from 0 to the height)");
   }
   const std::size_t n = s.n_points();
   s.u = r.get_all<double>(n);

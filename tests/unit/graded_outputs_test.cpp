@@ -95,7 +95,6 @@ TEST(GradedOutputs, LastStateKeepsTheRowPositions) {
   TempDir tmp;
   const mesh::Grid g(4, 6, 4.0, 1.0, false, 0.05);
   auto s = kinked_snapshot(lattice_rows(g), g.n_q2_rows());
-  s.n_cols = 81;
   s.particles = {{3, 1, 1.0, 0.02, 0.01}};
   const auto path = (tmp.path() / "last_state.bin").string();
   io::write_field_snapshot(path, s);
@@ -114,10 +113,14 @@ TEST(GradedOutputs, LastStateKeepsTheRowPositions) {
   double h = 0;
   for (int J = 0; J < r.n_rows; ++J) h += r.row_weight(J);
   EXPECT_NEAR(h, 1.0, 1e-14);
-  // rows that do not increase are a damaged file
-  s.ys[2] = s.ys[1] - 1e-3;
-  io::write_field_snapshot(path, s);
-  EXPECT_THROW(io::read_field_snapshot(path), std::runtime_error);
+  // rows that do not increase from 0 to the height are a damaged file
+  for (const auto& [J, y] :
+       std::vector<std::pair<int, double>>{{2, s.ys[1] - 1e-3}, {2, s.ys[1]}, {12, 0.99}}) {
+    auto bad = s;
+    bad.ys[J] = y;
+    io::write_field_snapshot(path, bad);
+    EXPECT_THROW(io::read_field_snapshot(path), std::runtime_error) << J << " " << y;
+  }
   // as many rows as the lattice has, or the writer refuses
   s.ys.pop_back();
   EXPECT_THROW(io::write_field_snapshot(path, s), std::invalid_argument);
