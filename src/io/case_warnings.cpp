@@ -47,7 +47,7 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
   for (double R : radii) {
     if (R < he) {
       w.push_back(
-          fmt::format("particles.radius: {} is under one element ({}): the ring is not resolved", R, he));
+          fmt::format("particles.radius: {} is under one element ({:.6g}): the ring is not resolved", R, he));
       break;
     }
   }
@@ -71,7 +71,7 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
         kept >= 0 && kept < m) {
       w.push_back(
           fmt::format("particles.collocation_points: {} points on a ring of radius {} are more than the "
-                      "velocity of {}-wide elements can hold apart; the rank rule drops up to {} of them "
+                      "velocity of {:.6g}-wide elements can hold apart; the rank rule drops up to {} of them "
                       "at every step: use fewer points or a finer mesh",
                       m, R, he, m - kept));
       break;
@@ -80,7 +80,7 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
   auto gap_warning = [&](const char* key, double gap) {
     if (gap < he)
       w.push_back(fmt::format(
-          "{}: {} is under one element ({}): particles start closer than the mesh resolves", key, gap, he));
+          "{}: {} is under one element ({:.6g}): particles start closer than the mesh resolves", key, gap, he));
   };
   if (p.injection) gap_warning("particles.injection.min_gap", p.injection->min_gap);
   if (p.random) gap_warning("particles.random.min_gap", p.random->min_gap);
