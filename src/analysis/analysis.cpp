@@ -318,15 +318,16 @@ struct FluidMask {
 
 namespace {
 
-/// The lattice of s resampled on uniform rows as fine as its finest row spacing: each column's
-/// values linearly interpolated in y (the lattice's own interpolant), so that lattice points count
-/// alike for the area again.
+/// The lattice of s resampled on uniform rows as fine as its finest row spacing (at most 8 n_rows
+/// rows, so that very thin wall rows, of little area, do not make it huge): each column's values
+/// linearly interpolated in y (the lattice's own interpolant), so that lattice points count alike
+/// for the area again.
 FieldSnapshot on_uniform_rows(const FieldSnapshot& s) {
   double finest = s.height;
   for (int J = 0; J + 1 < s.n_rows; ++J) finest = std::min(finest, s.ys[J + 1] - s.ys[J]);
   FieldSnapshot r = s;
   r.ys.clear();
-  r.n_rows = static_cast<int>(std::ceil(s.height / finest * (1 - 1e-12))) + 1;
+  r.n_rows = static_cast<int>(std::min(std::ceil(s.height / finest * (1 - 1e-12)) + 1, 8.0 * s.n_rows));
   const std::size_t n = static_cast<std::size_t>(r.n_cols) * r.n_rows;
   for (auto* f : {&r.u, &r.v, &r.shear_rate, &r.phi}) f->assign(n, 0.0);
   for (int J = 0; J < r.n_rows; ++J) {

@@ -214,6 +214,24 @@ TEST(GradedOutputs, ShearRateFigureIsResampledOnTheTrueRows) {
   EXPECT_LT(differ, 200) << "of " << 3L * w * h << " channels";
 }
 
+// γ̇ = 6 |1 − 2y| is spread evenly over [0, 6] by area: mean 3, median 3, p90 5.4 on any rows; the
+// resampling of very thin wall rows stays within 8 times the lattice's rows.
+TEST(GradedOutputs, ShearStatisticsAreOfTheAreaOnAnyRows) {
+  for (const double wall : {0.0125, 1e-5}) {
+    SCOPED_TRACE(wall);
+    const mesh::Grid g(80, 20, 4.0, 1.0, false, wall);
+    const auto s = kinked_snapshot(lattice_rows(g), g.n_q2_rows());
+    rundata::RunInfo info;
+    info.buffer_length = 0;
+    const auto st = analysis::shear_stats(s, info);
+    EXPECT_NEAR(st.mean, 3, 0.02);
+    EXPECT_NEAR(st.p50, 3, 0.02);
+    EXPECT_NEAR(st.p90, 5.4, 0.02);
+    EXPECT_LE(st.n_points, 8 * s.n_rows * 50);  // 50 fluid columns (x < 2.5)
+    EXPECT_GT(std::abs(analysis::shear_stats(s, info, false).mean - 3), 0.3);
+  }
+}
+
 // A uniform run (40 × 40) and a graded run (40 × 74, rows from 0.00625 at the walls to 0.0248 at the
 // centre line) of the same shear-thinning channel flow, without and with a fixed disk: the
 // area-weighted statistics agree within 3 % (measured: 1.8 % at most); counted point by point, the
