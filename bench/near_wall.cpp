@@ -1,8 +1,10 @@
 // Benchmark: today's moldfill against the body-fitted references of tests/reference/bodyfitted
 // (references.json, FreeFem++ Taylor–Hood P2/P1; README.md there). Not part of ctest.
-//   build/near_wall [references.json [nx ny]]        (default mesh 40 x 40, the paper's h = 0.025)
+//   build/near_wall [references.json [nx ny [cutoff [sections]]]]   (default mesh 40 x 40, the paper's
+//                           h = 0.025; lubrication cutoff 0.5; sections: of abcd, default all)
 // The periodic Couette cell [0, 1]² (x periodic, bottom no-slip, top at (1, 0)), one steady
-// solve per configuration, collocation points M = 16 (the paper) and 8 (one per element crossed):
+// solve per configuration, collocation points M = 16 (the paper) and 8 (one per element crossed),
+// (a) and (b) without and with particles.lubrication ("lub" off / on):
 //   (a) a free disk of R = 0.025 next to the bottom wall, gaps 2, 1, 0.5, 0.25, 0.1 R, and at
 //       mid-height: relative errors of U and ω;
 //   (b) two free disks on the compressional axis, gaps 0.5, 0.25, 0.1 R: relative velocity along
@@ -46,8 +48,10 @@ struct Result {
 };
 
 int g_nx = 40, g_ny = 40;
+double g_cutoff = 0.5;  // particles.lubrication.cutoff of the "lub" rows
 
-Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disks, bool sheared) {
+Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disks, bool sheared,
+             bool lubricated = false) {
   std::string yaml = fmt::format(
       "name: near-wall\n"
       "domain: {{length: 1, height: 1, periodic_x: true}}\n"
@@ -58,7 +62,10 @@ Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disk
       "  top: {}\n",
       nx, ny, sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}");
   if (!disks.empty())
-    yaml += fmt::format("particles:\n  radius: {}\n  collocation_points: {}\n  list:\n", radius, m);
+    yaml += fmt::format(
+        "particles:\n  radius: {}\n  collocation_points: {}\n  lubrication: {{enabled: {}, cutoff: {}}}\n"
+        "  list:\n",
+        radius, m, lubricated ? "true" : "false", g_cutoff);
   for (const Disk& d : disks)
     yaml += d.free ? fmt::format("    - {{x: {:.17g}, y: {:.17g}, motion: free}}\n", d.x, d.y)
                    : fmt::format(
@@ -97,38 +104,40 @@ double val(const json& q) { return q.at("value").get<double>(); }
 
 void single_disk(const json& refs) {
   std::printf("\n(a) free disk next to the bottom wall, R = 0.025, mesh %d x %d\n", g_nx, g_ny);
-  std::printf("%4s %7s %10s %10s %10s %8s %10s %10s %8s %9s\n", "M", "gap/R", "y", "U ref", "U", "err U %",
-              "w ref", "w", "err w %", "V");
+  std::printf("%4s %4s %7s %10s %10s %10s %8s %10s %10s %8s %9s\n", "M", "lub", "gap/R", "y", "U ref", "U",
+              "err U %", "w ref", "w", "err w %", "V");
   std::vector<json> cases = refs.at("single_disk_wall").get<std::vector<json>>();
   if (refs.contains("single_disk_mid")) cases.push_back(refs.at("single_disk_mid"));
   for (int m : {16, 8})
-    for (const json& c : cases) {
-      const double R = c.at("R"), y = c.at("y"), x = c.at("x");
-      const Result r = solve(g_nx, g_ny, m, R, {{x, y}}, true);
-      const double U = val(c.at("U")), w = val(c.at("omega"));
-      const double gap = c.at("gap_over_R");
-      std::printf("%4d %7s %10.5f %10.6f %10.6f %8.1f %10.6f %10.6f %8.1f %9.1e\n", m,
-                  gap < 5 ? fmt::format("{:g}", gap).c_str() : "mid", y, U, r.u[0], rel(r.u[0], U), w,
-                  r.omega[0], rel(r.omega[0], w), r.v[0]);
-    }
+    for (bool lub : {false, true})
+      for (const json& c : cases) {
+        const double R = c.at("R"), y = c.at("y"), x = c.at("x");
+        const Result r = solve(g_nx, g_ny, m, R, {{x, y}}, true, lub);
+        const double U = val(c.at("U")), w = val(c.at("omega"));
+        const double gap = c.at("gap_over_R");
+        std::printf("%4d %4s %7s %10.5f %10.6f %10.6f %8.1f %10.6f %10.6f %8.1f %9.1e\n", m,
+                    lub ? "on" : "off", gap < 5 ? fmt::format("{:g}", gap).c_str() : "mid", y, U, r.u[0],
+                    rel(r.u[0], U), w, r.omega[0], rel(r.omega[0], w), r.v[0]);
+      }
 }
 
 void pair(const json& refs) {
   std::printf("\n(b) two free disks on the compressional axis, R = 0.025, mesh %d x %d\n", g_nx, g_ny);
-  std::printf("%4s %7s %11s %11s %8s %11s %11s %8s %10s %10s %8s\n", "M", "gap/R", "along ref", "along",
-              "err %", "across ref", "across", "err %", "w ref", "w0", "err w %");
+  std::printf("%4s %4s %7s %11s %11s %8s %11s %11s %8s %10s %10s %8s\n", "M", "lub", "gap/R", "along ref",
+              "along", "err %", "across ref", "across", "err %", "w ref", "w0", "err w %");
   for (int m : {16, 8})
-    for (const json& c : refs.at("pair_compressional")) {
-      const double R = c.at("R");
-      const auto& d = c.at("disks");
-      const Result r = solve(g_nx, g_ny, m, R, {{d[0][0], d[0][1]}, {d[1][0], d[1][1]}}, true);
-      const double du = r.u[1] - r.u[0], dv = r.v[1] - r.v[0];
-      const double along = (du - dv) / std::sqrt(2.0), across = (du + dv) / std::sqrt(2.0);
-      const double a = val(c.at("rel_along")), b = val(c.at("rel_across")), w = val(c.at("omega")[0]);
-      std::printf("%4d %7.3g %11.6f %11.6f %8.1f %11.6f %11.6f %8.1f %10.6f %10.6f %8.1f\n", m,
-                  c.at("gap_over_R").get<double>(), a, along, rel(along, a), b, across, rel(across, b), w,
-                  r.omega[0], rel(r.omega[0], w));
-    }
+    for (bool lub : {false, true})
+      for (const json& c : refs.at("pair_compressional")) {
+        const double R = c.at("R");
+        const auto& d = c.at("disks");
+        const Result r = solve(g_nx, g_ny, m, R, {{d[0][0], d[0][1]}, {d[1][0], d[1][1]}}, true, lub);
+        const double du = r.u[1] - r.u[0], dv = r.v[1] - r.v[0];
+        const double along = (du - dv) / std::sqrt(2.0), across = (du + dv) / std::sqrt(2.0);
+        const double a = val(c.at("rel_along")), b = val(c.at("rel_across")), w = val(c.at("omega")[0]);
+        std::printf("%4d %4s %7.3g %11.6f %11.6f %8.1f %11.6f %11.6f %8.1f %10.6f %10.6f %8.1f\n", m,
+                    lub ? "on" : "off", c.at("gap_over_R").get<double>(), a, along, rel(along, a), b, across,
+                    rel(across, b), w, r.omega[0], rel(r.omega[0], w));
+      }
 }
 
 void rotating(const json& refs) {
@@ -183,16 +192,19 @@ int main(int argc, char** argv) {
   try {
     const std::string path = argc > 1 ? argv[1] : NEAR_WALL_REFERENCES;
     if (argc > 3) g_nx = std::stoi(argv[2]), g_ny = std::stoi(argv[3]);
+    if (argc > 4) g_cutoff = std::stod(argv[4]);
+    const std::string sections = argc > 5 ? argv[5] : "abcd";
+    auto want = [&](char c) { return sections.find(c) != std::string::npos; };
     std::ifstream in(path);
     if (!in) throw std::runtime_error("cannot read the references " + path);
     const json refs = json::parse(in);
     const linalg::ScopedParallelism one_process({1});
     std::printf("references: %s (FreeFem++ body-fitted P2/P1); errors are (moldfill - ref) / ref\n",
                 path.c_str());
-    if (refs.contains("single_disk_wall")) single_disk(refs);
-    if (refs.contains("pair_compressional")) pair(refs);
-    if (refs.contains("rotating_disk")) rotating(refs);
-    if (refs.contains("many_disks")) many(refs);
+    if (want('a') && refs.contains("single_disk_wall")) single_disk(refs);
+    if (want('b') && refs.contains("pair_compressional")) pair(refs);
+    if (want('c') && refs.contains("rotating_disk")) rotating(refs);
+    if (want('d') && refs.contains("many_disks")) many(refs);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "near_wall: %s\n", e.what());
     return 1;

@@ -162,6 +162,27 @@ const Key<Repulsion> kRepulsionKeys[] = {
      .why = "required when repulsion is enabled (force scale)"},
 };
 
+// ---- lubrication ----------------------------------------------------------------------------
+
+using sim::LubricationSpec;
+const Key<LubricationSpec> kLubricationKeys[] = {
+    {.name = "enabled",
+     .read = [](Context&, LubricationSpec& l, const YAML::Node& n,
+                const std::string& p) { l.enabled = to_bool(n, p); },
+     .write = [](const LubricationSpec& l) { return yes_no(l.enabled); }},
+    {.name = "cutoff",  // the gap below which it acts, in units of the (smaller) radius
+     .read =
+         [](Context&, LubricationSpec& l, const YAML::Node& n, const std::string& p) {
+           l.cutoff = to_double(n, p);
+           if (!(l.cutoff > 0))
+             fail(p,
+                  "must be a number > 0 (the gap below which lubrication acts, in units of the particle "
+                  "radius), got " +
+                      num(l.cutoff));
+         },
+     .write = [](const LubricationSpec& l) { return num(l.cutoff); }},
+};
+
 // ---- listed particles -----------------------------------------------------------------------
 
 using sim::ParticleSpec;
@@ -324,6 +345,12 @@ const Key<Case> kParticleKeys[] = {
            read_mapping<Repulsion>(ctx, n, p, c.particles.repulsion, kRepulsionKeys);
          },
      .write = [](const Case& c) { return flow<Repulsion>(c.particles.repulsion, kRepulsionKeys); }},
+    {.name = "lubrication",
+     .read =
+         [](Context& ctx, Case& c, const YAML::Node& n, const std::string& p) {
+           read_mapping<LubricationSpec>(ctx, n, p, c.particles.lubrication, kLubricationKeys);
+         },
+     .write = [](const Case& c) { return flow<LubricationSpec>(c.particles.lubrication, kLubricationKeys); }},
     {.name = "list", .read = read_list, .write = write_list},
 };
 

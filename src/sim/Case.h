@@ -12,6 +12,7 @@
 #include "particles/ParticleSet.h"
 #include "rheology/Viscosity.h"
 #include "stokes/BoundaryConditions.h"
+#include "stokes/Lubrication.h"
 
 namespace moldfill::sim {
 
@@ -21,6 +22,8 @@ using stokes::BcType;
 using stokes::Boundaries;
 using stokes::DryWalls;
 using stokes::SideBc;
+/// particles.lubrication: {enabled, cutoff} (docs/method.md "Unresolved gaps")
+using stokes::LubricationSpec;
 
 struct Filling {
   double inlet_velocity = 1;
@@ -73,6 +76,7 @@ struct Particles {
   std::optional<Injection> injection;
   std::optional<RandomPlacement> random;
   Repulsion repulsion;
+  LubricationSpec lubrication;
   std::vector<ParticleSpec> list;
 };
 

@@ -229,7 +229,8 @@ void Simulation::solve_flow(StepStats& st) {
                                case_.filling ? case_.filling->dry_walls : stokes::DryWalls::traction_free,
                                state_.wetted),
       {case_.body_force, {}},
-      &rr};
+      &rr,
+      case_.particles.lubrication};
   // counted as increments, so that a restarted run continues the checkpoint's totals
   const int factorizations0 = stokes_.solver().stats().factorizations,
             analyses0 = stokes_.solver().stats().analyses;

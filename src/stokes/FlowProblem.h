@@ -32,6 +32,9 @@ struct FlowProblem {
   /// The particles' rings (may be null): read, and given back with the free rings' velocities and
   /// every ring's load. solve_flow applies the rank rule (drop_redundant_points) to them first.
   RigidRings* rings = nullptr;
+  /// Lubrication of the rings' unresolved gaps (Lubrication.h): solve_flow finds the gaps below the
+  /// cutoff with η* of its first iterate and puts them into rings->lubrication.
+  LubricationSpec lubrication{};
 };
 
 }  // namespace moldfill::stokes

@@ -31,7 +31,8 @@ std::vector<int> dissection(const DofLayout& dofs, const RigidRings* rr, TopSpli
   const int n_el = grid.n_elements();
   std::vector<int> pt_start(n_el + 1, 0), pt_list;
   struct Box {
-    int i0, i1, j0, j1, ring;
+    int i0, i1, j0, j1;
+    std::vector<int> rings;  // one ring, or free rings that lubrication couples (their union box)
   };
   std::vector<Box> boxes;
   if (rr) {
@@ -42,9 +43,24 @@ std::vector<int> dissection(const DofLayout& dofs, const RigidRings* rr, TopSpli
     std::vector<int> fill(pt_start.begin(), pt_start.end() - 1);
     for (std::size_t k = 0; k < dofs.point_element.size(); ++k)
       if (dofs.point_element[k] >= 0) pt_list[fill[dofs.point_element[k]]++] = static_cast<int>(k);
-    for (std::size_t i = 0; i < rr->rings.size(); ++i) {
+    // free rings that a lubrication link couples are one group: their (U, V, ω) go together, at the
+    // separator their union box straddles (so the two halves of the top split never couple)
+    const int nr = static_cast<int>(rr->rings.size());
+    std::vector<int> group(nr);
+    for (int i = 0; i < nr; ++i) group[i] = i;
+    auto root = [&](int i) {
+      while (group[i] != i) i = group[i] = group[group[i]];
+      return i;
+    };
+    for (const LubricationLink& l : rr->lubrication)
+      if (l.b >= 0 && dofs.ring_dof[l.a] >= 0 && dofs.ring_dof[l.b] >= 0) {
+        const int a = root(l.a), b = root(l.b);
+        if (a != b) group[std::max(a, b)] = std::min(a, b);
+      }
+    std::vector<int> box_of(nr, -1);
+    for (int i = 0; i < nr; ++i) {
       if (dofs.ring_dof[i] < 0) continue;
-      Box b{grid.nx(), -1, grid.ny(), -1, static_cast<int>(i)};
+      Box b{grid.nx(), -1, grid.ny(), -1, {i}};
       const Ring& r = rr->rings[i];
       for (int k = r.first_point; k < r.first_point + r.n_points; ++k) {
         const int e = dofs.point_element[k];
@@ -52,8 +68,17 @@ std::vector<int> dissection(const DofLayout& dofs, const RigidRings* rr, TopSpli
         b.i0 = std::min(b.i0, grid.element_i(e)), b.i1 = std::max(b.i1, grid.element_i(e));
         b.j0 = std::min(b.j0, grid.element_j(e)), b.j1 = std::max(b.j1, grid.element_j(e));
       }
-      if (b.i1 < 0) b = {0, grid.nx() - 1, 0, grid.ny() - 1, b.ring};
-      boxes.push_back(b);
+      if (b.i1 < 0) b = {0, grid.nx() - 1, 0, grid.ny() - 1, {i}};
+      int& k = box_of[root(i)];
+      if (k < 0) {
+        k = static_cast<int>(boxes.size());
+        boxes.push_back(std::move(b));
+      } else {
+        Box& u = boxes[k];
+        u.i0 = std::min(u.i0, b.i0), u.i1 = std::max(u.i1, b.i1);
+        u.j0 = std::min(u.j0, b.j0), u.j1 = std::max(u.j1, b.j1);
+        u.rings.push_back(i);
+      }
     }
   }
   auto emit_nodes = [&](int I0, int I1, int J0, int J1) {
@@ -131,14 +156,16 @@ std::vector<int> dissection(const DofLayout& dofs, const RigidRings* rr, TopSpli
       if (j1 - k == 1 && i1 - i0 == 1) emit_zero_diagonal(grid.element(i0, k));
     }
     for (const Box& b : here)
-      for (int c = 0; c < 3; ++c) order.push_back(dofs.ring_dof[b.ring] + c);
+      for (int i : b.rings)
+        for (int c = 0; c < 3; ++c) order.push_back(dofs.ring_dof[i] + c);
     return {};
   };
   const std::vector<Box> single =
       rec(rec, 0, grid.nx(), 0, grid.ny(), 0, grid.n_q2_cols() - 1, 0, grid.n_q2_rows() - 1, boxes);
   if (grid.nx() == 1 && grid.ny() == 1) emit_zero_diagonal(0);
   for (const Box& b : single)  // a 1 × 1 grid
-    for (int c = 0; c < 3; ++c) order.push_back(dofs.ring_dof[b.ring] + c);
+    for (int i : b.rings)
+      for (int c = 0; c < 3; ++c) order.push_back(dofs.ring_dof[i] + c);
   if (dofs.mu_dof >= 0) order.push_back(dofs.mu_dof);
   if (static_cast<int>(order.size()) != dofs.n_total)
     throw std::logic_error("nested_dissection: " + std::to_string(order.size()) + " pivots for " +

@@ -89,6 +89,17 @@ FlowResult solve_flow(StokesSystem& system, const FlowProblem& problem, const Fl
     drop_redundant_points(system.grid(), problem.bc, *problem.rings);
     times.rank_rule += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  // the lubricated gaps, with η* of the first iterate (the previous step's flow) held for the step,
+  // so that plain and frozen Picard iterate to the same fixed point (docs/decisions.md)
+  auto lubricate = [&](std::span<const double> eta) {
+    if (!problem.rings) return;
+    problem.rings->lubrication.clear();
+    if (!problem.lubrication.enabled) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    problem.rings->lubrication =
+        lubrication_links(system.grid(), problem.bc, *problem.rings, problem.lubrication.cutoff, eta);
+    times.rank_rule += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   const bool newtonian = rheology::is_newtonian(problem.fluid);
   const double tol2 = options.tol * options.tol;
   auto fail = [&] {
@@ -100,6 +111,7 @@ FlowResult solve_flow(StokesSystem& system, const FlowProblem& problem, const Fl
   if (newtonian || !options.reuse) {  // plain Picard: a factorization per iteration
     for (int it = 1; it <= options.max_iter; ++it) {
       const auto eta = quadrature_viscosity(system.grid(), problem, u);
+      if (it == 1) lubricate(eta);
       FlowSolution next = system.solve(eta, problem);
       times.iterations = it;
       if (newtonian) return done(std::move(next));
@@ -119,6 +131,7 @@ FlowResult solve_flow(StokesSystem& system, const FlowProblem& problem, const Fl
   const int n_u = system.n_velocity_dofs();
   int it = 1;
   auto eta = quadrature_viscosity(system.grid(), problem, u);
+  lubricate(eta);
   FlowSolution next = system.solve(eta, problem);
   times.iterations = it;
   {

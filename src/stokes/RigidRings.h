@@ -19,6 +19,7 @@
 #include "mesh/Grid.h"
 #include "particles/geometry.h"
 #include "stokes/BoundaryConditions.h"
+#include "stokes/Lubrication.h"
 
 namespace moldfill::stokes {
 
@@ -45,6 +46,9 @@ struct RigidRings {
   std::vector<RingPoint> points;
   int points_outside = 0;  // skipped: outside the domain
   int dropped_points = 0;  // dropped by the rank rule
+  /// The lubricated gaps of this solve (Lubrication.h; empty unless particles.lubrication is on):
+  /// their resistance enters the rings' rows, and the reported loads include it.
+  std::vector<LubricationLink> lubrication;
   bool empty() const { return rings.empty(); }
 };
 

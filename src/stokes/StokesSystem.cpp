@@ -204,6 +204,32 @@ void StokesSystem::assemble_rings(const VelocityConstraints& bc, const RigidRing
         add(ring_dof_[i] + c, ring_dof_[i] + c, 0.0);
         rhs_[ring_dof_[i] + c] = rr.rings[i].external[c];
       }
+  // lubrication (Lubrication.h): its load −K v joins the free rows' balance, −Σλ + K v = F_ext; the
+  // velocities of prescribed rings and walls go to the right-hand side. One entry per coupling
+  // (upper triangle in the global numbering; duplicates sum).
+  for (const LubricationLink& link : rr.lubrication) {
+    const auto K = link.matrix();
+    const int body[2] = {link.a, link.b};
+    auto dof = [&](int s) { return body[s] >= 0 ? ring_dof_[body[s]] : -1; };
+    auto known = [&](int s, int d) {
+      return body[s] >= 0 ? rr.rings[body[s]].velocity[d] : link.wall_velocity[d];
+    };
+    for (int s = 0; s < 2; ++s) {
+      const int ds = dof(s);
+      if (ds < 0) continue;
+      for (int t = 0; t < 2; ++t) {
+        const int dt = dof(t);
+        for (int c = 0; c < 3; ++c)
+          for (int d = 0; d < 3; ++d) {
+            const double k = K[6 * (3 * s + c) + 3 * t + d];
+            if (dt < 0)
+              rhs_[ds + c] -= k * known(t, d);
+            else if (ds + c <= dt + d && k != 0)
+              add(ds + c, dt + d, k);
+          }
+      }
+    }
+  }
 }
 
 bool StokesSystem::prepare(std::span<const double> eta_q, const FlowProblem& problem) {
@@ -405,6 +431,11 @@ FlowSolution StokesSystem::extract(std::span<const double> x, RigidRings* rings)
     for (std::size_t i = 0; i < rings->rings.size(); ++i)
       if (ring_dof_[i] >= 0)
         for (int c = 0; c < 3; ++c) rings->rings[i].velocity[c] = x[ring_dof_[i] + c];
+    if (!rings->lubrication.empty()) {  // the load includes the lubrication (a free ring's: −F_ext)
+      const auto lub = lubrication_loads(*rings);
+      for (std::size_t i = 0; i < rings->rings.size(); ++i)
+        for (int c = 0; c < 3; ++c) rings->rings[i].load[c] += lub[i][c];
+    }
   }
   return s;
 }

@@ -44,6 +44,7 @@ particles:
   injection: {per_set: 50, interval: 1, until: 8, seed: 7, same_pattern: false, min_gap: 0.005, on_overlap: error}
   random: {count: 45, region: [1, 9], seed: 3, min_gap: 0.005}
   repulsion: {enabled: true, range: 0.01, strength: 2.5}
+  lubrication: {enabled: true, cutoff: 0.75}
   list:
     - {x: 5, y: 0.5, radius: 0.1, motion: free}
     - {x: 2, y: 0.5, motion: prescribed, velocity: [1, 0], omega: 0.3}
@@ -140,6 +141,8 @@ void expect_case_eq(const Case& a, const Case& b) {
   EXPECT_EQ(p.repulsion.enabled, q.repulsion.enabled);
   EXPECT_EQ(p.repulsion.range, q.repulsion.range);
   EXPECT_EQ(p.repulsion.strength, q.repulsion.strength);
+  EXPECT_EQ(p.lubrication.enabled, q.lubrication.enabled);
+  EXPECT_EQ(p.lubrication.cutoff, q.lubrication.cutoff);
   ASSERT_EQ(p.list.size(), q.list.size());
   for (std::size_t i = 0; i < p.list.size(); ++i) {
     EXPECT_EQ(p.list[i].x, q.list[i].x);
@@ -388,6 +391,33 @@ TEST(CaseFile, CollocationRetraction) {
   EXPECT_NE(dflt.find("  # collocation_retraction: default, alpha(R / h_x, M) as measured"),
             std::string::npos)
       << dflt;
+}
+
+TEST(CaseFile, Lubrication) {
+  const std::string base = std::string(kMinimal) + "particles: {radius: 0.2, list: [{x: 2, y: 0.5}]}\n";
+  const Case dflt = parse_case(base, "l.yaml");
+  EXPECT_FALSE(dflt.particles.lubrication.enabled);
+  EXPECT_EQ(dflt.particles.lubrication.cutoff, 0.5);
+  const Case on = parse_case(base, "l.yaml", {"particles.lubrication={enabled: true, cutoff: 0.25}"});
+  EXPECT_TRUE(on.particles.lubrication.enabled);
+  EXPECT_EQ(on.particles.lubrication.cutoff, 0.25);
+  EXPECT_NE(dump_case(on).find("  lubrication: {enabled: true, cutoff: 0.25}\n"), std::string::npos)
+      << dump_case(on);
+  for (const char* bad : {"0", "-0.5"})
+    EXPECT_EQ(error_of(base, {std::string("particles.lubrication.cutoff=") + bad}),
+              std::string("x.yaml: particles.lubrication.cutoff: must be a number > 0 (the gap below which "
+                          "lubrication acts, in units of the particle radius), got ") +
+                  bad + " (from --set particles.lubrication.cutoff=" + bad + ")");
+  EXPECT_NE(error_of(base, {"particles.lubrication.cutoff=half"})
+                .find("x.yaml: particles.lubrication.cutoff: expected a number, got half"),
+            std::string::npos);
+  EXPECT_NE(error_of(base, {"particles.lubrication.enabled=maybe"}).find("particles.lubrication.enabled"),
+            std::string::npos);
+  EXPECT_NE(error_of(base, {"particles.lubrication.range=1"})
+                .find("particles.lubrication.range: unknown key; allowed keys of particles.lubrication: "
+                      "enabled, cutoff"),
+            std::string::npos)
+      << error_of(base, {"particles.lubrication.range=1"});
 }
 
 TEST(CaseFile, WellPosedness) {

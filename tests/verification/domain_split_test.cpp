@@ -106,3 +106,34 @@ TEST(DomainSplit, PeriodicChannelFallsBackToOnePieceWithTheSameSolution) {
   ASSERT_EQ(v[0].size(), v[1].size());
   EXPECT_LT(rel_diff(v[1], v[0]), 1e-12);
 }
+
+// A lubricated pair whose rings lie in the two halves (columns 17–18 and 21–22, the separator at
+// x = 2, none next to it), coupled only by lubrication (cutoff 4 R reaches the gap of 3 R): their
+// (U, V, ω) join the interface together, so the split is used and solves what one process solves.
+TEST(DomainSplit, LubricatedPairAcrossTheSeparator) {
+  auto pair_case = [](bool lubricated) {
+    sim::Case c = split_case();
+    c.particles.list = {disk(1.8, 0.45, 0.08), disk(2.2, 0.5, 0.08)};
+    c.particles.lubrication = {lubricated, 4.0};
+    return c;
+  };
+  std::vector<double> p[2][2];
+  std::int64_t worker[2] = {0, 0};
+  for (int processes : {1, 2})
+    for (bool lubricated : {false, true}) {
+      const linalg::ScopedParallelism parallelism({processes, 100});
+      sim::Simulation s(pair_case(lubricated));
+      s.run({});
+      const auto& P = s.state().particles;
+      for (int i = 0; i < P.size(); ++i)
+        p[processes - 1][lubricated].insert(p[processes - 1][lubricated].end(), {P.u[i], P.v[i], P.omega[i]});
+      if (lubricated) worker[processes - 1] = linalg::solver_workers_peak_memory_bytes();
+    }
+  ASSERT_EQ(p[0][1].size(), 6u);
+  EXPECT_GT(rel_diff(p[0][1], p[0][0]), 1e-3) << "the lubrication did not act";
+  EXPECT_EQ(worker[0], 0);
+  EXPECT_GT(worker[1], 0) << "the lubricated pair kept the system from being split";
+  const double d = rel_diff(p[1][1], p[0][1]);
+  std::printf("lubricated pair: split against one process %.2e (relative to the largest)\n", d);
+  EXPECT_LT(d, 1e-10);
+}
