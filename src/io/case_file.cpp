@@ -3,6 +3,7 @@
 #include "io/case_file.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -162,6 +163,44 @@ std::string description_of(const std::string& text) {
   return "";
 }
 
+/// The start of each document, and nothing else, from yaml-cpp's event parser.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  YAML::Mark last;
+  void OnDocumentStart(const YAML::Mark& mark) override { last = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  }
+  void OnMapEnd() override {}
+};
+
+/// YAML::LoadAll with a guard: yaml-cpp 0.7 (Debian 12's) loops forever, allocating, on a ','
+/// outside a [ ] or { } list (upstream issue 1040, fixed in 0.8): each pass of its document loop
+/// yields an empty document at the same token. A first pass with the event parser stops where a
+/// document would start at the place of the one before, with the syntax error yaml-cpp misses.
+std::vector<YAML::Node> load_all_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  int previous = -1;
+  for (int n = 0; parser.HandleNextDocument(starts); ++n) {
+    if (n > 0 && starts.last.pos <= previous)
+      throw YAML::ParserException(
+          starts.last, starts.last.pos >= 0 && static_cast<std::size_t>(starts.last.pos) < text.size() &&
+                               text[static_cast<std::size_t>(starts.last.pos)] == ','
+                           ? "unexpected ',' (a list item separator outside a [ ] or { } list)"
+                           : "unexpected token (no document can start here)");
+    previous = starts.last.pos;
+  }
+  return YAML::LoadAll(text);
+}
+
 /// The line (1-based) where the second of several YAML documents starts: its '---' marker (a line
 /// starting with "---" after the first document's content), else its first content line.
 int second_document_line(const std::string& text, const std::vector<YAML::Node>& documents) {
@@ -192,7 +231,7 @@ sim::Case parse_case(const std::string& yaml_text, const std::string& source_nam
   try {
     YAML::Node root;
     try {
-      const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+      const std::vector<YAML::Node> documents = load_all_documents(yaml_text);
       if (documents.size() > 1)
         throw std::invalid_argument(
             fmt::format("{}: line {}: a second YAML document starts here; a case file holds one document "

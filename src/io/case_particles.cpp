@@ -319,7 +319,7 @@ const Key<Case> kParticleKeys[] = {
      .comment =
          [](const Case& c) {
            const double hx = c.length / c.nx, R = c.particles.radius;
-           const double hy = mesh::Grid(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell).hy_max();
+           const double hy = mesh::row_sizes(c.ny, c.height, c.wall_cell).hy_max;
            const int m =
                c.particles.collocation_points.value_or(particles::default_collocation_points(R, hx, hy));
            return fmt::format(

@@ -16,20 +16,28 @@ namespace moldfill::io {
 std::vector<std::string> case_warnings(const sim::Case& c) {
   std::vector<std::string> w;
   // graded rows: the ring's resolution is that of the core rows (the largest), not the wall row's
-  const mesh::Grid g(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell);
-  const double hx = g.hx(), he = std::min(hx, g.hy_max());
+  // (row_sizes: the rows' numbers without building the grid, whatever ny is)
+  const mesh::RowSizes g = mesh::row_sizes(c.ny, c.height, c.wall_cell);
+  const bool graded = g.ratio != 1;
+  const double hx = c.length / c.nx, he = std::min(hx, g.hy_max);
   // graded rows: the core no coarser than h_x, every row within the aspect ratio Q2/P1disc keeps stable
-  if (g.graded() && g.hy_max() > g.hx() * (1 + 1e-9)) {
-    int ny = c.ny;  // the smallest ny that brings the centre row down to h_x with this wall row
-    while (ny < 64 * c.ny && mesh::Grid(1, ny, c.length, c.height, false, c.wall_cell).hy_max() > hx) ++ny;
+  if (graded && g.hy_max > hx * (1 + 1e-9)) {
+    // the smallest ny that brings the centre row down to h_x with this wall row (the centre row
+    // shrinks as rows are added: bisection; at ny = height / wall_cell the rows are uniform, < h_x)
+    auto coarse = [&](long n) {
+      return mesh::row_sizes(static_cast<int>(n), c.height, c.wall_cell).hy_max > hx;
+    };
+    long lo = c.ny, hi = std::max<long>(lo + 1, static_cast<long>(std::floor(c.height / *c.wall_cell)));
+    while (hi - lo > 1) (coarse((lo + hi) / 2) ? lo : hi) = (lo + hi) / 2;
+    const long ny = hi;
     w.push_back(
         fmt::format("mesh.wall_cell: the centre row ({:.4g} high) is coarser than h_x = domain.length / "
                     "mesh.nx = {:.4g}: graded rows take resolution from the core; mesh.ny = {} keeps "
                     "it within h_x",
-                    g.hy_max(), hx, ny));
+                    g.hy_max, hx, ny));
   }
-  if (g.graded()) {
-    const double thin = hx / g.hy_min(), tall = g.hy_max() / hx;
+  if (graded) {
+    const double thin = hx / g.hy_min, tall = g.hy_max / hx;
     if (std::max(thin, tall) > mesh::kStableRowAspectRatio * (1 + 1e-9))
       w.push_back(fmt::format(
           "mesh.wall_cell: rows of aspect ratio {:.3g} ({}) exceed {:g}, beyond which the Q2/P1disc "
@@ -66,8 +74,9 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
   for (double R : radii) {
     const int m = p.collocation_points.value_or(0);
     if (m <= 0) break;
+    const mesh::Grid grid(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell);
     const double inset = particles::collocation_inset(p.collocation_retraction, R, hx, m);
-    if (const int kept = stokes::points_kept_alone(g, particles::Circle{R}, m, inset);
+    if (const int kept = stokes::points_kept_alone(grid, particles::Circle{R}, m, inset);
         kept >= 0 && kept < m) {
       w.push_back(
           fmt::format("particles.collocation_points: {} points on a ring of radius {} are more than the "
@@ -79,8 +88,9 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
   }
   auto gap_warning = [&](const char* key, double gap) {
     if (gap < he)
-      w.push_back(fmt::format(
-          "{}: {} is under one element ({:.6g}): particles start closer than the mesh resolves", key, gap, he));
+      w.push_back(
+          fmt::format("{}: {} is under one element ({:.6g}): particles start closer than the mesh resolves",
+                      key, gap, he));
   };
   if (p.injection) gap_warning("particles.injection.min_gap", p.injection->min_gap);
   if (p.random) gap_warning("particles.random.min_gap", p.random->min_gap);

@@ -15,12 +15,18 @@ std::string num(double v) {
   return buf;
 }
 
-/// Σ_{j<ny} r^min(j, ny−1−j), summed from the walls inward (the small terms first).
+/// Σ_{i<k} r^i = (r^k − 1)/(r − 1) in closed form (expm1/log1p keep r → 1 accurate): no per-row work,
+/// so that a case naming millions of rows is checked at once.
+double geometric_sum(int k, double r) {
+  if (k <= 1) return k;
+  const double q = r - 1;
+  return q == 0 ? k : std::expm1(k * std::log1p(q)) / q;
+}
+
+/// Σ_{j<ny} r^min(j, ny−1−j): both halves and, for ny odd, the centre row.
 double row_sum(int ny, double r) {
-  double s = 0, p = 1;
-  for (int k = 0; k < ny / 2; ++k, p *= r) s += 2 * p;
-  if (ny % 2 == 1) s += p;
-  return s;
+  const int m = ny / 2;
+  return 2 * geometric_sum(m, r) + (ny % 2 == 1 ? std::pow(r, m) : 0.0);
 }
 
 bool uniform_rows(int ny, double height, double wall_cell) {
@@ -56,6 +62,23 @@ double graded_ratio(int ny, double height, double wall_cell) {
   return 0.5 * (lo + hi);
 }
 
+namespace {
+/// y_k, k ≤ ny/2: the lower edge of row k counted from the bottom wall.
+double graded_edge(int k, double wall_cell, double ratio) { return wall_cell * geometric_sum(k, ratio); }
+}  // namespace
+
+RowSizes row_sizes(int ny, double height, std::optional<double> wall_cell) {
+  if (ny < 1 || !(height > 0)) throw std::invalid_argument("grid: ny must be >= 1 and height > 0");
+  const double r = wall_cell ? graded_ratio(ny, height, *wall_cell) : 1.0;
+  if (r == 1) return {1.0, height / ny, height / ny};
+  // the centre row: [y_{m−1}, H/2] for ny = 2m, [y_m, H − y_m] for ny = 2m + 1 (the edges as stored)
+  const int m = ny / 2;
+  const double centre = ny % 2 == 0
+                            ? 0.5 * height - graded_edge(m - 1, *wall_cell, r)
+                            : (height - graded_edge(m, *wall_cell, r)) - graded_edge(m, *wall_cell, r);
+  return {r, graded_edge(1, *wall_cell, r), centre};
+}
+
 Grid::Grid(int nx, int ny, double length, double height, bool periodic_x, std::optional<double> wall_cell)
     : nx_(nx), ny_(ny), length_(length), height_(height), periodic_x_(periodic_x) {
   if (nx < 1 || ny < 1)
@@ -67,7 +90,8 @@ Grid::Grid(int nx, int ny, double length, double height, bool periodic_x, std::o
   edge_.resize(ny + 1);
   row_h_.resize(ny);
   node_y_.resize(2 * ny + 1);
-  if (wall_cell) ratio_ = graded_ratio(ny, height, *wall_cell);
+  const RowSizes sizes = row_sizes(ny, height, wall_cell);
+  ratio_ = sizes.ratio;
   graded_ = ratio_ != 1;
   if (!graded_) {
     hy_ = height / ny;
@@ -82,7 +106,7 @@ Grid::Grid(int nx, int ny, double length, double height, bool periodic_x, std::o
   wall_cell_ = *wall_cell;
   const int m = ny / 2;
   edge_[0] = 0;
-  for (int k = 0; k < m; ++k) edge_[k + 1] = edge_[k] + wall_cell_ * std::pow(ratio_, k);
+  for (int k = 1; k <= m; ++k) edge_[k] = graded_edge(k, wall_cell_, ratio_);
   if (ny % 2 == 0) edge_[m] = 0.5 * height;
   for (int k = 0; k <= m; ++k) edge_[ny - k] = height - edge_[k];
   for (int j = 0; j < ny; ++j) {
@@ -92,8 +116,8 @@ Grid::Grid(int nx, int ny, double length, double height, bool periodic_x, std::o
     node_y_[2 * j + 1] = 0.5 * (edge_[j] + edge_[j + 1]);
   }
   node_y_[2 * ny] = height;
-  hy_min_ = *std::min_element(row_h_.begin(), row_h_.end());
-  hy_max_ = *std::max_element(row_h_.begin(), row_h_.end());
+  hy_min_ = sizes.hy_min;  // the wall rows and the centre row, the same numbers as row_sizes()
+  hy_max_ = sizes.hy_max;
 }
 
 std::array<int, 9> Grid::element_q2_nodes(int e) const {

@@ -4,7 +4,7 @@
 //
 //   row j has height h₀ r^min(j, ny−1−j),   Σ_j h₀ r^min(j, ny−1−j) = H,
 //
-// the ratio r ≥ 1 solved once (bisection on the sum), the row edges y_0 = 0 < y_1 < … < y_ny = H
+// the ratio r ≥ 1 solved once (bisection on the closed-form sum), the row edges y_0 = 0 < y_1 < … < y_ny = H
 // stored and mirrored exactly (y_{ny−k} = H − y_k). The stored edges are the grid: every height,
 // position and the point location derive from them.
 //
@@ -41,6 +41,13 @@ inline constexpr double kStableRowAspectRatio = 16;
 /// @throws std::invalid_argument unless 0 < wall_cell ≤ height/ny (and = height/ny for ny ≤ 2,
 ///         which have no interior row to grow).
 double graded_ratio(int ny, double height, double wall_cell);
+
+/// The rows' ratio, smallest and largest height without building the grid (no per-row work or
+/// memory): the numbers Grid::ratio(), hy_min() and hy_max() return. Same errors as graded_ratio().
+struct RowSizes {
+  double ratio = 1, hy_min = 0, hy_max = 0;
+};
+RowSizes row_sizes(int ny, double height, std::optional<double> wall_cell);
 
 class Grid {
  public:

@@ -191,3 +191,41 @@ TEST(GradedGrid, RowFloorOutsideAndElementCentres) {
   }
   EXPECT_DOUBLE_EQ(g.rows_height(2, 5), g.y_edge(5) - g.y_edge(2));
 }
+
+TEST(GradedGrid, RowSizesWithoutTheGridAreTheGridsNumbers) {
+  // row_sizes() is what the case checks use (no per-row memory): it must give exactly the numbers
+  // of the grid it stands for, even and odd ny, mild and strong grading, uniform rows
+  for (const int ny : {3, 4, 7, 40, 41, 400})
+    for (const double f : {1.0, 0.9, 0.25, 0.01}) {
+      const double wall = f / ny;
+      const Grid g(5, ny, 2.0, 1.0, false, wall);
+      const auto s = moldfill::mesh::row_sizes(ny, 1.0, wall);
+      EXPECT_EQ(s.ratio, g.ratio()) << ny << " " << f;
+      EXPECT_EQ(s.hy_min, g.hy_min()) << ny << " " << f;
+      EXPECT_EQ(s.hy_max, g.hy_max()) << ny << " " << f;
+      // and they are the rows': the wall row, the largest row (to round-off)
+      double largest = 0;
+      for (int j = 0; j < ny; ++j) largest = std::max(largest, g.hy(j));
+      EXPECT_NEAR(g.hy_max(), largest, 1e-15) << ny << " " << f;
+      EXPECT_NEAR(g.hy(0), wall, 1e-16) << ny << " " << f;
+      EXPECT_NEAR(g.y_edge(ny), 1.0, 1e-15);
+    }
+}
+
+TEST(GradedGrid, RatioOfHundredMillionRowsIsFoundWithoutPerRowWork) {
+  // 1e8 graded rows (nx * ny <= 1e8 is allowed): the case checks ask for the largest row before
+  // any grid exists. A bisection on a sum of 5e7 terms took seconds per call; in closed form it is
+  // immediate, and no per-row memory (3 GB here) is taken.
+  const int ny = 100'000'000;
+  const double wall = 0.5 / ny;
+  const auto s = moldfill::mesh::row_sizes(ny, 1.0, wall);
+  EXPECT_GT(s.ratio, 1.0);
+  EXPECT_LT(s.ratio, 1.0 + 1e-7);
+  // the rows fill the height: h0 · 2 (r^m − 1)/(r − 1) = H
+  const double q = std::log(s.ratio), m = ny / 2.0;
+  EXPECT_NEAR(wall * 2 * std::expm1(m * q) / std::expm1(q), 1.0, 1e-6);
+  // the centre row is h0 r^(m−1) to what the ratio's last bit leaves: with 5e7 rows one ulp of r
+  // moves Σ by about 2 h0 m²/2 · 2.2e-16 = 3e-9, the centre row (H/2 − y_{m−1}, about 2e-8) by ~15 %
+  EXPECT_NEAR(s.hy_max / s.hy_min, std::exp((m - 1) * q), 0.25 * std::exp((m - 1) * q));
+  EXPECT_EQ(s.hy_min, wall);
+}
