@@ -31,7 +31,7 @@ constexpr const char* kFont = "DejaVu Sans";
 /// A cairo image surface and context; writes the PNG on save().
 class Canvas {
  public:
-  Canvas(int w, int h) : w_(w), h_(h) {
+  Canvas(int w, int h) {
     s_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
     cr_ = cairo_create(s_);
     cairo_set_source_rgb(cr_, 1, 1, 1);
@@ -57,7 +57,6 @@ class Canvas {
   }
 
  private:
-  int w_, h_;
   cairo_surface_t* s_;
   cairo_t* cr_;
 };

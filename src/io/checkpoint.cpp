@@ -271,7 +271,7 @@ void write_state(Writer& w, hid_t file, const sim::State& s, const std::string& 
 
 class Reader {
  public:
-  Reader(hid_t file, std::string path) : file_(file), path_(std::move(path)) {}
+  explicit Reader(std::string path) : path_(std::move(path)) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("checkpoint '" + path_ + "': " + what);
@@ -342,7 +342,6 @@ class Reader {
     if (attribute<std::uint64_t>(d, where + name + "/", "checksum") != fnv1a(data, n))
       fail("dataset " + where + name + " fails its checksum (corrupted)");
   }
-  hid_t file_;
   std::string path_;
 };
 
@@ -460,7 +459,7 @@ CheckpointData read_checkpoint(const std::string& path) {
   Hid file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.valid())
     throw std::runtime_error("checkpoint '" + path + "' cannot be opened as HDF5 (truncated or corrupted?)");
-  Reader r(file, path);
+  Reader r(path);
   CheckpointData d;
   d.format_version = r.attribute<int>(file, "/", "format_version");
   d.moldfill_version = r.string_attribute(file, "/", "moldfill_version");

@@ -67,33 +67,39 @@ std::vector<std::vector<double>> run(const std::string& fluid, const std::string
   return rec.steps;
 }
 
-void compare(const std::string& fluid, double tol, int processes = 1) {
-  long f_opt = 0, f_plain = 0;
-  const auto opt = run(fluid, "auto", &f_opt, processes);
+/// The optimized path on one and on two processes against one plain run (the plain pipeline is
+/// the costly part: one run serves both).
+void compare(const std::string& fluid, double tol) {
+  long f_plain = 0;
   const auto plain = run(fluid, "none", &f_plain);
-  ASSERT_EQ(opt.size(), plain.size());
-  ASSERT_GE(opt.size(), fluid == "carreau" ? 10u : 20u);
-  for (std::size_t n = 0; n < opt.size(); ++n) {
-    ASSERT_EQ(opt[n].size(), plain[n].size());
-    ASSERT_GE(opt[n].size(), 3u * 30);
-    double scale = 0, err = 0;
-    for (std::size_t k = 0; k < opt[n].size(); ++k) {
-      scale = std::max(scale, std::abs(plain[n][k]));
-      err = std::max(err, std::abs(opt[n][k] - plain[n][k]));
+  ASSERT_GE(plain.size(), fluid == "carreau" ? 10u : 20u);
+  for (const int processes : {1, 2}) {
+    long f_opt = 0;
+    const auto opt = run(fluid, "auto", &f_opt, processes);
+    ASSERT_EQ(opt.size(), plain.size()) << processes << " process(es)";
+    for (std::size_t n = 0; n < opt.size(); ++n) {
+      ASSERT_EQ(opt[n].size(), plain[n].size());
+      ASSERT_GE(opt[n].size(), 3u * 30);
+      double scale = 0, err = 0;
+      for (std::size_t k = 0; k < opt[n].size(); ++k) {
+        scale = std::max(scale, std::abs(plain[n][k]));
+        err = std::max(err, std::abs(opt[n][k] - plain[n][k]));
+      }
+      EXPECT_LE(err, tol * scale) << fluid << ", step " << n << ", " << processes << " process(es)";
     }
-    EXPECT_LE(err, tol * scale) << fluid << ", step " << n;
-  }
-  if (fluid == "carreau") {
-    EXPECT_LT(f_opt, f_plain) << "the optimized path should factorize less often";
+    if (fluid == "carreau") {
+      EXPECT_LT(f_opt, f_plain) << "the optimized path should factorize less often (" << processes
+                                << " process(es))";
+    }
   }
 }
 
 }  // namespace
 
-TEST(OptimizedPath, NewtonianParticleVelocitiesMatchPlainPipeline) { compare("newtonian", 1e-8); }
+TEST(OptimizedPath, NewtonianParticleVelocitiesOnOneAndTwoProcessesMatchPlainPipeline) {
+  compare("newtonian", 1e-8);
+}
 
-TEST(OptimizedPath, CarreauParticleVelocitiesMatchPlainPipeline) { compare("carreau", 1e-8); }
-
-TEST(OptimizedPath, TwoProcessNewtonianParticleVelocitiesMatchOneProcess) { compare("newtonian", 1e-8, 2); }
-
-TEST(OptimizedPath, TwoProcessCarreauParticleVelocitiesMatchOneProcess) { compare("carreau", 1e-8, 2); }
+TEST(OptimizedPath, CarreauParticleVelocitiesOnOneAndTwoProcessesMatchPlainPipeline) {
+  compare("carreau", 1e-8);
+}
