@@ -31,21 +31,22 @@ run: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# clang, so that the same tree also builds the fuzzer (make fuzz): CI compiles the sanitized
+# library once, not twice
 $(ASAN_BUILD)/build.ninja: | deps
-	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOLDFILL_SANITIZE=ON $(LAUNCHER)
+	CC=clang CXX=clang++ cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DMOLDFILL_SANITIZE=ON -DMOLDFILL_FUZZ=ON $(LAUNCHER)
 
 test-asan: deps $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
 
-FUZZ_BUILD ?= build-fuzz
+FUZZ_BUILD := $(ASAN_BUILD)
 FUZZ_SECONDS ?= 60
-$(FUZZ_BUILD)/build.ninja: | deps
-	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOLDFILL_FUZZ=ON
 
 # libFuzzer on the case parser for FUZZ_SECONDS, seeded with the built-in cases; crashes land in
 # $(FUZZ_BUILD)/crashes/ and fail the target.
-fuzz: deps $(FUZZ_BUILD)/build.ninja
+fuzz: deps $(ASAN_BUILD)/build.ninja
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target case_fuzzer
 	mkdir -p $(FUZZ_BUILD)/corpus $(FUZZ_BUILD)/crashes
 	cp cases/*.yaml $(FUZZ_BUILD)/corpus/
