@@ -114,10 +114,10 @@ std::vector<LubricationLink> lubrication_links(const mesh::Grid& grid, const Vel
     }
     // the walls y = 0 and y = H, where the node nearest below / above the centre holds the velocity
     const int I = static_cast<int>(std::lround(X[i][0] / (0.5 * grid.hx())));
+    const int Iw = grid.periodic_x() ? ((I % grid.n_q2_cols()) + grid.n_q2_cols()) % grid.n_q2_cols()
+                                     : std::clamp(I, 0, grid.n_q2_cols() - 1);
     for (const bool top : {false, true}) {
       const double gap = top ? grid.height() - X[i][1] - ai : X[i][1] - ai;
-      const int Iw = grid.periodic_x() ? ((I % grid.n_q2_cols()) + grid.n_q2_cols()) % grid.n_q2_cols()
-                                       : std::clamp(I, 0, grid.n_q2_cols() - 1);
       const int node = grid.q2_node(Iw, top ? grid.n_q2_rows() - 1 : 0);
       if (!bc.fixed[2 * node] || !bc.fixed[2 * node + 1]) continue;  // dry (or open): none
       add(i, -1, {0.0, top ? 1.0 : -1.0}, ai, 0, gap, X[i][0], top ? grid.height() - 0.5 * gap : 0.5 * gap,

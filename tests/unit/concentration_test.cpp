@@ -35,9 +35,9 @@ double max_abs_diff(const std::vector<double>& a, double c) {
   return m;
 }
 
-TEST(Concentration, LinearFieldIsAdvectedExactly) {
-  // Uniform u and linear φ with exact inflow values: every trace is exact, so L(φ) = −u·∇φ.
-  const Grid g(5, 4, 2.0, 1.0);
+/// max |L(φ) + u·∇φ| for uniform u = (0.7, −0.4) and linear φ = 1 + 2x − 3y on g (of length 2,
+/// height 1) with exact inflow values: every trace is exact, so L(φ) = −u·∇φ to round-off.
+double linear_field_residual(const Grid& g) {
   const auto phi_exact = [](double x, double y) { return 1 + 2 * x - 3 * y; };
   conc::DgAdvection op(g);
   conc::BoundaryInflow inflow{[&](Side side, double s) {
@@ -58,7 +58,11 @@ TEST(Concentration, LinearFieldIsAdvectedExactly) {
   const auto phi = nodal(g, phi_exact);
   std::vector<double> L(phi.size());
   op.rhs(phi, op.inflow_flux(inflow), L);
-  EXPECT_LT(max_abs_diff(L, -(0.7 * 2 + 0.4 * 3)), 1e-12);
+  return max_abs_diff(L, -(0.7 * 2 + 0.4 * 3));
+}
+
+TEST(Concentration, LinearFieldIsAdvectedExactly) {
+  EXPECT_LT(linear_field_residual(Grid(5, 4, 2.0, 1.0)), 1e-12);
 }
 
 TEST(Concentration, ConstantIsPreservedByTranslationAndRotation) {
@@ -396,28 +400,7 @@ Grid graded(int nx, int ny, double L, double H, bool periodic = false) {
 }  // namespace
 
 TEST(ConcentrationGraded, LinearFieldIsAdvectedExactly) {
-  const Grid g = graded(5, 7, 2.0, 1.0);
-  const auto phi_exact = [](double x, double y) { return 1 + 2 * x - 3 * y; };
-  conc::DgAdvection op(g);
-  conc::BoundaryInflow inflow{[&](Side side, double s) {
-    switch (side) {
-      case Side::left:
-        return phi_exact(0, s);
-      case Side::right:
-        return phi_exact(2, s);
-      case Side::bottom:
-        return phi_exact(s, 0);
-      default:
-        return phi_exact(s, 1);
-    }
-  }};
-  op.set_velocity(moldfill::test::interpolate_velocity(g, [](double, double) {
-    return std::array<double, 2>{0.7, -0.4};
-  }));
-  const auto phi = nodal(g, phi_exact);
-  std::vector<double> L(phi.size());
-  op.rhs(phi, op.inflow_flux(inflow), L);
-  EXPECT_LT(max_abs_diff(L, -(0.7 * 2 + 0.4 * 3)), 1e-11);
+  EXPECT_LT(linear_field_residual(graded(5, 7, 2.0, 1.0)), 1e-11);
 }
 
 TEST(ConcentrationGraded, ConstantIsPreservedAndVolumeChangesExactlyByBoundaryFluxes) {

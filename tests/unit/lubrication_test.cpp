@@ -12,6 +12,7 @@
 #include <map>
 #include <numbers>
 
+#include "../common/ring_util.h"
 #include "../common/test_util.h"
 #include "stokes/RigidRings.h"
 #include "stokes/StokesSystem.h"
@@ -19,28 +20,11 @@
 using namespace moldfill;
 using stokes::BcType;
 
+using test::add_ring;
+
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-void add_ring(stokes::RigidRings& rr, double x, double y, double R, int m, bool free,
-              std::array<double, 3> velocity = {0, 0, 0}) {
-  stokes::Ring r;
-  r.id = static_cast<int>(rr.rings.size());
-  r.free = free;
-  if (!free) r.velocity = velocity;
-  r.first_point = static_cast<int>(rr.points.size());
-  r.n_points = m;
-  r.shape = particles::Circle{R};
-  for (int k = 0; k < m; ++k) {
-    stokes::RingPoint p;
-    p.rx = R * std::cos(2 * pi * k / m), p.ry = R * std::sin(2 * pi * k / m);
-    p.x = x + p.rx, p.y = y + p.ry;
-    p.particle = r.id;
-    rr.points.push_back(p);
-  }
-  rr.rings.push_back(r);
-}
 
 // [0, 2] × [0, 1], 20 × 10 elements; bottom and top as given, sides no-slip
 struct Box {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "../common/ring_util.h"
 #include "../common/test_util.h"
 #include "stokes/RigidRings.h"
 #include "stokes/StokesSystem.h"
@@ -13,29 +14,11 @@
 using namespace moldfill;
 using stokes::BcType;
 
+using test::add_ring;
+
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-
-// One ring of m points at radius R about (x, y); prescribed velocity (U, V, ω) unless free.
-void add_ring(stokes::RigidRings& rr, double x, double y, double R, int m, bool free,
-              std::array<double, 3> velocity = {0, 0, 0}) {
-  stokes::Ring r;
-  r.id = static_cast<int>(rr.rings.size());
-  r.free = free;
-  if (!free) r.velocity = velocity;
-  r.first_point = static_cast<int>(rr.points.size());
-  r.n_points = m;
-  r.shape = particles::Circle{R};
-  for (int k = 0; k < m; ++k) {
-    stokes::RingPoint p;
-    p.rx = R * std::cos(2 * pi * k / m), p.ry = R * std::sin(2 * pi * k / m);
-    p.x = x + p.rx, p.y = y + p.ry;
-    p.particle = r.id;
-    rr.points.push_back(p);
-  }
-  rr.rings.push_back(r);
-}
 
 int n_active(const stokes::RigidRings& rr) {
   int n = 0;
