@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <numeric>
 #include <stdexcept>
 
 #include "figures/plot.h"
@@ -325,31 +324,22 @@ void draw_shear_rate(const std::string& png, const RunInfo& info, const FieldSna
   if (s.n_cols < 2 || s.n_rows < 2) throw std::invalid_argument("shear-rate figure: the lattice is empty");
   const Lattice lat(s);
   const double U = s.inlet_velocity;
-  // colour scale: clipped at the percentile of γ̇ over the fluid nodes
-  std::vector<double> g, speed, area;  // area: the height each node stands for (graded rows only)
+  // colour scale: clipped at the percentile of γ̇ over the fluid area (graded rows crowd the nodes at
+  // the walls: their lattice is resampled on uniform rows first)
+  const FieldSnapshot resampled = s.ys.empty() ? FieldSnapshot{} : io::on_uniform_rows(s);
+  const FieldSnapshot& e = s.ys.empty() ? s : resampled;
+  std::vector<double> g, speed;
   double x_fluid = 0;
-  for (int J = 0; J < s.n_rows; ++J)
-    for (int I = 0; I < s.n_cols; ++I) {
-      const int n = I + s.n_cols * J;
-      if (s.phi[n] < 0.5) continue;
-      g.push_back(s.shear_rate[n]);
-      speed.push_back(std::hypot(s.u[n] - U, s.v[n]));
-      if (!s.ys.empty()) area.push_back(s.row_weight(J));
+  for (int J = 0; J < e.n_rows; ++J)
+    for (int I = 0; I < e.n_cols; ++I) {
+      const int n = I + e.n_cols * J;
+      if (e.phi[n] < 0.5) continue;
+      g.push_back(e.shear_rate[n]);
+      speed.push_back(std::hypot(e.u[n] - U, e.v[n]));
       x_fluid = std::max(x_fluid, I * lat.dx);
     }
-  auto pct = [&](std::vector<double> v, double q) {
+  auto pct = [](std::vector<double> v, double q) {
     if (v.empty()) return 0.0;
-    if (!area.empty()) {
-      // graded rows crowd the nodes at the walls: the percentile of the area, not of the nodes
-      std::vector<std::size_t> order(v.size());
-      std::iota(order.begin(), order.end(), 0);
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
-      const double total = std::accumulate(area.begin(), area.end(), 0.0);
-      double cum = 0;
-      for (const std::size_t k : order)
-        if ((cum += area[k]) >= q / 100 * total) return v[k];
-      return v[order.back()];
-    }
     const std::size_t k =
         std::min(v.size() - 1, static_cast<std::size_t>(std::floor(q / 100 * (v.size() - 1))));
     std::nth_element(v.begin(), v.begin() + k, v.end());

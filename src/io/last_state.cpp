@@ -41,10 +41,30 @@ std::pair<int, double> FieldSnapshot::row_at(double y) const {
   return {J, (y - ys[J]) / (ys[J + 1] - ys[J])};
 }
 
-double FieldSnapshot::row_weight(int J) const {
-  const double below = J > 0 ? row_y(J) - row_y(J - 1) : 0,
-               above = J + 1 < n_rows ? row_y(J + 1) - row_y(J) : 0;
-  return 0.5 * (below + above);
+// The lattice of s resampled on uniform rows as fine as its finest row spacing (at most 8 n_rows
+// rows, so that very thin wall rows, of little area, do not make it huge): each column's values
+// linearly interpolated in y (the lattice's own interpolant), so that lattice points count alike
+// for the area again.
+FieldSnapshot on_uniform_rows(const FieldSnapshot& s) {
+  double finest = s.height;
+  for (int J = 0; J + 1 < s.n_rows; ++J) finest = std::min(finest, s.ys[J + 1] - s.ys[J]);
+  FieldSnapshot r = s;
+  r.ys.clear();
+  r.n_rows = static_cast<int>(std::min(std::ceil(s.height / finest * (1 - 1e-12)) + 1, 8.0 * s.n_rows));
+  const std::size_t n = static_cast<std::size_t>(r.n_cols) * r.n_rows;
+  for (auto* f : {&r.u, &r.v, &r.shear_rate, &r.phi}) f->assign(n, 0.0);
+  for (int J = 0; J < r.n_rows; ++J) {
+    const auto [j, b] = s.row_at(J == r.n_rows - 1 ? s.height : J * (s.height / (r.n_rows - 1)));
+    for (int I = 0; I < r.n_cols; ++I) {
+      const std::size_t k = I + static_cast<std::size_t>(r.n_cols) * J,
+                        lo = I + static_cast<std::size_t>(s.n_cols) * j, hi = lo + s.n_cols;
+      r.u[k] = (1 - b) * s.u[lo] + b * s.u[hi];
+      r.v[k] = (1 - b) * s.v[lo] + b * s.v[hi];
+      r.shear_rate[k] = (1 - b) * s.shear_rate[lo] + b * s.shear_rate[hi];
+      r.phi[k] = (1 - b) * s.phi[lo] + b * s.phi[hi];
+    }
+  }
+  return r;
 }
 
 namespace {

@@ -41,9 +41,13 @@ struct FieldSnapshot {
   /// The lattice row J ≤ n_rows − 2 at or below y and the fraction of the way to row J + 1, y clamped
   /// into [0, H] (the bilinear interpolation's row and weight).
   std::pair<int, double> row_at(double y) const;
-  /// The share of the height that lattice row J stands for: half the spacings to its neighbours.
-  double row_weight(int J) const;
 };
+
+/// s resampled on uniform rows as fine as its finest row spacing (at most 8 n_rows rows, so that very
+/// thin wall rows, of little area, do not make it huge), each column linearly interpolated in y (the
+/// lattice's own interpolant): its points count alike for the area again (statistics of the area
+/// on graded rows: `analyze`, the shear-rate figure's colour scale). s must have rows at ys.
+FieldSnapshot on_uniform_rows(const FieldSnapshot& s);
 
 /// The snapshot of nodal fields (from nodal_fields) and particles at one output time.
 FieldSnapshot field_snapshot(const NodalFields& f, double t, int step, double length, double height,

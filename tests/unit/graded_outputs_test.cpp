@@ -109,10 +109,6 @@ TEST(GradedOutputs, LastStateKeepsTheRowPositions) {
   EXPECT_NEAR(r.row_at(mid).second, 0.75, 1e-12);
   EXPECT_EQ(r.row_at(-1), std::make_pair(0, 0.0));
   EXPECT_EQ(r.row_at(2), std::make_pair(g.n_q2_rows() - 2, 1.0));
-  // the weights of the rows add up to the height
-  double h = 0;
-  for (int J = 0; J < r.n_rows; ++J) h += r.row_weight(J);
-  EXPECT_NEAR(h, 1.0, 1e-14);
   // rows that do not increase from 0 to the height are a damaged file
   for (const auto& [J, y] :
        std::vector<std::pair<int, double>>{{2, s.ys[1] - 1e-3}, {2, s.ys[1]}, {12, 0.99}}) {
