@@ -1,7 +1,10 @@
 // Benchmark: today's moldfill against the body-fitted references of tests/reference/bodyfitted
 // (references.json, FreeFem++ Taylor–Hood P2/P1; README.md there). Not part of ctest.
-//   build/near_wall [references.json [nx ny [cutoff [sections]]]]   (default mesh 40 x 40, the paper's
-//                           h = 0.025; lubrication cutoff 0.5; sections: of abcd, default all)
+//   build/near_wall [--refs references.json] [--mesh NXxNY] [--wall-cell H] [--alpha A]
+//                   [--points 16,8] [--lub off,on] [--cutoff C] [--sections abcd]
+//   default: the paper's mesh 40 x 40 (h = 0.025), uniform rows (--wall-cell: mesh.wall_cell, graded
+//   rows), particles.collocation_retraction left out (the default α) unless --alpha, M = 16 (the
+//   paper) and 8 (one per element crossed), lubrication off and on with cutoff 0.5, sections all
 // The periodic Couette cell [0, 1]² (x periodic, bottom no-slip, top at (1, 0)), one steady
 // solve per configuration, collocation points M = 16 (the paper) and 8 (one per element crossed),
 // (a) and (b) without and with particles.lubrication ("lub" off / on):
@@ -16,6 +19,8 @@
 // 1, free rings do no work), which equals the discrete solution's consistent wall load; the
 // pointwise mean of ∂u/∂y on the wall is printed beside it.
 #include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -49,23 +54,28 @@ struct Result {
 
 int g_nx = 40, g_ny = 40;
 double g_cutoff = 0.5;  // particles.lubrication.cutoff of the "lub" rows
+std::string g_alpha;    // particles.collocation_retraction, "" = the default
+double g_wall_cell = 0;  // mesh.wall_cell, 0 = uniform rows
+std::vector<int> g_points = {16, 8};
+std::vector<std::string> g_lub = {"off", "on"};
 
 Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disks, bool sheared,
              bool lubricated = false) {
   std::string yaml = fmt::format(
       "name: near-wall\n"
       "domain: {{length: 1, height: 1, periodic_x: true}}\n"
-      "mesh: {{nx: {}, ny: {}}}\n"
+      "mesh: {{nx: {}, ny: {}{}}}\n"
       "fluid: {{model: newtonian, viscosity: 1}}\n"
       "boundaries:\n"
       "  bottom: {{type: no_slip}}\n"
       "  top: {}\n",
-      nx, ny, sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}");
+      nx, ny, g_wall_cell > 0 ? fmt::format(", wall_cell: {}", g_wall_cell) : "", sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}");
   if (!disks.empty())
     yaml += fmt::format(
-        "particles:\n  radius: {}\n  collocation_points: {}\n  lubrication: {{enabled: {}, cutoff: {}}}\n"
+        "particles:\n  radius: {}\n  collocation_points: {}\n{}  lubrication: {{enabled: {}, cutoff: {}}}\n"
         "  list:\n",
-        radius, m, lubricated ? "true" : "false", g_cutoff);
+        radius, m, g_alpha.empty() ? "" : "  collocation_retraction: " + g_alpha + "\n",
+        lubricated ? "true" : "false", g_cutoff);
   for (const Disk& d : disks)
     yaml += d.free ? fmt::format("    - {{x: {:.17g}, y: {:.17g}, motion: free}}\n", d.x, d.y)
                    : fmt::format(
@@ -108,9 +118,10 @@ void single_disk(const json& refs) {
               "err U %", "w ref", "w", "err w %", "V");
   std::vector<json> cases = refs.at("single_disk_wall").get<std::vector<json>>();
   if (refs.contains("single_disk_mid")) cases.push_back(refs.at("single_disk_mid"));
-  for (int m : {16, 8})
-    for (bool lub : {false, true})
+  for (int m : g_points)
+    for (const std::string& l : g_lub)
       for (const json& c : cases) {
+        const bool lub = l == "on";
         const double R = c.at("R"), y = c.at("y"), x = c.at("x");
         const Result r = solve(g_nx, g_ny, m, R, {{x, y}}, true, lub);
         const double U = val(c.at("U")), w = val(c.at("omega"));
@@ -125,9 +136,10 @@ void pair(const json& refs) {
   std::printf("\n(b) two free disks on the compressional axis, R = 0.025, mesh %d x %d\n", g_nx, g_ny);
   std::printf("%4s %4s %7s %11s %11s %8s %11s %11s %8s %10s %10s %8s\n", "M", "lub", "gap/R", "along ref",
               "along", "err %", "across ref", "across", "err %", "w ref", "w0", "err w %");
-  for (int m : {16, 8})
-    for (bool lub : {false, true})
+  for (int m : g_points)
+    for (const std::string& l : g_lub)
       for (const json& c : refs.at("pair_compressional")) {
+        const bool lub = l == "on";
         const double R = c.at("R");
         const auto& d = c.at("disks");
         const Result r = solve(g_nx, g_ny, m, R, {{d[0][0], d[0][1]}, {d[1][0], d[1][1]}}, true, lub);
@@ -150,7 +162,7 @@ void rotating(const json& refs) {
   const double T0 = c.at("unbounded");
   std::printf("%4s %9s %7s %11s %8s %15s\n", "M", "mesh", "R/h_x", "torque", "err %", "vs unbounded %");
   for (int k : {1, 2})
-    for (int m : {16, 8}) {
+    for (int m : g_points) {
       const Result r = solve(k * g_nx, k * g_ny, m, R, {{0.5, 0.5, false, 1.0}}, false);
       std::printf("%4d %4dx%-4d %7.2f %11.7f %8.2f %15.2f\n", m, k * g_nx, k * g_ny, R * k * g_nx,
                   r.torque[0], rel(r.torque[0], T), rel(r.torque[0], T0));
@@ -169,7 +181,7 @@ void many(const json& refs) {
               r0.tau_dissipation - 1, r0.tau_gradient - 1);
   std::printf("%4s %12s %8s %14s %8s %12s %12s %12s\n", "M", "tau-1 diss.", "err %", "tau-1 du/dy", "err %",
               "rms dU,dV", "rms dw", "rms U-y ref");
-  for (int m : {16, 8}) {
+  for (int m : g_points) {
     const Result r = solve(g_nx, g_ny, m, R, disks, true);
     double eu = 0, ew = 0, su = 0;
     int n = 0;
@@ -190,10 +202,18 @@ void many(const json& refs) {
 
 int main(int argc, char** argv) {
   try {
-    const std::string path = argc > 1 ? argv[1] : NEAR_WALL_REFERENCES;
-    if (argc > 3) g_nx = std::stoi(argv[2]), g_ny = std::stoi(argv[3]);
-    if (argc > 4) g_cutoff = std::stod(argv[4]);
-    const std::string sections = argc > 5 ? argv[5] : "abcd";
+    CLI::App app{"near_wall: moldfill against the body-fitted references"};
+    std::string path = NEAR_WALL_REFERENCES, mesh = "40x40", sections = "abcd";
+    app.add_option("--refs", path, "references.json");
+    app.add_option("--mesh", mesh, "NXxNY");
+    app.add_option("--wall-cell", g_wall_cell, "mesh.wall_cell (graded rows); 0: uniform");
+    app.add_option("--alpha", g_alpha, "particles.collocation_retraction (default: the key left out)");
+    app.add_option("--points", g_points, "collocation point counts")->delimiter(',');
+    app.add_option("--lub", g_lub, "lubrication off,on")->delimiter(',');
+    app.add_option("--cutoff", g_cutoff, "particles.lubrication.cutoff");
+    app.add_option("--sections", sections, "of abcd");
+    CLI11_PARSE(app, argc, argv);
+    if (std::sscanf(mesh.c_str(), "%dx%d", &g_nx, &g_ny) != 2) throw std::runtime_error("--mesh NXxNY");
     auto want = [&](char c) { return sections.find(c) != std::string::npos; };
     std::ifstream in(path);
     if (!in) throw std::runtime_error("cannot read the references " + path);
@@ -201,6 +221,8 @@ int main(int argc, char** argv) {
     const linalg::ScopedParallelism one_process({1});
     std::printf("references: %s (FreeFem++ body-fitted P2/P1); errors are (moldfill - ref) / ref\n",
                 path.c_str());
+    std::printf("particles.collocation_retraction: %s, mesh.wall_cell: %g\n",
+                g_alpha.empty() ? "default" : g_alpha.c_str(), g_wall_cell);
     if (want('a') && refs.contains("single_disk_wall")) single_disk(refs);
     if (want('b') && refs.contains("pair_compressional")) pair(refs);
     if (want('c') && refs.contains("rotating_disk")) rotating(refs);

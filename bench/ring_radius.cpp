@@ -1,13 +1,15 @@
 // Benchmark: the hydrodynamic radius of a collocated ring (particles.collocation_retraction,
 // docs/decisions.md "Ring radius"). Not part of ctest.
 //   build/ring_radius [--alpha A1,A2,...] [--ratios 0.5,1,...] [--points 8,16,0] [--offsets N]
+//                     [--motion spin|tow]
 // The problem is reference (c) of tests/reference/bodyfitted (FreeFem++ body-fitted P2/P1): a disk
 // of R = 0.025 turned at ω = 1 in the periodic cell [0, 1]² with both walls at rest, torque
 // T_ref = −0.0078701 ± 8e-7. The ratio R / h_x is set by the mesh (nx = ny = ratio / R, so that
 // h_x = h_y = R / ratio), so one reference serves every ratio. The centre is (0.5, 0.5) plus an offset
 // within one element: offset 0 is the grid node itself, offsets 1..N are drawn uniformly in
-// [0, h_x) × [0, h_y) from a fixed seed. The confinement correction of the reference (+0.21 %) moves by
-// less than 1e-5 relative over such offsets (it is even in the offset from the cell's centre).
+// [0, h_x) × [0, h_y) from a fixed seed. The reference holds for the offsets to 5e-5 relative:
+// c_torque.edp with the disk at y = 0.55 (one element of R / h_x = 0.5 off) gives −0.00786816
+// against −0.00786778 at y = 0.5 (level 1); the confinement effect is even in the offset.
 // Points: M = 8, 16 and 0 (the default ⌈8 R / h⌉). Alpha: the listed retractions, "d" for the key
 // left out (the default). One line per solve:
 //   ratio M offset dx/h dy/h alpha torque err% Reff/R active_points
@@ -67,7 +69,7 @@ Torque solve(int n, int m, double x, double y, std::optional<double> alpha, bool
   sim::Simulation s(io::parse_case(yaml, "ring_radius"));
   s.run({});
   const auto& st = s.state();
-  return {st.particles.torque[0], st.particles.n_points[0],
+  return {tow ? st.particles.fx[0] : st.particles.torque[0], st.particles.n_points[0],
           st.particles.n_points[0] - st.totals.dropped_points_max};
 }
 
@@ -88,6 +90,8 @@ int main(int argc, char** argv) {
         points = split(v);
       else if (a == "--offsets")
         n_offsets = std::stoi(v);
+      else if (a == "--motion")
+        tow = v == "tow";
       else
         throw std::invalid_argument("unknown option " + a);
     }

@@ -223,6 +223,14 @@ void check_same_case(const std::string& checkpoint, const std::string& saved_yam
                                 ". Only time.end and output.* may change on a restart");
 }
 
+/// Whether the checkpoint's resolved case comes from a version before
+/// particles.collocation_retraction (its particles section neither sets nor comments the key): its
+/// rings had their points at R, α = 0.
+bool predates_retraction(const std::string& saved_yaml) {
+  return saved_yaml.find("collocation_retraction") == std::string::npos &&
+         YAML::Load(saved_yaml)["particles"].IsDefined();
+}
+
 /// The run directory of a checkpoint: the parent of its checkpoints/ folder.
 std::filesystem::path run_directory_of(const std::string& checkpoint) {
   namespace fs = std::filesystem;
@@ -290,10 +298,10 @@ class StopSignals {
 
 }  // namespace
 
-int run_case(const sim::Case& c, const RunOptions& options) {
+int run_case(sim::Case c, const RunOptions& options) {
   namespace fs = std::filesystem;
   const linalg::ScopedParallelism parallelism({options.threads});
-  const std::string resolved = io::dump_case(c);
+  std::string resolved = io::dump_case(c);
   std::string outdir;
   // the lock on the run directory outlives the simulation (whose solver may fork a worker)
   std::unique_ptr<io::OutputDirLock> lock;
@@ -309,6 +317,20 @@ int run_case(const sim::Case& c, const RunOptions& options) {
     if (named_dir.empty() || !std::filesystem::equivalent(named_dir, run_directory_of(path)))
       lock = std::make_unique<io::OutputDirLock>(run_directory_of(path).string());
     io::CheckpointData ck = io::read_checkpoint(path);
+    if (predates_retraction(ck.case_yaml)) {
+      // its rings had α = 0: compare as such, and continue with them unless the key is set now
+      const std::string key = "particles.collocation_retraction";
+      ck.case_yaml = io::dump_case(io::parse_case(ck.case_yaml, "checkpoint", {key + "=0"}));
+      if (!c.given_keys.count(key)) {
+        c.particles.collocation_retraction = 0.0;
+        resolved = io::dump_case(c);
+        if (!options.quiet)
+          std::fprintf(stderr,
+                       "note: checkpoint '%s' is from a version without %s: the run continues with the "
+                       "collocation points at R, as it began (%s: 0)\n",
+                       path.c_str(), key.c_str(), key.c_str());
+      }
+    }
     check_same_case(path, ck.case_yaml, c, resolved);
     const double t = ck.state.t;
     if (c.time.end < t * (1 - 1e-9))

@@ -17,6 +17,6 @@ struct RunOptions {
 };
 
 /// Runs the case; returns the process exit code.
-int run_case(const sim::Case& c, const RunOptions& options);
+int run_case(sim::Case c, const RunOptions& options);
 
 }  // namespace moldfill::app

@@ -215,6 +215,45 @@ TEST_F(RestartTest, ContinuesAFinishedRunWithALaterEnd) {
   expect_same_run_files(reference_, dir);
 }
 
+// A checkpoint of a version before particles.collocation_retraction had its rings at R (α = 0): its
+// resolved case names no such key. Such a checkpoint continues with α = 0 when the case leaves the
+// key out (its default now retracts the points), to the result of the uninterrupted α = 0 run.
+TEST_F(RestartTest, ACheckpointFromBeforeTheRetractionKeyContinuesWithItsRings) {
+  const fs::path whole = root_ / "alpha0", dir = root_ / "alpha0_old";
+  fs::remove_all(whole);
+  fs::remove_all(dir);
+  const fs::path log = root_ / "alpha0.log";
+  ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "-o", whole.string(), "--set",
+                                 "particles.collocation_retraction=0", "--quiet"},
+                                log),
+            0)
+      << read_text(log);
+  fs::copy(whole, dir, fs::copy_options::recursive);
+  // the checkpoint at t = 0.2 as the earlier version wrote it: without the key in its case
+  const fs::path ck = dir / "checkpoints" / "checkpoint_000020.h5";
+  io::CheckpointData d = io::read_checkpoint(ck.string());
+  const std::string line = "  collocation_retraction: 0\n";
+  const auto at = d.case_yaml.find(line);
+  ASSERT_NE(at, std::string::npos) << d.case_yaml;
+  d.case_yaml.erase(at, line.size());
+  ASSERT_EQ(d.case_yaml.find("collocation_retraction"), std::string::npos);
+  io::write_checkpoint(ck.string(), d.state, d.case_yaml, d.threads);
+  ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart", ck.string()}, log), 0)
+      << read_text(log);
+  EXPECT_NE(read_text(log).find("continues with the collocation points at R"), std::string::npos)
+      << read_text(log);
+  expect_same_run_files(whole, dir);
+  // another retraction than the checkpoint's rings is refused
+  io::write_checkpoint(ck.string(), d.state, d.case_yaml, d.threads);
+  EXPECT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart", ck.string(), "--set",
+                                 "particles.collocation_retraction=0.05"},
+                                log),
+            1);
+  EXPECT_NE(read_text(log).find("particles.collocation_retraction is 0 in the checkpoint, 0.05 now"),
+            std::string::npos)
+      << read_text(log);
+}
+
 TEST_F(RestartTest, ContinuesAFinishedRunFromItsLastStep) {
   // A run ends at t = 0.35, neither a checkpoint time (0.2, 0.4) nor an output time (every 0.1):
   // its last step is checkpointed, so a longer run continues from t = 0.35, not from 0.2, and
