@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "../common/test_util.h"
 #include "sim/Simulation.h"
@@ -137,31 +138,42 @@ TEST(ParticleVerification, MirrorImageDisksMoveSymmetrically) {
 // torque of the fluid on it is T = −4πηR²ω / (1 − (R/b)²) for a concentric circular container of
 // radius b (Landau & Lifshitz, Fluid Mechanics §18, rotating cylinders); the square lies between
 // the inscribed b = a and circumscribed b = √2 a circles, so with R/a = 0.1 the exact torque lies
-// within [−4πηR²ω/(1 − 0.01), −4πηR²ω/(1 − 0.005)]. The computed torque converges into that band.
+// within [−4πηR²ω/(1 − 0.01), −4πηR²ω/(1 − 0.005)]. The bare ring (collocation_retraction: 0, the
+// points at R) converges into that band at first order: it acts as a disk of radius R + O(h). With
+// the default retraction (docs/decisions.md "Ring radius") the error is within 3 % of the band's
+// middle on each mesh (the centre is a grid node, at R = h the position of an element where the
+// torque is lowest; tests/verification/ring_radius_test.cpp checks the mean over positions).
 TEST(ParticleVerification, PrescribedRotatingDiskTorque) {
   const double R = 0.1, a = 1.0, om = 1.0;
   const double t_in = -4 * M_PI * R * R * om / (1 - 0.01), t_out = -4 * M_PI * R * R * om / (1 - 0.005);
-  std::vector<double> err;
-  for (int n : {20, 40, 80}) {
-    auto c = base_case(2 * a, 2 * a, n, n, false);
-    c.boundaries.bottom = c.boundaries.top = c.boundaries.left = c.boundaries.right = side(BcType::no_slip);
-    auto p = disk(a, a, R);
-    p.motion = sim::Motion::prescribed;
-    p.omega = om;
-    c.particles.list = {p};
-    const auto s = solve(c);
-    const double T = s.particles.torque[0];
-    const double mid = 0.5 * (t_in + t_out);
-    std::printf("h = %.4f (R/h = %.1f), M = %d: torque = %.6f, band [%.6f, %.6f], F = (%.1e, %.1e)\n",
-                2 * a / n, R * n / (2 * a), s.particles.n_points[0], T, t_in, t_out, s.particles.fx[0],
-                s.particles.fy[0]);
-    err.push_back(std::abs(T - mid) / std::abs(mid));
-    EXPECT_LT(std::abs(s.particles.fx[0]), 1e-10);
+  const double mid = 0.5 * (t_in + t_out);
+  for (const std::optional<double> alpha : {std::optional<double>(0.0), std::optional<double>()}) {
+    std::vector<double> err;
+    for (int n : {20, 40, 80}) {
+      auto c = base_case(2 * a, 2 * a, n, n, false);
+      c.boundaries.bottom = c.boundaries.top = c.boundaries.left = c.boundaries.right = side(BcType::no_slip);
+      auto p = disk(a, a, R);
+      p.motion = sim::Motion::prescribed;
+      p.omega = om;
+      c.particles.list = {p};
+      c.particles.collocation_retraction = alpha;
+      const auto s = solve(c);
+      const double T = s.particles.torque[0];
+      std::printf("%s: h = %.4f (R/h = %.1f), M = %d: torque = %.6f, band [%.6f, %.6f], F = (%.1e, %.1e)\n",
+                  alpha ? "alpha 0" : "default alpha", 2 * a / n, R * n / (2 * a), s.particles.n_points[0], T,
+                  t_in, t_out, s.particles.fx[0], s.particles.fy[0]);
+      err.push_back((T - mid) / mid);
+      EXPECT_LT(std::abs(s.particles.fx[0]), 1e-10);
+    }
+    if (alpha) {
+      // measured +11.6 %, +6.9 %, +3.3 %: over-resisted, first order in h
+      EXPECT_GT(err[2], 0);
+      EXPECT_GT(std::log2(err[1] / err[2]), 0.7);
+      EXPECT_LT(err[2], 0.05);
+    } else {
+      for (double e : err) EXPECT_LT(std::abs(e), 0.03);
+    }
   }
-  // measured 11.6 %, 6.9 %, 3.3 %: first order in h, as the collocated ring acts as a disk of
-  // radius R + O(h)
-  EXPECT_GT(std::log2(err[1] / err[2]), 0.7);
-  EXPECT_LT(err[2], 0.05);
 }
 
 TEST(ParticleVerification, TowedDiskFeelsDragAgainstItsMotion) {
@@ -312,6 +324,9 @@ TEST(ParticleVerification, RepulsionPushesNearDisksApart) {
 // More points than the Q2 velocity can carry: 32 and 64 points on a disk of radius h pass the
 // per-element rank test but leave the constraint rows (with the divergence rows) dependent. The
 // cluster rule drops points until they are independent; the disk then moves as with 16 points.
+// The points stay at R (collocation_retraction: 0) in all three: the subject is the rank rule, and
+// with the default α the 16-point ring (α = 0.13) and the thinned 32- and 64-point rings would not
+// be the same ring.
 TEST(ParticleVerification, TooManyPointsForTheMeshAreDroppedNotSolvedSingular) {
   std::vector<std::array<double, 4>> v;
   for (int m : {16, 32, 64}) {
@@ -320,6 +335,7 @@ TEST(ParticleVerification, TooManyPointsForTheMeshAreDroppedNotSolvedSingular) {
     c.body_force = {8.0, 0};
     c.particles.list = {disk(1.03, 0.31, 0.1)};
     c.particles.collocation_points = m;
+    c.particles.collocation_retraction = 0.0;
     const auto s = solve(c);
     v.push_back({s.particles.u[0], s.particles.v[0], s.particles.omega[0],
                  static_cast<double>(s.totals.dropped_points_max)});
