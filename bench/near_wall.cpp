@@ -21,7 +21,6 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -53,8 +52,8 @@ struct Result {
 };
 
 int g_nx = 40, g_ny = 40;
-double g_cutoff = 0.5;  // particles.lubrication.cutoff of the "lub" rows
-std::string g_alpha;    // particles.collocation_retraction, "" = the default
+double g_cutoff = 0.5;   // particles.lubrication.cutoff of the "lub" rows
+std::string g_alpha;     // particles.collocation_retraction, "" = the default
 double g_wall_cell = 0;  // mesh.wall_cell, 0 = uniform rows
 std::vector<int> g_points = {16, 8};
 std::vector<std::string> g_lub = {"off", "on"};
@@ -69,7 +68,8 @@ Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disk
       "boundaries:\n"
       "  bottom: {{type: no_slip}}\n"
       "  top: {}\n",
-      nx, ny, g_wall_cell > 0 ? fmt::format(", wall_cell: {}", g_wall_cell) : "", sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}");
+      nx, ny, g_wall_cell > 0 ? fmt::format(", wall_cell: {}", g_wall_cell) : "",
+      sheared ? "{type: velocity, value: [1, 0]}" : "{type: no_slip}");
   if (!disks.empty())
     yaml += fmt::format(
         "particles:\n  radius: {}\n  collocation_points: {}\n{}  lubrication: {{enabled: {}, cutoff: {}}}\n"

@@ -75,8 +75,8 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
     const int m = p.collocation_points.value_or(0);
     if (m <= 0) break;
     const mesh::Grid grid(c.nx, c.ny, c.length, c.height, c.periodic_x, c.wall_cell);
-    const double inset = particles::collocation_inset(p.collocation_retraction, R, hx, m);
-    if (const int kept = stokes::points_kept_alone(grid, particles::Circle{R}, m, inset);
+    const double alpha = particles::collocation_alpha(p.collocation_retraction, R, hx, m);
+    if (const int kept = stokes::points_kept_alone(grid, particles::Circle{R}, m, alpha);
         kept >= 0 && kept < m) {
       w.push_back(
           fmt::format("particles.collocation_points: {} points on a ring of radius {} are more than the "

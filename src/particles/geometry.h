@@ -43,8 +43,12 @@ struct Circle {
   /// the radius R − inset (particles.collocation_retraction: a ring of points acts as a slightly
   /// larger disk, docs/method.md).
   std::array<double, 2> boundary_point(int m, int k, double inset = 0) const {
+    return boundary_point(m, k, inset, inset);
+  }
+  /// The same drawn in by inset_x along x and inset_y along y.
+  std::array<double, 2> boundary_point(int m, int k, double inset_x, double inset_y) const {
     const double a = 2 * 3.14159265358979323846 * k / m;
-    return {(radius - inset) * std::cos(a), (radius - inset) * std::sin(a)};
+    return {(radius - inset_x) * std::cos(a), (radius - inset_y) * std::sin(a)};
   }
   /// Vertex k of the outline polygon with n sides turned by θ (offset from the centre), for outputs.
   std::array<double, 2> outline_point(double theta, int n, int k) const {

@@ -143,10 +143,13 @@ stokes::RigidRings Simulation::build_rings() const {
     if (!r.free) r.velocity = {P.u[i], P.v[i], P.omega[i]};
     r.first_point = static_cast<int>(rr.points.size());
     r.n_points = P.n_points[i];
-    r.inset = particles::collocation_inset(case_.particles.collocation_retraction, r.shape.radius, grid_.hx(),
-                                           r.n_points);
-    for (int k = 0; k < P.n_points[i]; ++k) {
-      const auto off = r.shape.boundary_point(P.n_points[i], k, r.inset);
+    const auto offsets =
+        stokes::ring_offsets(grid_, r.shape, r.n_points,
+                             particles::collocation_alpha(case_.particles.collocation_retraction,
+                                                          r.shape.radius, grid_.hx(), r.n_points),
+                             P.y[i]);
+    r.inset = stokes::least_inset(r.shape, offsets);
+    for (const auto& off : offsets) {
       stokes::RingPoint pt;
       pt.rx = off[0];
       pt.ry = off[1];

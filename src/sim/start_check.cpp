@@ -55,10 +55,12 @@ std::optional<Starved> starved_at_start(const Case& c, const mesh::Grid& g, cons
     r.first_point = static_cast<int>(rr.points.size());
     r.n_points = c.particles.collocation_points.value_or(
         particles::default_collocation_points(P.radius[i], g.hx(), g.hy_max()));
-    r.inset =
-        particles::collocation_inset(c.particles.collocation_retraction, r.shape.radius, g.hx(), r.n_points);
-    for (int k = 0; k < r.n_points; ++k) {
-      const auto off = r.shape.boundary_point(r.n_points, k, r.inset);
+    const auto offsets = stokes::ring_offsets(
+        g, r.shape, r.n_points,
+        particles::collocation_alpha(c.particles.collocation_retraction, r.shape.radius, g.hx(), r.n_points),
+        P.y[i]);
+    r.inset = stokes::least_inset(r.shape, offsets);
+    for (const auto& off : offsets) {
       stokes::RingPoint pt;
       pt.rx = off[0], pt.ry = off[1];
       pt.x = g.wrap_x(P.x[i] + off[0]), pt.y = P.y[i] + off[1];

@@ -267,9 +267,10 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
 /// point offsets lying alone in the grid's interior, over a 12 × 12 lattice of centres in one
 /// element of the middle column and row j; -1 when such a ring does not fit in the grid. With
 /// first_drop, stops at the first centre where a point goes.
-int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, double inset,
+int fewest_kept_alone(const mesh::Grid& grid, const particles::Circle& shape,
                       std::span<const std::array<double, 2>> offsets, const DivTable& div, double tol,
                       bool first_drop, int j) {
+  const double inset = least_inset(shape, offsets);
   const int m = static_cast<int>(offsets.size());
   int fewest = m;
   const std::vector<char> fixed(2 * static_cast<std::size_t>(grid.n_q2_nodes()), 0);
@@ -332,8 +333,8 @@ bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, c
     key.offsets.push_back({rr.points[ring.first_point + k].rx, rr.points[ring.first_point + k].ry});
   for (const auto& m : memo)
     if (m.first == key) return m.second;
-  const bool safe = fewest_kept_alone(grid, ring.shape, ring.inset, key.offsets, div,
-                                      3 * cluster_rank_tolerance, true, j) == ring.n_points;
+  const bool safe = fewest_kept_alone(grid, ring.shape, key.offsets, div, 3 * cluster_rank_tolerance, true,
+                                      j) == ring.n_points;
   memo.emplace_back(std::move(key), safe);
   return safe;
 }
@@ -456,16 +457,39 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
   }
 }
 
-int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points, double inset) {
+std::vector<std::array<double, 2>> ring_offsets(const mesh::Grid& grid, const particles::Circle& shape, int m,
+                                                double alpha, double y_centre) {
   std::vector<std::array<double, 2>> offsets;
-  for (int k = 0; k < n_points; ++k) offsets.push_back(shape.boundary_point(n_points, k, inset));
+  offsets.reserve(m);
+  const double inset_x = alpha * grid.hx();
+  for (int k = 0; k < m; ++k) {
+    const double y_on_circle = y_centre + shape.boundary_point(m, k)[1];
+    const double hy = grid.hy(grid.row_of(y_on_circle));
+    // square elements: the one inset of x exactly (the rings of uniform square meshes unchanged)
+    const double inset_y = hy == grid.hx() ? inset_x : alpha * hy;
+    offsets.push_back(shape.boundary_point(m, k, inset_x, inset_y));
+  }
+  return offsets;
+}
+
+double least_inset(const particles::Circle& shape, std::span<const std::array<double, 2>> offsets) {
+  double r = 0;
+  for (const auto& o : offsets) r = std::max(r, std::hypot(o[0], o[1]));
+  return offsets.empty() ? 0.0 : shape.radius - r;
+}
+
+int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points, double alpha) {
   const auto div = element_div_table(grid);
+  auto offsets_in_row = [&](int j) {
+    return ring_offsets(grid, shape, n_points, alpha, grid.y_edge(j) + 0.5 * grid.hy(j));
+  };
   if (!grid.graded())
-    return fewest_kept_alone(grid, shape, inset, offsets, div, cluster_rank_tolerance, false, grid.ny() / 2);
+    return fewest_kept_alone(grid, shape, offsets_in_row(grid.ny() / 2), div, cluster_rank_tolerance, false,
+                             grid.ny() / 2);
   // graded: the fewest over the rows of the lower half (the upper half mirrors it) where the ring fits
   int fewest = -1;
   for (int j = 0; j <= (grid.ny() - 1) / 2; ++j) {
-    const int kept = fewest_kept_alone(grid, shape, inset, offsets, div, cluster_rank_tolerance, false, j);
+    const int kept = fewest_kept_alone(grid, shape, offsets_in_row(j), div, cluster_rank_tolerance, false, j);
     if (kept >= 0) fewest = fewest < 0 ? kept : std::min(fewest, kept);
   }
   return fewest;

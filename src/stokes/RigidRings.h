@@ -33,7 +33,7 @@ struct RingPoint {
 struct Ring {
   int id = 0;               // for messages
   particles::Circle shape;  // the particle's shape; its points are the shape's boundary points
-  double inset = 0;         // moved inwards by this (shape.boundary_point's inset: α h_x)
+  double inset = 0;         // its points' least inset (α times the least of h_x and the rows' h_y)
   bool free = true;
   std::array<double, 3> velocity{0, 0, 0};  // (U, V, ω): given when prescribed, solved when free
   std::array<double, 3> load{0, 0, 0};      // (fx, fy, torque) from the multipliers
@@ -71,10 +71,24 @@ inline constexpr double cluster_rank_tolerance = 1e-2;
 /// Marks points outside the domain inactive (counted in points_outside).
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr);
 
-/// How many of a ring's n_points boundary points (shape.boundary_point with this inset) the cluster
-/// rule keeps when the ring lies alone in the interior of this grid: the fewest over a 12 × 12 lattice
+/// The offsets from the centre (at height y_centre) of a ring's m collocation points
+/// (particles.collocation_retraction, docs/method.md): point k at the angle 2πk/m, drawn in from the
+/// circle by α h_x along x and by α h_y along y, h_y the height of the row the point's place on the
+/// circle lies in (clamped to the domain). A ring in elements of aspect h_x / h_y acts as a disk
+/// larger by about α h_x across the columns and α h_y across the rows; with one inset (α h_x) for
+/// both, a free disk in shear on rows of h_y = 0.87 h_x turns with 1 + 2ω = 0.0136 instead of the
+/// confinement's 0.0056 (docs/decisions.md "Ring radius").
+std::vector<std::array<double, 2>> ring_offsets(const mesh::Grid& grid, const particles::Circle& shape, int m,
+                                                double alpha, double y_centre);
+
+/// The least inset of these offsets from the circle of radius R (the circle through the ring's
+/// outermost points).
+double least_inset(const particles::Circle& shape, std::span<const std::array<double, 2>> offsets);
+
+/// How many of a ring's n_points collocation points (ring_offsets with this α) the cluster rule
+/// keeps when the ring lies alone in the interior of this grid: the fewest over a 12 × 12 lattice
 /// of centres in one element; -1 when such a ring does not fit in the grid. For the case warning on
 /// too many points.
-int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points, double inset = 0);
+int points_kept_alone(const mesh::Grid& grid, const particles::Circle& shape, int n_points, double alpha = 0);
 
 }  // namespace moldfill::stokes
