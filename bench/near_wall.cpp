@@ -1,7 +1,7 @@
 // Benchmark: today's moldfill against the body-fitted references of tests/reference/bodyfitted
 // (references.json, FreeFem++ Taylor–Hood P2/P1; README.md there). Not part of ctest.
 //   build/near_wall [--refs references.json] [--mesh NXxNY] [--wall-cell H] [--alpha A]
-//                   [--points 16,8] [--lub off,on] [--cutoff C] [--sections abcd]
+//                   [--points 16,8] [--lub off,on] [--cutoff C] [--sections abcd] [--shifts K]
 //   default: the paper's mesh 40 x 40 (h = 0.025), uniform rows (--wall-cell: mesh.wall_cell, graded
 //   rows), particles.collocation_retraction left out (the default α) unless --alpha, M = 16 (the
 //   paper) and 8 (one per element crossed), lubrication off and on with cutoff 0.5, sections all
@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -57,6 +58,7 @@ std::string g_alpha;     // particles.collocation_retraction, "" = the default
 double g_wall_cell = 0;  // mesh.wall_cell, 0 = uniform rows
 std::vector<int> g_points = {16, 8};
 std::vector<std::string> g_lub = {"off", "on"};
+int g_shifts = 1;  // (a), (b): configurations shifted along x by k h_x / g_shifts, k < g_shifts
 
 Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disks, bool sheared,
              bool lubricated = false) {
@@ -112,10 +114,22 @@ Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disk
 double rel(double v, double ref) { return 100 * (v - ref) / ref; }
 double val(const json& q) { return q.at("value").get<double>(); }
 
+/// Errors (%) of one quantity over the x shifts of a configuration: mean, least and largest.
+struct Spread {
+  double mean = 0, lo = 1e300, hi = -1e300;
+  int n = 0;
+  void add(double e) { mean = (mean * n + e) / (n + 1), lo = std::min(lo, e), hi = std::max(hi, e), ++n; }
+  std::string str() const {
+    return n == 1 ? fmt::format("{:8.1f}", mean) : fmt::format("{:6.1f} [{:5.1f},{:5.1f}]", mean, lo, hi);
+  }
+};
+
 void single_disk(const json& refs) {
-  std::printf("\n(a) free disk next to the bottom wall, R = 0.025, mesh %d x %d\n", g_nx, g_ny);
-  std::printf("%4s %4s %7s %10s %10s %10s %8s %10s %10s %8s %9s\n", "M", "lub", "gap/R", "y", "U ref", "U",
-              "err U %", "w ref", "w", "err w %", "V");
+  std::printf(
+      "\n(a) free disk next to the bottom wall, R = 0.025, mesh %d x %d, %d x shift(s) in an element\n", g_nx,
+      g_ny, g_shifts);
+  std::printf("%4s %4s %7s %10s %10s %10s %21s %10s %10s %21s\n", "M", "lub", "gap/R", "y", "U ref", "U",
+              "err U % [range]", "w ref", "w", "err w % [range]");
   std::vector<json> cases = refs.at("single_disk_wall").get<std::vector<json>>();
   if (refs.contains("single_disk_mid")) cases.push_back(refs.at("single_disk_mid"));
   for (int m : g_points)
@@ -123,32 +137,47 @@ void single_disk(const json& refs) {
       for (const json& c : cases) {
         const bool lub = l == "on";
         const double R = c.at("R"), y = c.at("y"), x = c.at("x");
-        const Result r = solve(g_nx, g_ny, m, R, {{x, y}}, true, lub);
         const double U = val(c.at("U")), w = val(c.at("omega"));
+        Spread eu, ew;
+        double u_mean = 0, w_mean = 0;
+        for (int k = 0; k < g_shifts; ++k) {
+          const Result r = solve(g_nx, g_ny, m, R, {{x + k * (1.0 / g_nx) / g_shifts, y}}, true, lub);
+          eu.add(rel(r.u[0], U)), ew.add(rel(r.omega[0], w));
+          u_mean += r.u[0] / g_shifts, w_mean += r.omega[0] / g_shifts;
+        }
         const double gap = c.at("gap_over_R");
-        std::printf("%4d %4s %7s %10.5f %10.6f %10.6f %8.1f %10.6f %10.6f %8.1f %9.1e\n", m,
-                    lub ? "on" : "off", gap < 5 ? fmt::format("{:g}", gap).c_str() : "mid", y, U, r.u[0],
-                    rel(r.u[0], U), w, r.omega[0], rel(r.omega[0], w), r.v[0]);
+        std::printf("%4d %4s %7s %10.5f %10.6f %10.6f %21s %10.6f %10.6f %21s\n", m, lub ? "on" : "off",
+                    gap < 5 ? fmt::format("{:g}", gap).c_str() : "mid", y, U, u_mean, eu.str().c_str(), w,
+                    w_mean, ew.str().c_str());
       }
 }
 
 void pair(const json& refs) {
-  std::printf("\n(b) two free disks on the compressional axis, R = 0.025, mesh %d x %d\n", g_nx, g_ny);
-  std::printf("%4s %4s %7s %11s %11s %8s %11s %11s %8s %10s %10s %8s\n", "M", "lub", "gap/R", "along ref",
-              "along", "err %", "across ref", "across", "err %", "w ref", "w0", "err w %");
+  std::printf("\n(b) two free disks on the compressional axis, R = 0.025, mesh %d x %d, %d x shift(s)\n",
+              g_nx, g_ny, g_shifts);
+  std::printf("%4s %4s %7s %11s %11s %21s %11s %21s %10s %21s\n", "M", "lub", "gap/R", "along ref", "along",
+              "err % [range]", "across ref", "err % [range]", "w ref", "err w % [range]");
   for (int m : g_points)
     for (const std::string& l : g_lub)
       for (const json& c : refs.at("pair_compressional")) {
         const bool lub = l == "on";
         const double R = c.at("R");
         const auto& d = c.at("disks");
-        const Result r = solve(g_nx, g_ny, m, R, {{d[0][0], d[0][1]}, {d[1][0], d[1][1]}}, true, lub);
-        const double du = r.u[1] - r.u[0], dv = r.v[1] - r.v[0];
-        const double along = (du - dv) / std::sqrt(2.0), across = (du + dv) / std::sqrt(2.0);
         const double a = val(c.at("rel_along")), b = val(c.at("rel_across")), w = val(c.at("omega")[0]);
-        std::printf("%4d %4s %7.3g %11.6f %11.6f %8.1f %11.6f %11.6f %8.1f %10.6f %10.6f %8.1f\n", m,
-                    lub ? "on" : "off", c.at("gap_over_R").get<double>(), a, along, rel(along, a), b, across,
-                    rel(across, b), w, r.omega[0], rel(r.omega[0], w));
+        Spread ea, eb, ew;
+        double along_mean = 0;
+        for (int k = 0; k < g_shifts; ++k) {
+          const double dx = k * (1.0 / g_nx) / g_shifts;
+          const double x0 = d[0][0], y0 = d[0][1], x1 = d[1][0], y1 = d[1][1];
+          const Result r = solve(g_nx, g_ny, m, R, {{x0 + dx, y0}, {x1 + dx, y1}}, true, lub);
+          const double du = r.u[1] - r.u[0], dv = r.v[1] - r.v[0];
+          const double along = (du - dv) / std::sqrt(2.0), across = (du + dv) / std::sqrt(2.0);
+          ea.add(rel(along, a)), eb.add(rel(across, b)), ew.add(rel(r.omega[0], w));
+          along_mean += along / g_shifts;
+        }
+        std::printf("%4d %4s %7.3g %11.6f %11.6f %21s %11.6f %21s %10.6f %21s\n", m, lub ? "on" : "off",
+                    c.at("gap_over_R").get<double>(), a, along_mean, ea.str().c_str(), b, eb.str().c_str(), w,
+                    ew.str().c_str());
       }
 }
 
@@ -172,28 +201,34 @@ void rotating(const json& refs) {
 void many(const json& refs) {
   const json& c = refs.at("many_disks");
   const double R = c.at("R"), inc = val(c.at("wall_stress_increment"));
-  std::vector<Disk> disks;
-  for (const json& d : c.at("disks")) disks.push_back({d.at("x"), d.at("y")});
-  std::printf("\n(d) %zu free disks, R = %g, mesh %d x %d: wall-stress increment ref %.6f\n", disks.size(), R,
-              g_nx, g_ny, inc);
+  std::printf("\n(d) %zu free disks, R = %g, mesh %d x %d, %d x shift(s): wall-stress increment ref %.6f\n",
+              c.at("disks").size(), R, g_nx, g_ny, g_shifts, inc);
   const Result r0 = solve(g_nx, g_ny, 8, R, {}, true);
   std::printf("     particle-free: tau (dissipation) - 1 = %.1e, tau (du/dy on the wall) - 1 = %.1e\n",
               r0.tau_dissipation - 1, r0.tau_gradient - 1);
-  std::printf("%4s %12s %8s %14s %8s %12s %12s %12s\n", "M", "tau-1 diss.", "err %", "tau-1 du/dy", "err %",
-              "rms dU,dV", "rms dw", "rms U-y ref");
+  std::printf("%4s %12s %21s %21s %12s %12s %12s\n", "M", "tau-1 diss.", "err % [range]",
+              "du/dy err % [range]", "rms dU,dV", "rms dw", "rms U-y ref");
   for (int m : g_points) {
-    const Result r = solve(g_nx, g_ny, m, R, disks, true);
-    double eu = 0, ew = 0, su = 0;
+    Spread ed, eg;
+    double tau = 0, eu = 0, ew = 0, su = 0;
     int n = 0;
-    for (const json& d : c.at("disks")) {
-      const double U = val(d.at("U")), V = val(d.at("V")), w = val(d.at("omega"));
-      eu += std::pow(r.u[n] - U, 2) + std::pow(r.v[n] - V, 2);
-      ew += std::pow(r.omega[n] - w, 2);
-      su += std::pow(U - d.at("y").get<double>(), 2) + V * V;
-      ++n;
+    for (int k = 0; k < g_shifts; ++k) {
+      const double dx = k * (1.0 / g_nx) / g_shifts;
+      std::vector<Disk> disks;
+      for (const json& d : c.at("disks")) disks.push_back({d.at("x").get<double>() + dx, d.at("y")});
+      const Result r = solve(g_nx, g_ny, m, R, disks, true);
+      ed.add(rel(r.tau_dissipation - 1, inc)), eg.add(rel(r.tau_gradient - 1, inc));
+      tau += (r.tau_dissipation - 1) / g_shifts;
+      int i = 0;
+      for (const json& d : c.at("disks")) {
+        const double U = val(d.at("U")), V = val(d.at("V")), w = val(d.at("omega"));
+        eu += std::pow(r.u[i] - U, 2) + std::pow(r.v[i] - V, 2);
+        ew += std::pow(r.omega[i] - w, 2);
+        su += std::pow(U - d.at("y").get<double>(), 2) + V * V;
+        ++i, ++n;
+      }
     }
-    std::printf("%4d %12.6f %8.1f %14.6f %8.1f %12.2e %12.2e %12.2e\n", m, r.tau_dissipation - 1,
-                rel(r.tau_dissipation - 1, inc), r.tau_gradient - 1, rel(r.tau_gradient - 1, inc),
+    std::printf("%4d %12.6f %21s %21s %12.2e %12.2e %12.2e\n", m, tau, ed.str().c_str(), eg.str().c_str(),
                 std::sqrt(eu / n), std::sqrt(ew / n), std::sqrt(su / n));
   }
 }
@@ -212,6 +247,8 @@ int main(int argc, char** argv) {
     app.add_option("--lub", g_lub, "lubrication off,on")->delimiter(',');
     app.add_option("--cutoff", g_cutoff, "particles.lubrication.cutoff");
     app.add_option("--sections", sections, "of abcd");
+    app.add_option("--shifts", g_shifts, "(a), (b): x shifts in one element (the references do not move)")
+        ->check(CLI::PositiveNumber);
     CLI11_PARSE(app, argc, argv);
     if (std::sscanf(mesh.c_str(), "%dx%d", &g_nx, &g_ny) != 2) throw std::runtime_error("--mesh NXxNY");
     auto want = [&](char c) { return sections.find(c) != std::string::npos; };
