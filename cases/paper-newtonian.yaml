@@ -1,13 +1,14 @@
-# description: the paper's Newtonian filling case (docs/method.md §6): L = 10, 400 x 40, 9 sets of 50 particles, t = 8
+# description: the paper's Newtonian filling case (docs/method.md §6): L = 10, 400 x 82 graded rows (wall rows 0.005, core 0.024), 9 sets of 50 particles, t = 8
 name: paper-newtonian
 domain: {length: 10, height: 1, periodic_x: false}
-mesh: {nx: 400, ny: 40}
+mesh: {nx: 400, ny: 82, wall_cell: 0.005}   # graded rows: docs/decisions.md "The paper cases' numerics"
 fluid: {model: newtonian, viscosity: 1}
 air: {viscosity: 1.0e-3}
 filling: {inlet_velocity: 1, buffer_length: 1, initial_fill_length: 1, dry_walls: traction_free}
 particles:
   radius: 0.025
-  collocation_points: 16
+  collocation_points: 8
+  lubrication: {enabled: true, cutoff: 0.15}
   injection: {per_set: 50, interval: 1, until: 8, seed: 1, same_pattern: true, min_gap: 0.005, on_overlap: skip}
   repulsion: {enabled: false}
 time: {dt: 0.0025, end: 8}
