@@ -91,18 +91,9 @@ Result solve(int nx, int ny, int m, double radius, const std::vector<Disk>& disk
   Result r;
   r.u = P.u, r.v = P.v, r.omega = P.omega, r.torque = P.torque;
   const mesh::Grid& g = s.grid();
+  r.tau_dissipation = stokes::strain_rate_energy(g, s.state().flow);
   std::vector<double> xg, wg;
   fe::gauss_legendre(3, xg, wg);
-  for (int j = 0; j < g.ny(); ++j)
-    for (int i = 0; i < g.nx(); ++i)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) {
-          const stokes::PointValue pv = stokes::evaluate(g, s.state().flow, i, j, xg[a], xg[b]);
-          const double exy = 0.5 * (pv.dudy + pv.dvdx);
-          const double jac = 0.25 * g.hx() * g.hy(j);
-          r.tau_dissipation +=
-              wg[a] * wg[b] * jac * 2 * (pv.dudx * pv.dudx + 2 * exy * exy + pv.dvdy * pv.dvdy);
-        }
   for (int i = 0; i < g.nx(); ++i)
     for (int a = 0; a < 3; ++a)
       r.tau_gradient +=

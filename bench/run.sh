@@ -11,7 +11,7 @@ BUILD=${1:-build}
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(dirname "$HERE")
 RESULTS="$HERE/results"
-CASES=${BENCH_CASES:-"bench-450 bench-450-carreau"}
+CASES=${BENCH_CASES:-"bench-450 bench-450-walls bench-450-carreau"}
 THREADS=${BENCH_THREADS:-2}
 cd "$ROOT"
 [ -f "$BUILD/build.ninja" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release

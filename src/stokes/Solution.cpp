@@ -1,6 +1,9 @@
 #include "stokes/Solution.h"
 
 #include <cmath>
+#include <vector>
+
+#include "fe/Elements.h"
 
 namespace moldfill::stokes {
 
@@ -36,6 +39,20 @@ PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, int i, int j,
 PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, double x, double y) {
   const auto loc = grid.locate(x, y);
   return evaluate(grid, s, loc.i, loc.j, loc.xi, loc.eta);
+}
+
+double strain_rate_energy(const mesh::Grid& grid, const FlowSolution& s) {
+  std::vector<double> xg, wg;
+  fe::gauss_legendre(3, xg, wg);
+  double sum = 0;
+  for (int j = 0; j < grid.ny(); ++j)
+    for (int i = 0; i < grid.nx(); ++i)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          const double g = evaluate(grid, s, i, j, xg[a], xg[b]).shear_rate();
+          sum += wg[a] * wg[b] * 0.25 * grid.hx() * grid.hy(j) * g * g;
+        }
+  return sum;
 }
 
 }  // namespace moldfill::stokes

@@ -30,4 +30,8 @@ PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, int i, int j,
 /// Evaluate at a physical point (located with Grid::locate, i.e. upper/right element on edges).
 PointValue evaluate(const mesh::Grid& grid, const FlowSolution& s, double x, double y);
 
+/// ∫ γ̇² dx = ∫ 2 D(u):D(u) dx over the grid (3 × 3 Gauss points per element, exact for the Q2
+/// velocity on the grid's rectangles): the rate of work per unit viscosity of a Newtonian flow.
+double strain_rate_energy(const mesh::Grid& grid, const FlowSolution& s);
+
 }  // namespace moldfill::stokes
