@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "../common/test_util.h"
+#include "particles/geometry.h"
 #include "sim/Simulation.h"
 #include "stokes/Solution.h"
 
@@ -67,7 +68,7 @@ struct Motion {
   double strain_energy = 0;
 };
 
-Motion solve(const Numerics& n, const std::vector<Disk>& disks) {
+sim::Case cell(const Numerics& n, const std::vector<Disk>& disks) {
   sim::Case c;
   c.name = "near-wall";
   c.length = 1, c.height = 1, c.nx = kNx, c.ny = n.ny, c.periodic_x = true;
@@ -83,7 +84,11 @@ Motion solve(const Numerics& n, const std::vector<Disk>& disks) {
   for (const Disk& d : disks) c.particles.list.push_back(disk(d.x, d.y, 0.025));
   c.time.end = 0;
   c.output.fields = c.output.figures = false;
-  sim::Simulation s(c);
+  return c;
+}
+
+Motion solve(const Numerics& n, const std::vector<Disk>& disks) {
+  sim::Simulation s(cell(n, disks));
   s.run({});
   const auto& P = s.state().particles;
   return {P.u, P.v, P.omega, stokes::strain_rate_energy(s.grid(), s.state().flow)};
@@ -192,4 +197,50 @@ TEST(NearWall, ManyDisksWallStressIncrementOnThePaperCasesNumerics) {
               e.lo, e.hi, p.mean);
   EXPECT_LT(std::abs(e.mean), 3.0);
   EXPECT_GT(p.mean, 6.0);
+}
+
+namespace {
+
+// The smallest surface gap of the pair over a run (every step an output) and the steps that
+// report an overlap.
+struct PairGap : sim::Observer {
+  double min_gap = 1e300, last_gap = 0;
+  int overlaps = 0;
+  void on_output(const sim::State& s) override {
+    const auto& P = s.particles;
+    last_gap = particles::gap(P.shape(0), P.shape(1), particles::separation(P.centre(0), P.centre(1), 1.0));
+    min_gap = std::min(min_gap, last_gap);
+  }
+  void on_step(const sim::StepStats& st) override { overlaps += st.overlaps; }
+};
+
+PairGap pressed_pair(const Numerics& n, double end) {
+  const double R = 0.025, d = 2 * R + 0.02 * R, h = d / (2 * std::sqrt(2.0));
+  sim::Case c = cell(n, {{0.5 - h, 0.5 + h}, {0.5 + h, 0.5 - h}});  // on the compressional axis
+  c.time.dt = 0.025, c.time.end = end;
+  c.output.interval = c.time.dt;
+  sim::Simulation s(c);
+  PairGap w;
+  s.run({&w});
+  return w;
+}
+
+}  // namespace
+
+// Two free disks pressed together on the compressional axis at a gap of 0.02 R, run through the
+// turn to a strain of 2 (80 steps of 0.025) on the paper cases' numerics, no repulsion: the
+// lubrication (cutoff 0.15 R) holds them apart and they part again. Without it they overlap
+// (within a strain of 0.5).
+TEST(NearWall, PressedPairDoesNotOverlapOnThePaperCasesNumerics) {
+  const PairGap on = pressed_pair(kNew, 2.0);
+  Numerics without = kNew;
+  without.lubrication = false;
+  const PairGap off = pressed_pair(without, 0.5);
+  std::printf(
+      "pressed pair: smallest gap %.2e R (last %.2e R), overlaps %d; without lubrication %.2e R, %d\n",
+      on.min_gap / 0.025, on.last_gap / 0.025, on.overlaps, off.min_gap / 0.025, off.overlaps);
+  EXPECT_EQ(on.overlaps, 0);
+  EXPECT_GT(on.min_gap, 0.0);
+  EXPECT_GT(on.last_gap, on.min_gap);
+  EXPECT_GT(off.overlaps, 0);
 }
