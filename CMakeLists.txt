@@ -39,6 +39,7 @@ find_library(DMUMPS_SEQ dmumps_seq REQUIRED)
 find_library(MUMPS_COMMON_SEQ mumps_common_seq REQUIRED)
 find_library(MPISEQ mpiseq_seq REQUIRED)
 find_library(UMFPACK umfpack REQUIRED)
+find_library(CHOLMOD cholmod REQUIRED)  # the energy equation's implicit diffusion (src/thermal)
 find_path(SUITESPARSE_INCLUDE umfpack.h PATHS /usr/include/suitesparse REQUIRED)
 # OpenBLAS linked directly so that its kernels win over the reference BLAS for MUMPS' frontal work.
 find_library(BLAS_LIB openblas REQUIRED)
@@ -60,7 +61,7 @@ target_include_directories(moldfill_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated
 target_include_directories(moldfill_lib SYSTEM PRIVATE ${MUMPS_SEQ_INCLUDE} ${SUITESPARSE_INCLUDE})
 target_link_libraries(moldfill_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt CLI11::CLI11
                       nlohmann_json::nlohmann_json PkgConfig::CAIRO
-                      PRIVATE ${DMUMPS_SEQ} ${MUMPS_COMMON_SEQ} ${MPISEQ} ${UMFPACK} ${BLAS_LIB} PkgConfig::HDF5C)
+                      PRIVATE ${DMUMPS_SEQ} ${MUMPS_COMMON_SEQ} ${MPISEQ} ${UMFPACK} ${CHOLMOD} ${BLAS_LIB} PkgConfig::HDF5C)
 
 # Built-in cases: cases/*.yaml embedded into the library as byte arrays (read by io/case_file.cpp).
 # Adding or removing a case is caught by the glob, editing one by CMAKE_CONFIGURE_DEPENDS.

@@ -138,6 +138,35 @@ class SummaryFiller final : public sim::Observer {
     d.extra["worst_wall_penetration_depth"] = tot.worst_penetration;
     d.extra["dropped_points_max_per_step"] = tot.dropped_points_max;
     d.skipped_injections = tot.skipped_injections;  // the sets at t = 0 included
+    if (sim_.config().thermal) {
+      // ∫c*θ now = initial + advected + diffused + heating + capacity (docs/method.md §7); a steady
+      // solve reports the rates of its steady state (their sum ~ 0)
+      const auto& E = st.energy;
+      const double now = sim_.energy_now();
+      const bool steady = sim_.n_steps() == 0;
+      const double error = steady
+                               ? E.advected + E.diffused + E.heating + E.capacity
+                               : now - (st.initial_energy + E.advected + E.diffused + E.heating + E.capacity);
+      nlohmann::json sides = nlohmann::json::object();
+      const char* names[4] = {"bottom", "right", "top", "left"};
+      for (int s = 0; s < 4; ++s) sides[names[s]] = E.diffused_side[s];
+      d.extra["energy"] = {{"steady", steady},
+                           {"initial", st.initial_energy},
+                           {"final", now},
+                           {"advected", E.advected},
+                           {"diffused", E.diffused},
+                           {"diffused_per_side", sides},
+                           {"viscous_heating", E.heating},
+                           {"capacity_change", E.capacity},
+                           {"identity_error", error}};
+      double lo = 0, hi = 0;
+      if (!st.theta.empty()) {
+        const auto [a, b] = std::minmax_element(st.theta.begin(), st.theta.end());
+        lo = *a, hi = *b;
+      }
+      d.extra["theta_min"] = lo;
+      d.extra["theta_max"] = hi;
+    }
     if (sim_.config().filling && !st.particles.x.empty()) {
       double area = 0;
       for (double r : st.particles.radius) area += M_PI * r * r;

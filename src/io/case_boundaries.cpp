@@ -74,12 +74,20 @@ const Key<BcSegment> kSegmentKeys[] = {
      .write = [](const BcSegment& s) { return s.type == BcType::velocity ? vec(s.value) : ""; },
      .needed = [](const BcSegment& s) { return s.type == BcType::velocity; },
      .why = "required for type velocity: [ux, uy]"},
+    {.name = "thermal",
+     .read = [](Context& ctx, BcSegment& s, const YAML::Node& n,
+                const std::string& p) { s.thermal = read_segment_thermal(ctx, n, p); },
+     .write =
+         [](const BcSegment& s) {
+           return s.thermal.type == thermal::ThermalBcType::insulated ? std::string()
+                                                                      : write_segment_thermal(s.thermal);
+         }},
 };
 
 /// One side: {type: ..., value: ...} or a list of segments [{to: a, type: ...}, {from: a, ...}].
 SideBc read_side(Context& ctx, const YAML::Node& node, const std::string& path, double side_length) {
   const double tol = 1e-12 * side_length;
-  const std::span<const Key<BcSegment>> whole(kSegmentKeys + 2, 2);  // without from and to
+  const std::span<const Key<BcSegment>> whole(kSegmentKeys + 2, 3);  // without from and to
   SideBc side;
   if (node.IsMap()) {
     const Map m(node, path, key_names(whole),
@@ -146,7 +154,7 @@ SideBc read_side(Context& ctx, const YAML::Node& node, const std::string& path, 
 }
 
 std::string write_side(const SideBc& side, double length) {
-  const std::span<const Key<BcSegment>> whole(kSegmentKeys + 2, 2);
+  const std::span<const Key<BcSegment>> whole(kSegmentKeys + 2, 3);
   if (side.segments.size() == 1 && side.segments[0].from == 0 && side.segments[0].to == length)
     return flow(side.segments[0], whole);
   std::string out = "[";

@@ -212,6 +212,12 @@ void read_particles(Context& ctx, const YAML::Node& node);
 /// The particles block of the resolved case ("# particles: none" without the section).
 std::string write_particles(const sim::Case& c);
 
+/// The thermal section (io/case_thermal.cpp) and a segment's thermal condition.
+void read_thermal(Context& ctx, const YAML::Node& node);
+std::string write_thermal(const sim::Case& c);
+thermal::ThermalBc read_segment_thermal(Context& ctx, const YAML::Node& node, const std::string& path);
+std::string write_segment_thermal(const thermal::ThermalBc& b);
+
 /// The keys of fluid model `model` (empty for an unknown model).
 std::vector<std::string> fluid_keys(const std::string& model);
 

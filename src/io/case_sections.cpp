@@ -467,6 +467,8 @@ const Section kSections[] = {
      .write = write_boundaries,
      .absent = default_boundaries},
     {.name = "particles", .stage = 1, .read = read_particles, .write = write_particles},
+    // stage 0: the boundaries' segments read their thermal conditions against it
+    {.name = "thermal", .stage = 0, .read = read_thermal, .write = write_thermal},
     {.name = "time",
      .stage = 0,
      .read = [](Context& ctx, const YAML::Node& n) { read_mapping<Case>(ctx, n, "time", ctx.c, kTimeKeys); },

@@ -94,6 +94,17 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
   };
   if (p.injection) gap_warning("particles.injection.min_gap", p.injection->min_gap);
   if (p.random) gap_warning("particles.random.min_gap", p.random->min_gap);
+  if (c.thermal && c.time.end > 0) {
+    // the thermal boundary layer at the walls by the end of the run: δ ~ sqrt(t/Pe)
+    const double delta = std::sqrt(c.time.end / c.thermal->peclet);
+    if (g.hy_min > 0.5 * delta)
+      w.push_back(fmt::format(
+          "thermal.peclet: the thermal boundary layer expected by t = time.end = {:g} is about sqrt(t / Pe) "
+          "= "
+          "{:.4g} thick, under two wall rows ({:.4g} high): the wall heat flux is not resolved; use "
+          "mesh.wall_cell <= {:.4g} (or more rows)",
+          c.time.end, delta, g.hy_min, 0.5 * delta));
+  }
   if (c.filling && c.time.end > 0) {
     const double cfl = c.filling->inlet_velocity * c.time.dt / hx;
     if (cfl > 0.4)

@@ -238,6 +238,17 @@ void write_state(Writer& w, hid_t file, const sim::State& s, const std::string& 
     w.attribute(g, "fluid_lost", s.fluid_lost);
     w.attribute(g, "initial_volume", s.initial_volume);
   }
+  if (!s.theta.empty()) {  // thermal runs only: isothermal checkpoints are as before
+    Hid g(w.group(file, "thermal"), H5Gclose);
+    w.dataset(g, "theta", s.theta);
+    w.attribute(g, "initial_energy", s.initial_energy);
+    w.attribute(g, "advected", s.energy.advected);
+    w.attribute(g, "diffused", s.energy.diffused);
+    w.attribute(g, "heating", s.energy.heating);
+    w.attribute(g, "capacity", s.energy.capacity);
+    const char* names[4] = {"diffused_bottom", "diffused_right", "diffused_top", "diffused_left"};
+    for (int k = 0; k < 4; ++k) w.attribute(g, names[k], s.energy.diffused_side[k]);
+  }
   {
     Hid g(w.group(file, "injection"), H5Gclose);
     w.attribute(g, "next_id", s.injection.next_id);
@@ -529,6 +540,19 @@ CheckpointData read_checkpoint(const std::string& path) {
     Hid g(r.open_object(file, "/", "scalars"), H5Oclose);
     s.fluid_lost = r.attribute<double>(g, "/scalars/", "fluid_lost");
     s.initial_volume = r.attribute<double>(g, "/scalars/", "initial_volume");
+  }
+  if (H5Lexists(file, "thermal", H5P_DEFAULT) > 0) {
+    Hid g(r.open_object(file, "/", "thermal"), H5Oclose);
+    const std::string at = "/thermal/";
+    s.theta = r.dataset<double>(g, at, "theta");
+    require_size(r, s.theta, s.phi.empty() ? s.theta.size() : s.phi.size(), "theta");
+    s.initial_energy = r.attribute<double>(g, at, "initial_energy");
+    s.energy.advected = r.attribute<double>(g, at, "advected");
+    s.energy.diffused = r.attribute<double>(g, at, "diffused");
+    s.energy.heating = r.attribute<double>(g, at, "heating");
+    s.energy.capacity = r.attribute<double>(g, at, "capacity");
+    const char* names[4] = {"diffused_bottom", "diffused_right", "diffused_top", "diffused_left"};
+    for (int k = 0; k < 4; ++k) s.energy.diffused_side[k] = r.attribute<double>(g, at, names[k]);
   }
   {
     Hid g(r.open_object(file, "/", "injection"), H5Oclose);

@@ -16,6 +16,7 @@
 #include "io/particles_output.h"
 #include "rheology/Viscosity.h"
 #include "stokes/Solution.h"
+#include "thermal/energy.h"
 
 namespace moldfill::io {
 
@@ -54,8 +55,9 @@ PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::
   PointSample r;
   r.u = at.u;
   r.v = at.v;
-  r.p = r.phi = r.shear_rate = r.viscosity = 0;
-  const bool has_phi = !s.phi.empty();
+  r.p = r.phi = r.shear_rate = r.viscosity = r.temperature = 0;
+  const bool has_phi = !s.phi.empty(), has_theta = !s.theta.empty();
+  const thermal::Shift shift = c.thermal ? c.thermal->shift : thermal::Shift{};
   for (int a = 0; a < ax.n; ++a)
     for (int b = 0; b < ay.n; ++b) {
       const int i = ax.index[a], j = ay.index[b];
@@ -68,17 +70,27 @@ PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::
         phi = 0;
         for (int k = 0; k < 4; ++k) phi += N[k] * s.phi[4 * e + k];
       }
+      double theta = 1;
+      if (has_theta) {
+        const int e = grid.element(i, j);
+        const auto N = fe::Q1::values(xi, eta);
+        theta = 0;
+        for (int k = 0; k < 4; ++k) theta += N[k] * s.theta[4 * e + k];
+      }
       const double g = pv.shear_rate();
       r.p += pv.p;
       r.phi += phi;
       r.shear_rate += g;
-      r.viscosity += rheology::mixture_viscosity(rheology::fluid_viscosity(c.fluid, g), c.air_viscosity, phi);
+      r.temperature += theta;
+      r.viscosity += rheology::mixture_viscosity(
+          rheology::melt_viscosity(c.fluid, g, has_theta ? shift(theta) : 1.0), c.air_viscosity, phi);
     }
   const double w = 1.0 / (ax.n * ay.n);
   r.p *= w;
   r.phi *= w;
   r.shear_rate *= w;
   r.viscosity *= w;
+  r.temperature *= w;
   return r;
 }
 
@@ -107,6 +119,12 @@ std::vector<std::string> split_columns(const char* columns) {
     else
       r.back() += *p;
   }
+  return r;
+}
+/// The columns of a table, with `temperature` at the end in thermal runs.
+std::vector<std::string> columns_of(const char* columns, bool thermal) {
+  auto r = split_columns(columns);
+  if (thermal) r.emplace_back(OutputWriter::temperature_column);
   return r;
 }
 std::string created(std::string dir) {
@@ -153,13 +171,15 @@ OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::stri
       grid_(grid),
       outdir_(created(std::move(outdir))),
       probes_(probe_points(c.output)),
-      probes_csv_((fs::path(outdir_) / "probes.csv").string(), split_columns(probe_columns), append),
+      probes_csv_((fs::path(outdir_) / "probes.csv").string(),
+                  columns_of(probe_columns, c.thermal.has_value()), append),
       log_csv_((fs::path(outdir_) / "log.csv").string(), split_columns(log_columns), append),
       front_csv_((fs::path(outdir_) / "front.csv").string(), split_columns(front_columns), append),
       fields_pvd_((fs::path(outdir_) / "fields.pvd").string(), append),
       started_(std::chrono::steady_clock::now()),
       append_(append),
-      particles_csv_((fs::path(outdir_) / "particles.csv").string(), split_columns(particle_columns), append),
+      particles_csv_((fs::path(outdir_) / "particles.csv").string(),
+                     columns_of(particle_columns, c.thermal.has_value()), append),
       particles_pvd_((fs::path(outdir_) / "particles.pvd").string(), append) {
   summary_.case_name = c.name;
   summary_.resolved_case = std::move(resolved_case);
@@ -170,7 +190,11 @@ OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::stri
 void OutputWriter::on_output(const sim::State& s) {
   for (const auto& pr : probes_) {
     const PointSample v = sample_point(case_, grid_, s, pr.x, pr.y);
-    probes_csv_.row({s.t, pr.name, pr.x, pr.y, v.u, v.v, v.p, v.phi, v.shear_rate, v.viscosity});
+    if (case_.thermal)
+      probes_csv_.row(
+          {s.t, pr.name, pr.x, pr.y, v.u, v.v, v.p, v.phi, v.shear_rate, v.viscosity, v.temperature});
+    else
+      probes_csv_.row({s.t, pr.name, pr.x, pr.y, v.u, v.v, v.p, v.phi, v.shear_rate, v.viscosity});
   }
   probes_csv_.flush();
   front_csv_.row({s.t, s.front.fluid_volume, s.front.front_x_center, s.front.front_x_wall});
@@ -219,7 +243,15 @@ void OutputWriter::on_finish(const sim::State& s, const std::vector<sim::StepSta
 // --- particles and figures -------------------------------------------------------------------
 
 void OutputWriter::write_particles_and_figure_data(const sim::State& s) {
-  write_particle_rows(particles_csv_, s.t, s.particles);
+  if (case_.thermal) {
+    std::vector<double> temperature(s.particles.size());
+    for (int i = 0; i < s.particles.size(); ++i)
+      temperature[i] =
+          thermal::disk_mean(grid_, s.theta, s.particles.x[i], s.particles.y[i], s.particles.radius[i]);
+    write_particle_rows(particles_csv_, s.t, s.particles, &temperature);
+  } else {
+    write_particle_rows(particles_csv_, s.t, s.particles);
+  }
   particles_csv_.flush();
   if (case_.output.fields && (case_.particles.given || s.particles.size() > 0)) {
     char name[48];

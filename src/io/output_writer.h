@@ -27,6 +27,7 @@ namespace moldfill::io {
 /// The flow and mixture quantities at one point.
 struct PointSample {
   double u = 0, v = 0, p = 0, phi = 1, shear_rate = 0, viscosity = 0;
+  double temperature = 1;  ///< θ (1 without thermal)
 };
 
 /// Samples the state at (x, y). u, v from the element Grid::locate finds (continuous anyway);
@@ -47,6 +48,8 @@ std::vector<ProbePoint> probe_points(const sim::OutputSpec& out);
 class OutputWriter : public sim::Observer {
  public:
   static constexpr const char* probe_columns = "t,probe,x,y,u,v,p,phi,shear_rate,viscosity";
+  /// probes.csv and particles.csv with thermal: one more column at the end
+  static constexpr const char* temperature_column = "temperature";
   static constexpr const char* front_columns = "t,fluid_volume,front_x_center,front_x_wall";
   static constexpr const char* log_columns =
       "step,t,seconds,picard_iterations,n_particles,overlaps,wall_penetrations,points_outside,"

@@ -9,10 +9,17 @@
 
 namespace moldfill::io {
 
-void write_particle_rows(CsvWriter& csv, double t, const particles::ParticleSet& p) {
-  for (int i = 0; i < p.size(); ++i)
+void write_particle_rows(CsvWriter& csv, double t, const particles::ParticleSet& p,
+                         const std::vector<double>* temperature) {
+  for (int i = 0; i < p.size(); ++i) {
+    if (!temperature) {
+      csv.row({t, p.id[i], p.set[i], p.x[i], p.y[i], p.u[i], p.v[i], p.omega[i], p.theta[i], p.fx[i], p.fy[i],
+               p.torque[i]});
+      continue;
+    }
     csv.row({t, p.id[i], p.set[i], p.x[i], p.y[i], p.u[i], p.v[i], p.omega[i], p.theta[i], p.fx[i], p.fy[i],
-             p.torque[i]});
+             p.torque[i], (*temperature)[i]});
+  }
 }
 
 void write_particles_vtp(const std::string& path, const std::string& case_name, double t, int step,

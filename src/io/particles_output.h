@@ -24,7 +24,9 @@ inline constexpr const char* particle_columns = "t,id,set,x,y,u,v,omega,theta,fx
 inline constexpr int particle_polygon_sides = 32;
 
 /// Appends one row per particle of p at time t to csv (the particles.csv layout); no flush.
-void write_particle_rows(CsvWriter& csv, double t, const particles::ParticleSet& p);
+/// With temperature (thermal runs): one more cell per row, the disk's mean θ (column `temperature`).
+void write_particle_rows(CsvWriter& csv, double t, const particles::ParticleSet& p,
+                         const std::vector<double>* temperature = nullptr);
 
 /// Writes the .vtp of p to path (through a temporary file renamed into place).
 /// @param[in] n_sides  sides of each particle's polygon (>= 3)

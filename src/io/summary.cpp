@@ -40,7 +40,7 @@ void summarize_steps(SummaryData& d, const std::vector<sim::StepStats>& steps) {
   d.median_stages = {med(&sim::StepStats::t_assembly),      med(&sim::StepStats::t_analysis),
                      med(&sim::StepStats::t_factorization), med(&sim::StepStats::t_solve),
                      med(&sim::StepStats::t_concentration), med(&sim::StepStats::t_particles),
-                     med(&sim::StepStats::t_output)};
+                     med(&sim::StepStats::t_output),        med(&sim::StepStats::t_thermal)};
   d.picard_iterations_total = d.picard_iterations_max = 0;
   d.overlaps = d.wall_penetrations = d.points_outside = d.dropped_points = d.skipped_injections = 0;
   for (const auto& s : steps) {
@@ -106,7 +106,8 @@ nlohmann::json summary_json(const SummaryData& d) {
                              {"solve", m.solve},
                              {"concentration", m.concentration},
                              {"particles", m.particles},
-                             {"output", m.output}}},
+                             {"output", m.output},
+                             {"thermal", m.thermal}}},
                            {"stage_steps", d.stage_steps}};
   j["resumed_at_step"] = opt(d.resumed_at_step);
   j["peak_memory_bytes"] = opt(d.peak_memory_bytes ? d.peak_memory_bytes : peak_memory_bytes());

@@ -5,12 +5,13 @@
 //   program, version, git_commit, case_name, resolved_case{...},
 //   steps, simulated_time, wall_time,
 //   seconds_per_step{median, max, median_stages{assembly, analysis, factorization, solve,
-//                    concentration, particles, output}, stage_steps},
+//                    concentration, particles, output, thermal}, stage_steps},
 //   resumed_at_step (null unless the run was restarted),
 //   peak_memory_bytes,
 //   final_fluid_volume, expected_fluid_volume, fluid_lost, phi_min, phi_max,
 //   n_particles, area_fraction, overlaps, wall_penetrations, points_outside, dropped_points,
 //   skipped_injections,
+//   energy{...} (thermal runs: the energy identity, docs/method.md §7),
 //   solver{picard_iterations_total, picard_iterations_max, factorizations, krylov_iterations},
 //   plus the members of `extra` (an object) at the top level.
 #pragma once
@@ -27,7 +28,7 @@ namespace moldfill::io {
 
 struct StageSeconds {
   double assembly = 0, analysis = 0, factorization = 0, solve = 0, concentration = 0, particles = 0,
-         output = 0;
+         output = 0, thermal = 0;
 };
 
 struct SummaryData {

@@ -81,7 +81,10 @@ NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::
                                 " values, the grid needs 4 × " + std::to_string(n_el));
 
   // Sums of the element traces per grid node (wrapped index), then means.
-  std::vector<double> sp(n_nodes, 0.0), sg(n_nodes, 0.0), se(n_nodes, 0.0), sf(n_nodes, 0.0);
+  std::vector<double> sp(n_nodes, 0.0), sg(n_nodes, 0.0), se(n_nodes, 0.0), sf(n_nodes, 0.0),
+      st(n_nodes, 0.0);
+  const bool has_theta = !s.theta.empty();
+  const thermal::Shift shift = c.thermal ? c.thermal->shift : thermal::Shift{};
   std::vector<int> count(n_nodes, 0);
   for (int e = 0; e < n_el; ++e) {
     const int i = grid.element_i(e), j = grid.element_j(e);
@@ -97,9 +100,16 @@ NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::
           for (int k = 0; k < 4; ++k) phi += N[k] * s.phi[4 * e + k];
         }
         const double g = pv.shear_rate();
-        const double eta_star =
-            rheology::mixture_viscosity(rheology::fluid_viscosity(c.fluid, g), c.air_viscosity, phi);
+        double theta = 1;
+        if (has_theta) {
+          const auto N = fe::Q1::values(xi, eta);
+          theta = 0;
+          for (int k = 0; k < 4; ++k) theta += N[k] * s.theta[4 * e + k];
+        }
+        const double eta_star = rheology::mixture_viscosity(
+            rheology::melt_viscosity(c.fluid, g, has_theta ? shift(theta) : 1.0), c.air_viscosity, phi);
         const int n = nodes[a + 3 * b];
+        st[n] += theta;
         sp[n] += pv.p;
         sg[n] += g;
         se[n] += eta_star;
@@ -119,6 +129,7 @@ NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::
   f.shear_rate.resize(n_points);
   f.viscosity.resize(n_points);
   if (has_phi) f.phi.resize(n_points);
+  if (has_theta) f.temperature.resize(n_points);
   for (int J = 0; J < f.n_rows; ++J)
     for (int I = 0; I < f.n_cols; ++I) {
       const int p = I + f.n_cols * J, n = grid.q2_node(I, J);
@@ -129,6 +140,7 @@ NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::
       f.shear_rate[p] = sg[n] * w;
       f.viscosity[p] = se[n] * w;
       if (has_phi) f.phi[p] = sf[n] * w;
+      if (has_theta) f.temperature[p] = st[n] * w;
     }
   return f;
 }
@@ -172,6 +184,7 @@ void write_fields_vtu(const std::string& path, const sim::Case& c, const mesh::G
   x.data_array("shear_rate", 1, f.shear_rate);
   x.data_array("viscosity", 1, f.viscosity);
   if (!f.phi.empty()) x.data_array("phi", 1, f.phi);
+  if (!f.temperature.empty()) x.data_array("temperature", 1, f.temperature);
   x.tag("</PointData>");
   x.tag("<CellData Scalars=\"pressure_mean\">");
   x.data_array("pressure_mean", 1, pressure_mean);

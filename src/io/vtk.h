@@ -21,6 +21,7 @@
 //   shear_rate          γ̇, discontinuous: evaluated in each element at the node, then averaged
 //   viscosity           η* = mixture(η_f(γ̇_e), η_air, φ_e) per element at the node, then averaged
 //   phi                 (only when State::phi is non-empty) Q1disc: mean of the traces
+//   temperature         (only with thermal) θ, Q1disc: mean of the traces
 // "Averaged" = arithmetic mean over the elements sharing the node (1, 2 or 4; across the
 // periodic seam too). Cell data: pressure_mean = the element's constant P1disc dof (its mean).
 // Field data: TimeValue (t), CYCLE (step), CaseName (string).
@@ -46,6 +47,8 @@ struct NodalFields {
   std::vector<double> u, v, pressure, shear_rate, viscosity;
   /// Empty when State::phi is empty.
   std::vector<double> phi;
+  /// θ (mean of the traces, as φ); empty without thermal.
+  std::vector<double> temperature;
   /// The rows' y on graded rows (n_rows values), empty on uniform rows.
   std::vector<double> ys;
   int n_points() const { return n_cols * n_rows; }

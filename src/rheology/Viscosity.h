@@ -67,6 +67,13 @@ inline std::string_view model_name(const FluidModel& m) {
 }
 inline bool is_newtonian(const FluidModel& m) { return std::holds_alternative<Newtonian>(m); }
 
+/// The melt's viscosity at temperature shift a_T (time–temperature superposition):
+/// η = a_T η_f(a_T γ̇); a_T = 1 gives η_f(γ̇) to the bit.
+inline double melt_viscosity(const FluidModel& m, double shear_rate, double a_T) {
+  if (a_T == 1) return fluid_viscosity(m, shear_rate);
+  return a_T * fluid_viscosity(m, a_T * shear_rate);
+}
+
 /// Mixture viscosity η* = φ̂ η_f + (1 − φ̂) η_air with φ̂ = φ clipped to [0, 1] (viscosity only).
 inline double mixture_viscosity(double eta_fluid, double eta_air, double phi) {
   const double ph = std::clamp(phi, 0.0, 1.0);

@@ -13,6 +13,7 @@
 #include "rheology/Viscosity.h"
 #include "stokes/BoundaryConditions.h"
 #include "stokes/Lubrication.h"
+#include "thermal/ThermalSpec.h"
 
 namespace moldfill::sim {
 
@@ -125,6 +126,8 @@ struct Case {
   std::optional<Filling> filling;
   Boundaries boundaries;
   Particles particles;
+  /// thermal: the energy equation (docs/method.md §7); absent: isothermal.
+  std::optional<thermal::ThermalSpec> thermal;
   TimeSpec time;
   SolverSpec solver;
   OutputSpec output;

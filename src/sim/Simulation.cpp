@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +17,8 @@
 #include "particles/retraction.h"
 #include "sim/start_check.h"
 #include "stokes/Picard.h"
+#include "stokes/QuadratureViscosity.h"
+#include "thermal/energy.h"
 
 namespace moldfill::sim {
 
@@ -79,10 +83,12 @@ Simulation::Simulation(const Case& c)
   stokes_.set_reuse(c.solver.reuse);
   add_initial_particles();
   check_particles_can_start(c, grid_, state_.particles);  // a case that cannot start is refused now
+  if (c.thermal) setup_thermal();
 }
 
 Simulation::Simulation(const Case& c, State restored) : Simulation(c) {
-  if (restored.phi.size() != state_.phi.size() || restored.wetted.size() != state_.wetted.size())
+  if (restored.phi.size() != state_.phi.size() || restored.wetted.size() != state_.wetted.size() ||
+      restored.theta.size() != state_.theta.size())
     throw std::invalid_argument("restart: the checkpoint's fields do not match the case's mesh");
   state_ = std::move(restored);
 }
@@ -222,9 +228,8 @@ void Simulation::update_wetting() {
       if (nodal[n] >= 0.5) state_.wetted[n] = 1;
 }
 
-void Simulation::solve_flow(StepStats& st) {
-  auto rr = build_rings();
-  const stokes::FlowProblem problem{
+stokes::FlowProblem Simulation::flow_problem(stokes::RigidRings* rings) const {
+  stokes::FlowProblem problem{
       case_.fluid,
       case_.air_viscosity,
       state_.phi,
@@ -232,8 +237,18 @@ void Simulation::solve_flow(StepStats& st) {
                                case_.filling ? case_.filling->dry_walls : stokes::DryWalls::traction_free,
                                state_.wetted),
       {case_.body_force, {}},
-      &rr,
+      rings,
       case_.particles.lubrication};
+  if (case_.thermal) {
+    problem.theta = state_.theta;
+    problem.shift = case_.thermal->shift;
+  }
+  return problem;
+}
+
+void Simulation::solve_flow(StepStats& st) {
+  auto rr = build_rings();
+  const stokes::FlowProblem problem = flow_problem(&rr);
   // counted as increments, so that a restarted run continues the checkpoint's totals
   const int factorizations0 = stokes_.solver().stats().factorizations,
             analyses0 = stokes_.solver().stats().analyses;
@@ -241,6 +256,8 @@ void Simulation::solve_flow(StepStats& st) {
       stokes::solve_flow(stokes_, problem, state_.flow,
                          {case_.solver.picard_tol, case_.solver.picard_max_iter, case_.solver.reuse});
   state_.flow = std::move(result.flow);
+  if (case_.thermal && case_.thermal->brinkman > 0)
+    dissipation_ = stokes::quadrature_dissipation(grid_, problem, state_.flow);
   const stokes::SolveTimes& times = result.times;
   auto& P = state_.particles;
   for (int i = 0; i < P.size(); ++i) {
@@ -361,7 +378,10 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
     update_wetting();  // 0
     stage_ = "the flow solve (assembly and sparse factorization of the Stokes system with the rings)";
     if (n == test_bad_alloc_step()) throw std::bad_alloc();
-    solve_flow(st);  // 1
+    if (n_steps_ == 0 && case_.thermal)
+      solve_steady(st);  // the steady flow and θ together
+    else
+      solve_flow(st);  // 1
     if (is_output_step(n)) {
       stage_ = "the output (probes, fields, particles, figure data)";
       const double to = now();
@@ -374,6 +394,13 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       all.push_back(st);
       for (auto* o : observers) o->on_step(st);
       break;
+    }
+    // θ's step needs φ^n and the materials of t^n (the energy identity) after φ and X have moved
+    std::vector<double> phi_old;
+    std::optional<thermal::Materials> mat_old;
+    if (case_.thermal) {
+      phi_old = state_.phi;
+      mat_old.emplace(materials(phi_old));
     }
     if (dg_) {  // 2
       stage_ = "the concentration transport (phi)";
@@ -403,12 +430,134 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       st.skipped_injections = static_cast<int>(state_.totals.skipped_injections - skipped);
     }
     st.t_particles += now() - tp;
+    if (case_.thermal) {  // 5
+      stage_ = "the energy equation (theta)";
+      const double tt = now();
+      advance_theta(phi_old, *mat_old, st);
+      st.t_thermal = now() - tt;
+    }
     st.seconds = now() - t0;
     all.push_back(st);
     for (auto* o : observers) o->on_step(st);
   }
   stage_ = "the summary and the figures";
   for (auto* o : observers) o->on_finish(state_, all);
+}
+
+// ---- the energy equation (docs/method.md §7) ------------------------------------------------
+
+void Simulation::setup_thermal() {
+  const auto& th = *case_.thermal;
+  state_.theta = thermal::initial_theta(grid_, state_.phi, th);
+  energy_ = std::make_unique<thermal::EnergyOperator>(grid_);
+  // θ of the fluid entering through a boundary: the melt at the inlet, a side's temperature, else
+  // air.initial (docs/method.md §7)
+  if (case_.filling) {
+    std::array<double, 4> ext{th.air_initial, th.air_initial, th.air_initial, th.air_initial};
+    ext[static_cast<int>(mesh::Side::left)] = 1;
+    theta_inflow_ = concentration::side_inflow(ext);
+  } else {
+    const auto b = case_.boundaries;
+    const double air = th.air_initial;
+    theta_inflow_ = {[b, air](mesh::Side side, double s) {
+      const stokes::SideBc* sides[4] = {&b.bottom, &b.right, &b.top, &b.left};
+      const auto& segs = sides[static_cast<int>(side)]->segments;
+      for (std::size_t k = 0; k < segs.size(); ++k)
+        if (s < segs[k].to || k + 1 == segs.size())
+          return segs[k].thermal.type == thermal::ThermalBcType::temperature ? segs[k].thermal.value : air;
+      return air;
+    }};
+  }
+  state_.initial_energy = thermal::capacity_integral(materials(state_.phi), state_.theta);
+}
+
+thermal::Materials Simulation::materials(std::span<const double> phi) const {
+  return thermal::Materials(grid_, *case_.thermal, phi, &state_.particles);
+}
+
+thermal::WallCondition Simulation::wall_condition() const {
+  using thermal::WallPoint;
+  const auto& th = *case_.thermal;
+  if (case_.filling) {
+    const double d = case_.filling->buffer_length, half = 0.5 * grid_.hx();
+    const bool dry_as_wet = th.dry_walls == thermal::DryWallsThermal::walls;
+    const WallPoint wall =
+        std::isinf(th.biot) ? WallPoint{WallPoint::dirichlet, 0.0} : WallPoint{WallPoint::robin, th.biot};
+    const std::vector<char>* wetted = &state_.wetted;
+    const mesh::Grid* g = &grid_;
+    return [=](mesh::Side side, double s) -> WallPoint {
+      if (side == mesh::Side::left) return {WallPoint::dirichlet, 1.0};
+      if (side == mesh::Side::right) return {};
+      if (s < d) return {WallPoint::dirichlet, 1.0};  // the buffer zone's walls
+      if (dry_as_wet) return wall;
+      const int I = std::clamp(static_cast<int>(std::lround(s / half)), 0, g->n_q2_cols() - 1);
+      const int J = side == mesh::Side::bottom ? 0 : g->n_q2_rows() - 1;
+      return (*wetted)[g->q2_node(I, J)] ? wall : WallPoint{};
+    };
+  }
+  const auto b = case_.boundaries;
+  return [b](mesh::Side side, double s) -> WallPoint {
+    const stokes::SideBc* sides[4] = {&b.bottom, &b.right, &b.top, &b.left};
+    const auto& segs = sides[static_cast<int>(side)]->segments;
+    for (std::size_t k = 0; k < segs.size(); ++k)
+      if (s < segs[k].to || k + 1 == segs.size())
+        return segs[k].thermal.type == thermal::ThermalBcType::temperature
+                   ? WallPoint{WallPoint::dirichlet, segs[k].thermal.value}
+                   : WallPoint{};
+    return {};
+  };
+}
+
+concentration::DgAdvection& Simulation::theta_transport() {
+  using F = concentration::DgAdvection::Form;
+  if (dg_ && dg_->form() == F::mean_conservative) return *dg_;  // φ's, its velocity set this step
+  if (!theta_dg_) theta_dg_ = std::make_unique<concentration::DgAdvection>(grid_, F::mean_conservative);
+  theta_dg_->set_velocity(state_.flow.velocity);
+  return *theta_dg_;
+}
+
+void Simulation::advance_theta(std::span<const double> phi_old, const thermal::Materials& mat_old,
+                               StepStats&) {
+  (void)phi_old;
+  auto& op = theta_transport();
+  const auto mat_new = materials(state_.phi);
+  const auto r =
+      thermal::advance_energy(op, op.inflow_flux(theta_inflow_), *energy_, mat_old, mat_new, wall_condition(),
+                              *case_.thermal, dissipation_, state_.theta, case_.time.dt);
+  state_.energy += r.budget;
+}
+
+double Simulation::energy_now() const {
+  return case_.thermal ? thermal::capacity_integral(materials(state_.phi), state_.theta) : 0.0;
+}
+
+void Simulation::solve_steady(StepStats& st) {
+  // η depends on θ only through the shift: iterate flow and θ until θ settles (picard_tol)
+  const auto& th = *case_.thermal;
+  const int max_iter = th.shift.exponential ? case_.solver.picard_max_iter : 1;
+  for (int it = 1;; ++it) {
+    solve_flow(st);
+    auto& op = theta_transport();
+    const auto mat = materials(state_.phi);
+    std::vector<double> prev = state_.theta;
+    state_.energy = thermal::solve_steady_energy(op, op.inflow_flux(theta_inflow_), *energy_, mat,
+                                                 wall_condition(), th, dissipation_, state_.theta);
+    if (max_iter == 1) return;
+    double d2 = 0, n2 = 0;
+    for (std::size_t k = 0; k < prev.size(); ++k)
+      d2 += (state_.theta[k] - prev[k]) * (state_.theta[k] - prev[k]),
+          n2 += state_.theta[k] * state_.theta[k];
+    if (d2 <= case_.solver.picard_tol * case_.solver.picard_tol * n2) {
+      solve_flow(st);  // the flow of the final θ
+      return;
+    }
+    if (it >= max_iter)
+      throw std::runtime_error(
+          fmt::format("the steady flow and temperature did not converge together in {} iterations "
+                      "(solver.picard_max_iter) "
+                      "to solver.picard_tol = {:g}",
+                      max_iter, case_.solver.picard_tol));
+  }
 }
 
 }  // namespace moldfill::sim

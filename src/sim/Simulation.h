@@ -7,6 +7,8 @@
 //     2  φ^{n+1} by DG + TVD-RK3 with u^n frozen
 //     3  particles X^{n+1} by AB2        (particle issue)
 //     4  injection at multiples of t_add (particle issue)
+//     5  θ^{n+1} (with thermal): transport by u^n as φ, then implicit diffusion and heating with the
+//        materials of t^{n+1} (φ^{n+1}, X^{n+1}); time.end = 0: steady flow and θ together
 #pragma once
 
 #include <array>
@@ -20,6 +22,8 @@
 #include "sim/Case.h"
 #include "sim/State.h"
 #include "stokes/StokesSystem.h"
+#include "thermal/EnergyOperator.h"
+#include "thermal/Materials.h"
 
 namespace moldfill::sim {
 
@@ -35,6 +39,8 @@ class Simulation {
   const RunTotals& totals() const { return state_.totals; }
   /// Number of steps of the run (0 for a steady solve).
   int n_steps() const { return n_steps_; }
+  /// ∫ c* θ of the state now (0 without thermal), for the energy identity (docs/method.md §7).
+  double energy_now() const;
   /// Inlet flow rate Q = U h (0 without filling).
   double flow_rate() const;
 
@@ -59,6 +65,14 @@ class Simulation {
   void remove_departed();
   void apply_repulsion(stokes::RigidRings& rr) const;
   bool is_output_step(int step) const;
+  // the energy equation (docs/method.md §7)
+  void setup_thermal();
+  stokes::FlowProblem flow_problem(stokes::RigidRings* rings) const;
+  thermal::Materials materials(std::span<const double> phi) const;
+  thermal::WallCondition wall_condition() const;
+  concentration::DgAdvection& theta_transport();
+  void advance_theta(std::span<const double> phi_old, const thermal::Materials& mat_old, StepStats& st);
+  void solve_steady(StepStats& st);
 
   Case case_;
   mesh::Grid grid_;
@@ -68,6 +82,10 @@ class Simulation {
   std::unique_ptr<concentration::DgAdvection> dg_;
   concentration::BoundaryInflow inflow_;       // φ's inflow values
   std::vector<int> bottom_nodes_, top_nodes_;  // Q2 wall-row nodes with x >= d (mold walls)
+  std::unique_ptr<thermal::EnergyOperator> energy_;
+  std::unique_ptr<concentration::DgAdvection> theta_dg_;  // θ's own transport when φ's has another form
+  concentration::BoundaryInflow theta_inflow_;
+  std::vector<double> dissipation_;  // η* γ̇² of u^n at the quadrature points (with viscous heating)
   int inject_every_ = 0, checkpoint_every_ = 0;
   std::function<bool()> stop_request_;
   bool stopped_ = false;

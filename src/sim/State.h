@@ -8,6 +8,7 @@
 
 #include "particles/ParticleSet.h"
 #include "stokes/Solution.h"
+#include "thermal/energy.h"
 
 namespace moldfill::sim {
 
@@ -60,6 +61,11 @@ struct State {
   double initial_volume = 0;
   InjectionState injection;
   RunTotals totals;
+  /// θ = (T − T_w)/(T_m − T_w), Q1disc like φ; empty without a thermal section.
+  std::vector<double> theta;
+  /// The energy identity's terms summed over the steps so far (docs/method.md §7), and ∫c*θ at t = 0.
+  thermal::EnergyBudget energy;
+  double initial_energy = 0;
 };
 
 /// Timing and solver statistics of one step (one row of log.csv).
@@ -77,6 +83,7 @@ struct StepStats {
   int concentration_substeps = 0;      // RK3 substeps taken by the CFL check (1: none needed)
   int concentration_substeps_cfl = 0;  // those the linear-stability bound alone asks for
   long limited_elements = 0;           // elements scaled by the φ limiter, summed over the stages
+  double t_thermal = 0;                // the energy equation (transport, assembly, factorization, solve)
   bool stages_timed = true;            // false for a step read back from log.csv on a restart (no breakdown)
   // stage breakdown (seconds)
   double t_assembly = 0, t_analysis = 0, t_factorization = 0, t_solve = 0, t_concentration = 0,

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mesh/Grid.h"
+#include "thermal/ThermalSpec.h"
 
 namespace moldfill::stokes {
 
@@ -24,6 +25,8 @@ struct BcSegment {
   double from = -1e300, to = 1e300;
   BcType type = BcType::no_slip;
   std::array<double, 2> value{0, 0};  // for BcType::velocity
+  /// The segment's condition for θ (cases without filling, with a thermal section).
+  thermal::ThermalBc thermal{};
 };
 
 struct SideBc {

@@ -12,6 +12,7 @@
 #include "rheology/Viscosity.h"
 #include "stokes/BoundaryConditions.h"
 #include "stokes/RigidRings.h"
+#include "thermal/ThermalSpec.h"
 
 namespace moldfill::stokes {
 
@@ -35,6 +36,10 @@ struct FlowProblem {
   /// Lubrication of the rings' unresolved gaps (Lubrication.h): solve_flow finds the gaps below the
   /// cutoff with η* of its first iterate and puts them into rings->lubrication.
   LubricationSpec lubrication{};
+  /// θ, Q1disc (4 per element; a view); empty: isothermal. The melt's viscosity is
+  /// a_T η_f(a_T γ̇) with a_T = shift(θ), before the blend with air (docs/method.md §7).
+  std::span<const double> theta{};
+  thermal::Shift shift{};
 };
 
 }  // namespace moldfill::stokes

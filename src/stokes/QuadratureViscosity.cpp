@@ -21,6 +21,13 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
   std::array<std::array<double, 4>, n_quad> Q1v{};
   for (int q = 0; q < n_quad; ++q) Q1v[q] = fe::Q1::values(quad.xi[q], quad.eta[q]);
   const double eta_const = newtonian ? rheology::fluid_viscosity(fluid, 0.0) : 0.0;
+  // the temperature shift of the melt (docs/method.md §7): a_T(θ) at the point, θ Q1disc
+  const bool shifted = !problem.theta.empty() && problem.shift.exponential;
+  auto a_T = [&](int e, int q) {
+    double th = 0;
+    for (int k = 0; k < 4; ++k) th += Q1v[q][k] * problem.theta[4 * e + k];
+    return problem.shift(th);
+  };
   // the shape-function gradients at the quadrature points, scaled as evaluate() does (same
   // arithmetic, so the same γ̇ to the bit, without evaluate()'s shape functions per point)
   // (per row kind: graded rows differ in jy)
@@ -56,7 +63,10 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
               r.dvdx += GX[q][a] * va[a];
               r.dvdy += GY[q][a] * va[a];
             }
-          ef = rheology::fluid_viscosity(fluid, r.shear_rate());
+          ef = shifted ? rheology::melt_viscosity(fluid, r.shear_rate(), a_T(e, q))
+                       : rheology::fluid_viscosity(fluid, r.shear_rate());
+        } else if (shifted) {
+          ef = a_T(e, q) * eta_const;
         }
         double ph = 1;
         if (!phi.empty()) {
@@ -67,7 +77,7 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
       }
     }
   };
-  if (linalg::thread_count() >= 2 && !newtonian && n_el >= 1000) {  // independent elements
+  if (linalg::thread_count() >= 2 && (!newtonian || shifted) && n_el >= 1000) {  // independent elements
     std::thread first([&] { elements(0, n_el / 2); });
     elements(n_el / 2, n_el);
     first.join();
@@ -75,6 +85,36 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
     elements(0, n_el);
   }
   return eta;
+}
+
+std::vector<double> quadrature_dissipation(const mesh::Grid& grid, const FlowProblem& problem,
+                                           const FlowSolution& flow) {
+  std::vector<double> d = quadrature_viscosity(grid, problem, flow);
+  if (flow.velocity.empty()) return std::vector<double>(d.size(), 0.0);
+  const auto quad = fe::gauss_square(n_quad_1d);
+  for (int j = 0; j < grid.ny(); ++j) {
+    const double jx = 2 / grid.hx(), jy = 2 / grid.hy(j);
+    std::array<std::array<double, 9>, n_quad> GX{}, GY{};
+    for (int q = 0; q < n_quad; ++q) {
+      std::array<double, 9> gx{}, gy{};
+      fe::Q2::gradients(quad.xi[q], quad.eta[q], gx, gy);
+      for (int a = 0; a < 9; ++a) GX[q][a] = jx * gx[a], GY[q][a] = jy * gy[a];
+    }
+    for (int i = 0; i < grid.nx(); ++i) {
+      const int e = grid.element(i, j);
+      const auto nodes = grid.element_q2_nodes(e);
+      for (int q = 0; q < n_quad; ++q) {
+        PointValue r;
+        for (int a = 0; a < 9; ++a) {
+          const double u = flow.velocity[2 * nodes[a]], v = flow.velocity[2 * nodes[a] + 1];
+          r.dudx += GX[q][a] * u, r.dudy += GY[q][a] * u, r.dvdx += GX[q][a] * v, r.dvdy += GY[q][a] * v;
+        }
+        const double g = r.shear_rate();
+        d[n_quad * e + q] *= g * g;
+      }
+    }
+  }
+  return d;
 }
 
 }  // namespace moldfill::stokes

@@ -20,4 +20,8 @@ inline constexpr int n_quad = n_quad_1d * n_quad_1d;
 std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProblem& problem,
                                          const FlowSolution& flow);
 
+/// η* γ̇² at the same points (the viscous dissipation of `flow`, docs/method.md §7).
+std::vector<double> quadrature_dissipation(const mesh::Grid& grid, const FlowProblem& problem,
+                                           const FlowSolution& flow);
+
 }  // namespace moldfill::stokes

@@ -12,9 +12,9 @@
 namespace fs = std::filesystem;
 
 TEST(Layout, EveryFolderIncludesOnlyTheFoldersBeforeIt) {
-  const std::vector<std::string> order = {"mesh",          "fe",      "rheology", "linalg", "particles",
-                                          "concentration", "stokes",  "sim",      "io",     "rundata",
-                                          "analysis",      "figures", "app"};
+  const std::vector<std::string> order = {"mesh",          "fe",       "rheology", "linalg", "particles",
+                                          "concentration", "thermal",  "stokes",   "sim",    "io",
+                                          "rundata",       "analysis", "figures",  "app"};
   const fs::path src = fs::path(MOLDFILL_SOURCE_DIR) / "src";
   const std::regex include(R"(^#include "([a-z]+)/)");
   int checked = 0;

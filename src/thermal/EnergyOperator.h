@@ -1,0 +1,100 @@
+// Diffusion of θ by the symmetric interior penalty method (SIPG) in the Q1disc space of φ
+// (docs/method.md §7), with the capacity c* in the mass matrix:
+//
+//   find θ:  ∫ c* w θ / Δt + (1/Pe) a(θ, w) = ∫ c* w θ* / Δt + (1/Pe) g(w) + ∫ w s   for all w ∈ Q1disc,
+//
+//   a(θ, w) = Σ_K ∫_K k* ∇θ·∇w − Σ_e ∫_e ({k*∂nθ}[w] + {k*∂nw}[θ] − σ_e [θ][w])        (interior edges)
+//           + Σ_D ∫_e (−k* ∂nθ w − k* ∂nw θ + σ_e θ w) + Σ_R ∫_e Bi θ w                (Dirichlet, Robin)
+//   g(w)    = Σ_D ∫_e (−k* ∂nw θ_D + σ_e θ_D w)
+//
+// [v] = v_m − v_p, {q} = (q_m + q_p)/2 across an edge with normal n from m to p (outward on the
+// boundary); σ_e = 10 max k* / h_n (h_n the elements' size across the edge, the smaller of the two).
+// Natural edges (insulated walls, outlets) add nothing: no diffusive flux. With w = 1 every interior
+// term cancels, so ∫ c* (θ − θ*) = Δt (boundary heat inflow + ∫ s) exactly (boundary_inflow()).
+// Quadrature: 3 × 3 Gauss per element and 3 Gauss points per edge (c*, k* are asked at those points:
+// they jump inside elements at the front and at the disks). Steady problems: Δt = ∞.
+#pragma once
+
+#include <Eigen/Sparse>
+#include <array>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "mesh/Grid.h"
+#include "thermal/Materials.h"
+
+namespace moldfill::thermal {
+
+/// The diffusive condition at a boundary point: none (no diffusive flux), θ = value, or
+/// −k* ∂θ/∂n = value θ (Robin, value = Bi).
+struct WallPoint {
+  enum Kind : char { natural, dirichlet, robin } kind = natural;
+  double value = 0;
+};
+/// The condition at the point s of a side (x on bottom/top, y on left/right); left/right are never
+/// asked with periodic_x.
+using WallCondition = std::function<WallPoint(mesh::Side side, double s)>;
+
+class EnergyOperator {
+ public:
+  static constexpr double penalty = 10;
+  explicit EnergyOperator(const mesh::Grid& grid);
+  ~EnergyOperator();
+  EnergyOperator(const EnergyOperator&) = delete;
+  EnergyOperator& operator=(const EnergyOperator&) = delete;
+
+  /// Assembles and factorizes M_c/Δt + a/Pe (dt = ∞: a/Pe alone), the Dirichlet data g/Pe, and keeps
+  /// what boundary_inflow() needs.
+  void assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt,
+                bool factorize = true);
+  /// Factorizes the assembled matrix (what assemble does with factorize = true).
+  void factorize();
+  /// The system's matrix (after assemble).
+  const Eigen::SparseMatrix<double>& matrix() const { return A_; }
+  /// g/Pe of the last assemble.
+  const std::vector<double>& dirichlet_rhs() const { return g_; }
+  /// Solves the assembled system: b (the right-hand side) is overwritten by θ.
+  void solve(std::span<double> b) const;
+  /// out = M_c θ with the materials of the last assemble.
+  void mass_times(std::span<const double> theta, std::span<double> out) const;
+  /// ∫ c* θ with the materials of the last assemble.
+  double capacity_integral(std::span<const double> theta) const;
+  /// The diffusive heat flowing in through each side (indexed by mesh::Side) at the rate
+  /// −(1/Pe) [Σ_D ∫ (−k* ∂nθ + σ (θ − θ_D)) + Σ_R ∫ Bi θ]: what the w = 1 row of the scheme says.
+  std::array<double, 4> boundary_inflow(std::span<const double> theta) const;
+  /// out[4e + k] += coef ∫_K N_k s, s given at the 3 × 3 Gauss points (fe::gauss_square(3) order,
+  /// s_q[9e + q]).
+  void add_source(std::span<const double> s_q, double coef, std::span<double> out) const;
+  /// The element mass matrices with c* (4 × 4 per element, row-major), of the last assemble.
+  const std::vector<std::array<double, 16>>& capacity_mass() const { return Mc_; }
+  const mesh::Grid& grid() const { return grid_; }
+  int n_dofs() const { return 4 * grid_.n_elements(); }
+
+ private:
+  struct Edge {
+    int m = -1, p = -1;  // −1: outside (boundary edge)
+    bool vertical = true;
+    std::array<int, 32> offset{};  // value positions of the (m,p) and (p,m) blocks in A_
+  };
+  // a boundary edge's Dirichlet/Robin terms, kept for boundary_inflow()
+  struct BoundaryTerm {
+    int e = 0, side = 0;
+    double w[3] = {}, k[3] = {}, sigma[3] = {}, value[3] = {};
+    char kind[3] = {};
+    std::array<std::array<double, 4>, 3> N{}, dn{};  // traces and outward normal derivatives
+  };
+  mesh::Grid grid_;
+  std::vector<Edge> edges_;
+  std::vector<std::array<int, 16>> diag_offset_;  // per element block
+  std::vector<std::array<double, 16>> Mc_;
+  std::vector<BoundaryTerm> boundary_;
+  std::vector<double> g_;
+  double peclet_ = 1;
+  Eigen::SparseMatrix<double> A_;
+  struct Factor;  // the sparse Cholesky factorization (EnergyOperator.cpp)
+  std::unique_ptr<Factor> factor_;
+};
+
+}  // namespace moldfill::thermal

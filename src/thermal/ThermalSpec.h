@@ -1,0 +1,39 @@
+// The case's thermal section (docs/method.md §7): the dimensionless numbers of the energy equation,
+// the material ratios of air and particles, the wall conditions and the temperature shift of the
+// melt's viscosity. θ = (T − T_w)/(T_m − T_w): the melt enters at θ = 1, the mold is at θ = 0.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace moldfill::thermal {
+
+/// The thermal condition of one boundary segment of a case without filling (default insulated).
+enum class ThermalBcType { insulated, temperature, outflow };
+struct ThermalBc {
+  ThermalBcType type = ThermalBcType::insulated;
+  double value = 0;  ///< θ on the segment (type temperature)
+};
+
+/// filling's dry mold walls: insulated, or as the wetted walls.
+enum class DryWallsThermal { insulated, walls };
+
+/// a_T = exp(−b (θ − 1)) (time–temperature superposition, exponential), or 1 (none).
+struct Shift {
+  bool exponential = false;
+  double b = 0;
+  double operator()(double theta) const { return exponential ? std::exp(-b * (theta - 1)) : 1.0; }
+};
+
+struct ThermalSpec {
+  double peclet = 1;                                      ///< Pe = ρ c U H / k of the melt
+  double brinkman = 0;                                    ///< Br = η0 U² / (k ΔT); 0: no viscous heating
+  double biot = std::numeric_limits<double>::infinity();  ///< wetted mold walls; inf: θ = 0 there
+  DryWallsThermal dry_walls = DryWallsThermal::insulated;
+  double air_conductivity = 0.1, air_capacity = 1e-3, air_initial = 0;  ///< ratios to the melt's
+  double particle_conductivity = 1, particle_capacity = 1;              ///< ratios to the melt's
+  Shift shift;
+};
+
+}  // namespace moldfill::thermal

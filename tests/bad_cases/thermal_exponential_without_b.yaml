@@ -1,0 +1,5 @@
+# expect: thermal.shift.b: required for model exponential
+domain: {length: 4, height: 1}
+mesh: {nx: 8, ny: 4}
+fluid: {model: newtonian, viscosity: 1}
+thermal: {peclet: 10, shift: {model: exponential}}

@@ -1,0 +1,93 @@
+// Thermal runs' outputs (docs/method.md §5, §7): the temperature columns of probes.csv and
+// particles.csv, θ in the fields and the checkpoints, the energy identity in summary.json, and a
+// restart that reproduces the uninterrupted run byte for byte.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "../common/process_util.h"
+#include "../common/test_util.h"
+
+namespace moldfill {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace moldfill::test;
+
+// a small non-isothermal filling with particles, the exponential shift and viscous heating
+const char* thermal_case = R"(name: tiny-thermal
+domain: {length: 4, height: 1}
+mesh: {nx: 40, ny: 8}
+fluid: {model: newtonian, viscosity: 1}
+filling: {inlet_velocity: 1, buffer_length: 1}
+particles:
+  radius: 0.05
+  injection: {per_set: 5, interval: 0.2, until: 0.6, seed: 3, min_gap: 0.01}
+thermal: {peclet: 50, brinkman: 0.5, shift: {model: exponential, b: 2}, particles: {conductivity: 3, capacity: 0.5}}
+time: {dt: 0.01, end: 0.6}
+output: {interval: 0.1, fields: true, figures: false, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
+         lines: [{from: [3, 0], to: [3, 1], n: 5}]}
+)";
+
+std::string log_without_seconds(const fs::path& p) {
+  std::istringstream in(read_text(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    out += line.substr(0, b) + line.substr(c) + "\n";
+  }
+  return out;
+}
+
+TEST(ThermalOutputs, ColumnsFieldsSummaryAndByteExactRestart) {
+  const fs::path root = temp_dir("thermal_outputs");
+  const fs::path case_file = root / "tiny.yaml", ref = root / "reference", re = root / "restarted";
+  std::ofstream(case_file) << thermal_case;
+  const fs::path log = root / "run.log";
+  ASSERT_EQ(run_moldfill_logged({"run", case_file.string(), "-o", ref.string(), "--quiet"}, log), 0)
+      << read_text(log);
+  // the temperature columns at the end of the fixed tables
+  const auto probes = read_lines(ref / "probes.csv");
+  EXPECT_EQ(probes[0], "t,probe,x,y,u,v,p,phi,shear_rate,viscosity,temperature");
+  const auto particles = read_lines(ref / "particles.csv");
+  EXPECT_EQ(particles[0], "t,id,set,x,y,u,v,omega,theta,fx,fy,torque,temperature");
+  // a particle in the buffer zone at t = 0 sits in the melt at θ = 1
+  ASSERT_GT(particles.size(), 1u);
+  EXPECT_EQ(particles[1].substr(particles[1].rfind(',') + 1), "1");
+  // θ in the fields
+  bool found = false;
+  for (const auto& e : fs::directory_iterator(ref / "fields"))
+    found |= read_text(e.path()).find("Name=\"temperature\"") != std::string::npos;
+  EXPECT_TRUE(found);
+  // the energy identity
+  const auto s = nlohmann::json::parse(read_text(ref / "summary.json"));
+  ASSERT_TRUE(s.contains("energy"));
+  const auto& E = s["energy"];
+  EXPECT_GT(E["viscous_heating"].get<double>(), 0);
+  EXPECT_LT(E["diffused"].get<double>(), 0);  // the cold mold walls take heat
+  EXPECT_LT(std::abs(E["identity_error"].get<double>()), 1e-12);
+  EXPECT_GE(s["theta_min"].get<double>(), -1e-9);
+  // restart from t = 0.2: the same tables and the same state at t = 0.4, byte for byte
+  fs::copy(ref, re, fs::copy_options::recursive);
+  ASSERT_EQ(run_moldfill_logged({"run", case_file.string(), "--restart",
+                                 (re / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet"},
+                                log),
+            0)
+      << read_text(log);
+  for (const char* f : {"particles.csv", "front.csv", "probes.csv"})
+    EXPECT_TRUE(read_text(ref / f) == read_text(re / f)) << f;
+  EXPECT_EQ(log_without_seconds(ref / "log.csv"), log_without_seconds(re / "log.csv"));
+  EXPECT_TRUE(read_text(ref / "checkpoints" / "checkpoint_000040.h5") ==
+              read_text(re / "checkpoints" / "checkpoint_000040.h5"));
+  const auto s2 = nlohmann::json::parse(read_text(re / "summary.json"));
+  for (const char* k : {"advected", "diffused", "viscous_heating", "capacity_change", "final"})
+    EXPECT_EQ(s2["energy"][k], E[k]) << k;
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace moldfill
