@@ -7,7 +7,7 @@ import os
 import statistics
 import sys
 
-STAGES = ["assembly", "analysis", "factorization", "solve", "concentration", "particles", "output"]
+STAGES = ["assembly", "analysis", "factorization", "solve", "concentration", "particles", "output", "thermal"]
 
 
 def reduce(run_dir, rss_kb, name, command, load, out):
@@ -25,7 +25,7 @@ def reduce(run_dir, rss_kb, name, command, load, out):
         "measured_steps": len(sec),
         "median_s_per_step": statistics.median(sec),
         "max_s_per_step": max(sec),
-        "median_stages": summary["seconds_per_step"]["median_stages"],
+        "median_stages": {"thermal": 0.0, **summary["seconds_per_step"]["median_stages"]},
         "picard_iterations_median": statistics.median(picard),
         "factorizations": summary["solver"]["factorizations"],
         "symbolic_analyses": summary.get("symbolic_analyses"),
@@ -50,12 +50,13 @@ def table(results):
         d = json.load(open(p))
         runs[d["name"]] = d
     head = f"{'run':34} {'median':>8} {'max':>8} {'MB':>6} {'picard':>6} " + " ".join(
-        f"{s[:8]:>8}" for s in STAGES[:5]) + "  load"
+        f"{s[:8]:>8}" for s in STAGES[:5] + ["thermal"]) + "  load"
     lines = [head]
     for n, d in runs.items():
         m = d["median_stages"]
         lines.append(f"{n:34} {d['median_s_per_step']:8.3f} {d['max_s_per_step']:8.3f} {d['peak_rss_mb']:6.0f} "
-                     f"{d['picard_iterations_median']:6g} " + " ".join(f"{m[s]:8.3f}" for s in STAGES[:5]) +
+                     f"{d['picard_iterations_median']:6g} " +
+                     " ".join(f"{m.get(s, 0.0):8.3f}" for s in STAGES[:5] + ["thermal"]) +
                      f"  {d['load_average']}")
     lines.append("")
     for n, d in runs.items():
@@ -63,6 +64,10 @@ def table(results):
             p = runs[n[:-10] + "-plain"]
             lines.append(f"{n[:-10]}: plain / optimized = {p['median_s_per_step'] / d['median_s_per_step']:.2f} "
                          f"(median s/step {p['median_s_per_step']:.3f} / {d['median_s_per_step']:.3f})")
+    if "bench-450-optimized" in runs and "bench-450-thermal" in runs:
+        t, i = runs["bench-450-thermal"], runs["bench-450-optimized"]
+        lines.append(f"thermal / isothermal (bench-450, optimized) = {t['median_s_per_step'] / i['median_s_per_step']:.2f} "
+                     f"(median s/step {t['median_s_per_step']:.3f} / {i['median_s_per_step']:.3f}; target <= 1.3)")
     if "bench-450-optimized" in runs and "bench-450-carreau-optimized" in runs:
         r = runs["bench-450-carreau-optimized"]["median_s_per_step"] / runs["bench-450-optimized"]["median_s_per_step"]
         lines.append(f"carreau / newtonian (optimized) = {r:.2f}")

@@ -33,6 +33,12 @@ run() {
 
 for c in $CASES; do
   run "$c-optimized" "$c"
+  if [ "$c" = bench-450 ]; then
+    # the thermal cost (docs/method.md §7): the same mold with the energy equation, viscous heating
+    # and the temperature shift, right after the isothermal run (target: at most 1.3 x its step)
+    run bench-450-thermal bench-450 --set thermal.peclet=1000 --set thermal.brinkman=0.1 \
+      --set thermal.shift.model=exponential --set thermal.shift.b=3
+  fi
   run "$c-plain" "$c" --set solver.reuse=none
 done
 if [ "${BENCH_SCALING:-0}" = 1 ]; then

@@ -657,6 +657,11 @@ std::vector<std::string> draw_run_figures(const RunData& d, const std::string& f
     const std::string p = (dir / "shear_rate.png").string();
     draw_shear_rate(p, d.info, *d.last);
     written.push_back(p);
+    if (!d.last->temperature.empty()) {
+      const std::string pt = (dir / "temperature.png").string();
+      draw_temperature(pt, d.info, *d.last);
+      written.push_back(pt);
+    }
   }
   if (!d.front.empty()) {
     const std::string p = (dir / "front.png").string();

@@ -70,6 +70,8 @@ void draw_trajectories(const std::string& png, const RunInfo& info, const std::v
 /// @param[in] percentile  the colour bar is clipped at this percentile of γ̇ over the fluid
 void draw_shear_rate(const std::string& png, const RunInfo& info, const FieldSnapshot& s,
                      double percentile = 99);
+/// θ at the last output time (thermal runs: figures/temperature.png; temperature_figure.cpp).
+void draw_temperature(const std::string& png, const RunInfo& info, const FieldSnapshot& s);
 /// One or more runs' front.csv (the expected-volume line V(0) + Q t of each run that fills).
 void draw_front(const std::string& png, const std::vector<RunInfo>& infos,
                 const std::vector<std::vector<FrontRow>>& fronts);

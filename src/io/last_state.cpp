@@ -24,6 +24,7 @@ FieldSnapshot field_snapshot(const NodalFields& f, double t, int step, double le
   s.shear_rate = f.shear_rate;
   s.phi = f.phi.empty() ? std::vector<double>(f.n_points(), 1.0) : f.phi;
   s.ys = f.ys;
+  s.temperature = f.temperature;
   for (int i = 0; i < p.size(); ++i) s.particles.push_back({p.id[i], p.set[i], p.x[i], p.y[i], p.radius[i]});
   return s;
 }
@@ -53,6 +54,7 @@ FieldSnapshot on_uniform_rows(const FieldSnapshot& s) {
   r.n_rows = static_cast<int>(std::min(std::ceil(s.height / finest * (1 - 1e-12)) + 1, 8.0 * s.n_rows));
   const std::size_t n = static_cast<std::size_t>(r.n_cols) * r.n_rows;
   for (auto* f : {&r.u, &r.v, &r.shear_rate, &r.phi}) f->assign(n, 0.0);
+  if (!s.temperature.empty()) r.temperature.assign(n, 0.0);
   for (int J = 0; J < r.n_rows; ++J) {
     const auto [j, b] = s.row_at(J == r.n_rows - 1 ? s.height : J * (s.height / (r.n_rows - 1)));
     for (int I = 0; I < r.n_cols; ++I) {
@@ -62,6 +64,7 @@ FieldSnapshot on_uniform_rows(const FieldSnapshot& s) {
       r.v[k] = (1 - b) * s.v[lo] + b * s.v[hi];
       r.shear_rate[k] = (1 - b) * s.shear_rate[lo] + b * s.shear_rate[hi];
       r.phi[k] = (1 - b) * s.phi[lo] + b * s.phi[hi];
+      if (!s.temperature.empty()) r.temperature[k] = (1 - b) * s.temperature[lo] + b * s.temperature[hi];
     }
   }
   return r;
@@ -70,6 +73,7 @@ FieldSnapshot on_uniform_rows(const FieldSnapshot& s) {
 namespace {
 constexpr char kSnapshotMagic[9] = "MFSTATE1";
 constexpr char kGradedSnapshotMagic[9] = "MFSTATE2";  // + the rows' y
+constexpr char kTemperatureTag[9] = "MFTEMP01";       // thermal runs: θ after the particles
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -95,6 +99,7 @@ class Reader {
     if (n) take(v.data(), n * sizeof(T));
     return v;
   }
+  std::size_t remaining() const { return b_.size() - at_; }
   void take(void* dst, std::size_t n) {
     if (at_ + n > b_.size()) throw std::runtime_error("'" + path_ + "' is truncated");
     std::memcpy(dst, b_.data() + at_, n);
@@ -129,6 +134,13 @@ void write_field_snapshot(const std::string& path, const FieldSnapshot& s) {
   for (const auto& d : s.particles) put(out, d.x);
   for (const auto& d : s.particles) put(out, d.y);
   for (const auto& d : s.particles) put(out, d.r);
+  if (!s.temperature.empty()) {
+    if (s.temperature.size() != n)
+      throw std::invalid_argument("last state: the temperature does not have " + std::to_string(n) +
+                                  " points");
+    out.append(kTemperatureTag, 8);
+    put_all(out, s.temperature);
+  }
   write_file_atomically(path, out);
 }
 
@@ -168,6 +180,13 @@ FieldSnapshot read_field_snapshot(const std::string& path) {
   const auto x = r.get_all<double>(n_particles), y = r.get_all<double>(n_particles),
              rad = r.get_all<double>(n_particles);
   for (int i = 0; i < n_particles; ++i) s.particles.push_back({id[i], set[i], x[i], y[i], rad[i]});
+  if (r.remaining() > 0) {
+    char tag[8];
+    r.take(tag, 8);
+    if (std::memcmp(tag, kTemperatureTag, 8) != 0)
+      throw std::runtime_error("'" + path + "' is corrupt (trailing bytes)");
+    s.temperature = r.get_all<double>(n);
+  }
   return s;
 }
 

@@ -5,8 +5,10 @@
 // Layout (host byte order): "MFSTATE1", int32 step, n_cols, n_rows, n_particles, float64 t,
 // length, height, inlet_velocity; float64 u, v, shear_rate, phi [n_cols·n_rows each, point
 // I + n_cols·J at (I·L/(n_cols−1), J·H/(n_rows−1))]; int32 id, set [n_particles]; float64 x, y,
-// radius [n_particles]. On graded rows (mesh.wall_cell) "MFSTATE2": the same with float64
-// y [n_rows] (the lattice rows' true y) after inlet_velocity; point I + n_cols·J at (I·L/(n_cols−1), y_J).
+// radius [n_particles]; thermal runs append "MFTEMP01" and float64 θ [n_cols·n_rows] (older readers
+// stop before it; isothermal files are as before). On graded rows (mesh.wall_cell) "MFSTATE2": the same with
+// float64 y [n_rows] (the lattice rows' true y) after inlet_velocity; point I + n_cols·J at (I·L/(n_cols−1),
+// y_J).
 #pragma once
 
 #include <string>
@@ -32,6 +34,7 @@ struct FieldSnapshot {
   double length = 1, height = 1, inlet_velocity = 0;
   int n_cols = 0, n_rows = 0;
   std::vector<double> u, v, shear_rate, phi;  ///< phi ≡ 1 without filling
+  std::vector<double> temperature;            ///< θ (thermal runs); empty: isothermal
   std::vector<Disc> particles;
   /// The rows' y on graded rows (n_rows increasing values from 0 to H); empty: J·H/(n_rows−1).
   std::vector<double> ys;

@@ -129,6 +129,14 @@ void expect_same_state(const sim::State& a, const sim::State& b) {
   expect_bits(a.front.phi_max, b.front.phi_max, "front.phi_max");
   expect_bits(a.fluid_lost, b.fluid_lost, "fluid_lost");
   expect_bits(a.initial_volume, b.initial_volume, "initial_volume");
+  expect_bits(a.theta, b.theta, "theta");
+  expect_bits(a.initial_energy, b.initial_energy, "initial_energy");
+  expect_bits(a.energy.advected, b.energy.advected, "energy.advected");
+  expect_bits(a.energy.diffused, b.energy.diffused, "energy.diffused");
+  expect_bits(a.energy.heating, b.energy.heating, "energy.heating");
+  expect_bits(a.energy.capacity, b.energy.capacity, "energy.capacity");
+  for (int k = 0; k < 4; ++k)
+    expect_bits(a.energy.diffused_side[k], b.energy.diffused_side[k], "energy.diffused_side");
   EXPECT_EQ(a.injection.next_id, b.injection.next_id);
   EXPECT_EQ(a.injection.n_sets, b.injection.n_sets);
   EXPECT_TRUE(a.injection.rng == b.injection.rng);
@@ -159,7 +167,23 @@ TEST(CheckpointTest, StateLayoutIsTheOneTheFileCovers) {
   EXPECT_EQ(sizeof(particles::ParticleSet), 18 * 24u);
   EXPECT_EQ(sizeof(sim::State), 8u + 8u + 24u + 24u + 48u + sizeof(particles::ParticleSet) +
                                     sizeof(sim::FrontDiagnostics) + 16u + sizeof(sim::InjectionState) +
-                                    sizeof(sim::RunTotals));
+                                    sizeof(sim::RunTotals) + 24u + sizeof(thermal::EnergyBudget) + 8u);
+  EXPECT_EQ(sizeof(thermal::EnergyBudget), 8 * 8u);
+}
+
+TEST(CheckpointTest, ThermalStateRoundTripsBitExact) {
+  const auto dir = temp_dir("checkpoint_thermal");
+  sim::State s = sample_state(20, 4, 23);
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(0, 1.2);
+  s.theta.resize(s.phi.size());
+  for (auto& v : s.theta) v = u(g);
+  s.initial_energy = 0.75 + 1e-15;
+  s.energy = {0.125, -0.3, 1e-3, 2e-17, {-0.1, 0, -0.2, 1e-9}};
+  const std::string path = (dir / "t.h5").string();
+  write_checkpoint(path, s, case_yaml, 1);
+  expect_same_state(s, read_checkpoint(path).state);
+  fs::remove_all(dir);
 }
 
 TEST(CheckpointTest, RoundTripIsBitExact) {

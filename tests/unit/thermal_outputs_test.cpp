@@ -1,6 +1,6 @@
 // Thermal runs' outputs (docs/method.md §5, §7): the temperature columns of probes.csv and
 // particles.csv, θ in the fields and the checkpoints, the energy identity in summary.json, and a
-// restart that reproduces the uninterrupted run byte for byte.
+// restart that reproduces the uninterrupted run byte for byte; the temperature figure.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,7 +29,7 @@ particles:
   injection: {per_set: 5, interval: 0.2, until: 0.6, seed: 3, min_gap: 0.01}
 thermal: {peclet: 50, brinkman: 0.5, shift: {model: exponential, b: 2}, particles: {conductivity: 3, capacity: 0.5}}
 time: {dt: 0.01, end: 0.6}
-output: {interval: 0.1, fields: true, figures: false, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
+output: {interval: 0.1, fields: true, figures: true, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
          lines: [{from: [3, 0], to: [3, 1], n: 5}]}
 )";
 
@@ -63,6 +63,9 @@ TEST(ThermalOutputs, ColumnsFieldsSummaryAndByteExactRestart) {
   for (const auto& e : fs::directory_iterator(ref / "fields"))
     found |= read_text(e.path()).find("Name=\"temperature\"") != std::string::npos;
   EXPECT_TRUE(found);
+  // the temperature map of the last output time
+  EXPECT_TRUE(fs::exists(ref / "figures" / "temperature.png"));
+  EXPECT_GT(fs::file_size(ref / "figures" / "temperature.png"), 10000u);
   // the energy identity
   const auto s = nlohmann::json::parse(read_text(ref / "summary.json"));
   ASSERT_TRUE(s.contains("energy"));
