@@ -3,10 +3,12 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <functional>
 #include <vector>
 
 #include "concentration/concentration.h"
+#include "fe/Elements.h"
 #include "mesh/Grid.h"
 
 namespace moldfill::test {
@@ -30,6 +32,26 @@ inline concentration::BoundaryInflow filling_inflow() {
   std::array<double, 4> v{};
   v[static_cast<int>(mesh::Side::left)] = 1;
   return concentration::side_inflow(v);
+}
+
+/// The L2 norm of f_h − exact over the grid divided by √|Ω| (the RMS error) of a Q1disc field
+/// (4 values per element), 4 × 4 Gauss points per element.
+inline double q1disc_rms_error(const mesh::Grid& g, const std::vector<double>& f,
+                               const std::function<double(double, double)>& exact) {
+  const auto Q = fe::gauss_square(4);
+  double e2 = 0;
+  for (int e = 0; e < g.n_elements(); ++e) {
+    const auto c = g.element_center(e);
+    const double hy = g.hy(g.element_j(e)), J = 0.25 * g.hx() * hy;
+    for (int q = 0; q < Q.size(); ++q) {
+      const auto N = fe::Q1::values(Q.xi[q], Q.eta[q]);
+      double v = 0;
+      for (int k = 0; k < 4; ++k) v += N[k] * f[4 * e + k];
+      const double d = v - exact(c[0] + 0.5 * Q.xi[q] * g.hx(), c[1] + 0.5 * Q.eta[q] * hy);
+      e2 += Q.w[q] * J * d * d;
+    }
+  }
+  return std::sqrt(e2 / (g.length() * g.height()));
 }
 
 }  // namespace moldfill::test

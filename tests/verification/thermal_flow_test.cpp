@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "../common/dg_util.h"
 #include "fe/Elements.h"
 #include "io/case_file.h"
 #include "io/output_writer.h"
@@ -20,24 +21,6 @@ sim::Simulation run_text(const std::string& yaml) {
   sim::Simulation s(io::parse_case(yaml, "test"));
   s.run({});
   return s;
-}
-
-double rms_error(const mesh::Grid& g, const std::vector<double>& th,
-                 const std::function<double(double, double)>& exact) {
-  const auto Q = fe::gauss_square(4);
-  double e2 = 0;
-  for (int e = 0; e < g.n_elements(); ++e) {
-    const auto c = g.element_center(e);
-    const double hy = g.hy(g.element_j(e)), J = 0.25 * g.hx() * hy;
-    for (int q = 0; q < Q.size(); ++q) {
-      const auto N = fe::Q1::values(Q.xi[q], Q.eta[q]);
-      double v = 0;
-      for (int k = 0; k < 4; ++k) v += N[k] * th[4 * e + k];
-      const double d = v - exact(c[0] + 0.5 * Q.xi[q] * g.hx(), c[1] + 0.5 * Q.eta[q] * hy);
-      e2 += Q.w[q] * J * d * d;
-    }
-  }
-  return std::sqrt(e2 / (g.length() * g.height()));
 }
 
 std::string couette(int ny, double br, double b) {
@@ -58,8 +41,8 @@ TEST(ThermalCouette, ViscousHeatingGivesTheExactParabolaAtSecondOrder) {
   double prev = 0;
   for (const int ny : {8, 16, 32}) {
     const auto s = run_text(couette(ny, br, 0));
-    const double e =
-        rms_error(s.grid(), s.state().theta, [&](double, double y) { return 0.5 * br * y * (1 - y); });
+    const double e = test::q1disc_rms_error(s.grid(), s.state().theta,
+                                            [&](double, double y) { return 0.5 * br * y * (1 - y); });
     const auto& E = s.state().energy;
     // the steady budget: heating Br ∫γ̇²η = Br |Ω| leaves through the two walls
     EXPECT_NEAR(E.heating, br * s.grid().length(), 1e-12 * br);

@@ -20,25 +20,6 @@ using mesh::Side;
 using thermal::WallPoint;
 constexpr double pi = std::numbers::pi;
 
-/// The L2 norm of θ_h − exact over the grid divided by √|Ω| (the RMS error; 4 × 4 Gauss per element).
-double l2_error(const mesh::Grid& g, const std::vector<double>& th,
-                const std::function<double(double, double)>& exact) {
-  const auto Q = fe::gauss_square(4);
-  double e2 = 0;
-  for (int e = 0; e < g.n_elements(); ++e) {
-    const auto c = g.element_center(e);
-    const double hy = g.hy(g.element_j(e)), J = 0.25 * g.hx() * hy;
-    for (int q = 0; q < Q.size(); ++q) {
-      const auto N = fe::Q1::values(Q.xi[q], Q.eta[q]);
-      double v = 0;
-      for (int k = 0; k < 4; ++k) v += N[k] * th[4 * e + k];
-      const double d = v - exact(c[0] + 0.5 * Q.xi[q] * g.hx(), c[1] + 0.5 * Q.eta[q] * hy);
-      e2 += Q.w[q] * J * d * d;
-    }
-  }
-  return std::sqrt(e2 / (g.length() * g.height()));
-}
-
 /// θ(x, y) at a point (upper/right element on edges).
 double value_at(const mesh::Grid& g, const std::vector<double>& th, double x, double y) {
   const auto loc = g.locate(x, y);
@@ -75,7 +56,7 @@ double slab_error(int ny, double dt, double t_end, double pe) {
     op.solve(b);
     th = b;
   }
-  return l2_error(g, th, [&](double, double y) { return slab_exact(y, t_end, pe); });
+  return test::q1disc_rms_error(g, th, [&](double, double y) { return slab_exact(y, t_end, pe); });
 }
 
 TEST(ThermalSlab, SipgDiffusionConvergesAtSecondOrderInH) {
@@ -153,7 +134,8 @@ TEST(ThermalSplitting, TransportThenImplicitDiffusionIsFirstOrderInDt) {
   for (const double dt : {0.04, 0.02, 0.01, 0.005}) runs.push_back(advect_diffuse(nx, dt, t_end, pe));
   std::vector<double> d;
   for (std::size_t r = 0; r + 1 < runs.size(); ++r)
-    d.push_back(l2_error(g, runs[r], [&](double x, double y) { return value_at(g, runs[r + 1], x, y); }));
+    d.push_back(test::q1disc_rms_error(g, runs[r],
+                                       [&](double x, double y) { return value_at(g, runs[r + 1], x, y); }));
   for (std::size_t r = 0; r + 1 < d.size(); ++r) {
     const double rate = std::log2(d[r] / d[r + 1]);
     std::printf("split step: ||θ_dt − θ_dt/2|| %.3e -> %.3e, order %.3f\n", d[r], d[r + 1], rate);
@@ -161,7 +143,7 @@ TEST(ThermalSplitting, TransportThenImplicitDiffusionIsFirstOrderInDt) {
     EXPECT_LT(rate, 1.2);
   }
   // and against the exact solution at the finest Δt (spatial + temporal error)
-  const double e = l2_error(g, runs.back(), [&](double x, double) {
+  const double e = test::q1disc_rms_error(g, runs.back(), [&](double x, double) {
     return 0.5 + 0.25 * std::exp(-4 * pi * pi * t_end / pe) * std::sin(2 * pi * (x - t_end));
   });
   std::printf("split step at dt = 0.005 against the exact solution: L2 error %.3e\n", e);
