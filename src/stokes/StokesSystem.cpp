@@ -88,7 +88,7 @@ void StokesSystem::build_pattern(bool with_nullspace) {
   rhs_.assign(n_dofs_, 0.0);
   pattern_nullspace_ = with_nullspace;
   pattern_built_ = true;
-  analysed_ = false;
+  analysed_.valid = false;
 }
 
 void StokesSystem::assemble_fluid(std::span<const double> eta_q, const BodyForce& f,
@@ -274,17 +274,36 @@ FlowSolution StokesSystem::solve(std::span<const double> eta_q, const FlowProble
   const linalg::SystemView sys = assembled();
   const auto& st = solver_->stats();
   const double ta = st.t_analysis, tf = st.t_factorization, ts = st.t_solve;
-  // The fluid-only pattern is analysed once (with reuse); particle rows change the pattern every
-  // step (see bench/README.md for the fixed-window superset pattern we did not adopt).
-  if (!reuse_ || !analysed_ || with_rings || analysed_with_rings_) {
-    if (backend_ == linalg::Backend::mumps && mumps_ordering_ < 0) {
-      PivotOrder p = nested_dissection(layout(), with_rings ? rings : nullptr);
-      solver_->set_pivot_order(std::move(p.order));
-      solver_->set_domain_split(p.n_first, p.n_second, std::move(p.interface_extras));
+  // The symbolic analysis depends only on the pattern and the pivot order: with reuse it is redone
+  // only when one of them changed since the last analysis. Without particles that is once per run;
+  // with particles whenever a collocation point entered another element, the rank rule dropped or
+  // restored a point, or a lubrication pair came or went (on the benchmarks: every step,
+  // bench/README.md "The symbolic analysis on the new mesh").
+  const bool our_order = backend_ == linalg::Backend::mumps && mumps_ordering_ < 0;
+  PivotOrder p;
+  if (our_order && (!reuse_ || !analysed_.valid || with_rings || analysed_with_rings_))
+    p = nested_dissection(layout(), with_rings ? rings : nullptr);
+  bool analyse = !reuse_ || !analysed_.valid || with_rings != analysed_with_rings_;
+  if (!analyse && with_rings)
+    analyse = n_total_ != analysed_.n_total || xi_ != analysed_.xi || xj_ != analysed_.xj ||
+              (our_order && (p.order != analysed_.order.order || p.n_first != analysed_.order.n_first ||
+                             p.n_second != analysed_.order.n_second ||
+                             p.interface_extras != analysed_.order.interface_extras));
+  if (analyse) {
+    if (our_order) {
+      solver_->set_pivot_order(p.order);
+      solver_->set_domain_split(p.n_first, p.n_second, p.interface_extras);
     }
     solver_->analyze(sys);
-    analysed_ = true;
+    analysed_.valid = true;
     analysed_with_rings_ = with_rings;
+    if (with_rings && reuse_) {  // what the next solve compares with
+      analysed_.n_total = n_total_;
+      analysed_.xi = xi_, analysed_.xj = xj_;
+      analysed_.order = std::move(p);
+    } else {
+      analysed_.xi.clear(), analysed_.xj.clear(), analysed_.order = {};
+    }
   }
   try {
     solver_->factorize(sys);

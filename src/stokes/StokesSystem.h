@@ -73,7 +73,7 @@ class StokesSystem {
   const SolveTimes& times() const { return times_; }
   void reset_times() { times_ = {}; }
   /// Forget the symbolic analysis (and any other state reused across solves).
-  void reset_reuse() { analysed_ = false; }
+  void reset_reuse() { analysed_.valid = false; }
   /// false: the plain pipeline, a symbolic analysis at every solve (solver.reuse: none).
   void set_reuse(bool reuse) { reuse_ = reuse; }
 
@@ -117,7 +117,15 @@ class StokesSystem {
   bool reuse_ = true;
   SolveTimes times_;
   std::vector<double> x_;
-  bool pattern_nullspace_ = false, pattern_built_ = false, analysed_ = false, analysed_with_rings_ = false;
+  bool pattern_nullspace_ = false, pattern_built_ = false, analysed_with_rings_ = false;
+  // The last symbolic analysis: valid (of the current fluid pattern), and with particles the
+  // pattern of their rows and our pivot order then (a solve with the same ones reuses it).
+  struct Analysed {
+    bool valid = false;
+    int n_total = 0;
+    std::vector<int> xi, xj;
+    PivotOrder order;
+  } analysed_;
   // Particle rows of this step: extra entries and their dofs (after the fluid and μ).
   std::vector<int> xi_, xj_;
   std::vector<double> xv_;
