@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -30,7 +31,7 @@ const Tables& tables() {
 struct EnergyOperator::Factor {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
 
-  bool analyzed = false;
+  int analyses = 0, factorizations = 0;
 };
 
 EnergyOperator::~EnergyOperator() = default;
@@ -100,11 +101,34 @@ void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, d
   boundary_.clear();
   const int n_el = grid_.n_elements();
   // elements: M_c / Δt + (1/Pe) ∫ k* ∇N_k·∇N_l
+  // the blocks of elements and edges where c* = k* = 1 at every quadrature point (the melt away from
+  // the front and the disks) are the same for every such element of a row: computed once by the same
+  // code (the same values bit for bit) and copied after (reset when Pe changes)
+  if (ip != cache_ip_) {
+    cache_ip_ = ip;
+    melt_element_.assign(grid_.ny(), std::nullopt);
+    melt_vertical_.assign(grid_.ny(), std::nullopt);
+    melt_horizontal_.assign(grid_.ny(), std::nullopt);
+  }
+  const int n_q = T.vol.size();
   for (int e = 0; e < n_el; ++e) {
-    const double hy = grid_.hy(grid_.element_j(e)), J = 0.25 * hx * hy;
+    const int row = grid_.element_j(e);
+    const double hy = grid_.hy(row), J = 0.25 * hx * hy;
+    std::array<std::array<double, 2>, 9> cks;
+    bool melt = true;
+    for (int q = 0; q < n_q; ++q) {
+      cks[q] = mat.capacity_conductivity(e, T.vol.xi[q], T.vol.eta[q]);
+      melt = melt && cks[q][0] == 1 && cks[q][1] == 1;
+    }
+    if (melt && melt_element_[row]) {
+      const auto& c = *melt_element_[row];
+      Mc_[e] = c[0];
+      for (int kl = 0; kl < 16; ++kl) val[diag_offset_[e][kl]] += idt * c[0][kl] + ip * c[1][kl];
+      continue;
+    }
     std::array<double, 16> M{}, K{};
-    for (int q = 0; q < T.vol.size(); ++q) {
-      const auto ck = mat.capacity_conductivity(e, T.vol.xi[q], T.vol.eta[q]);
+    for (int q = 0; q < n_q; ++q) {
+      const auto& ck = cks[q];
       const auto N = fe::Q1::values(T.vol.xi[q], T.vol.eta[q]);
       std::array<double, 4> gx{}, gy{};
       fe::Q1::gradients(T.vol.xi[q], T.vol.eta[q], gx, gy);
@@ -117,6 +141,7 @@ void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, d
     }
     Mc_[e] = M;
     for (int kl = 0; kl < 16; ++kl) val[diag_offset_[e][kl]] += idt * M[kl] + ip * K[kl];
+    if (melt) melt_element_[row] = std::array<std::array<double, 16>, 2>{M, K};
   }
   // edges
   for (const auto& E : edges_) {
@@ -141,11 +166,19 @@ void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, d
     if (interior) {
       const double hn =
           E.vertical ? hx : std::min(grid_.hy(grid_.element_j(E.m)), grid_.hy(grid_.element_j(E.p)));
-      std::array<double, 16> Amm{}, Amp{}, Apm{}, App{};
+      std::array<std::array<double, 4>, 3> Nm{}, Np{}, dm{}, dp{};
+      std::array<double, 3> km{}, kp{};
+      bool melt = true;
       for (int q = 0; q < 3; ++q) {
-        std::array<double, 4> Nm{}, Np{}, dm{}, dp{};
-        const double km = trace(E.m, true, T.s[q], Nm, dm), kp = trace(E.p, false, T.s[q], Np, dp);
-        const double wq = 0.5 * len * T.w[q] * ip, sigma = penalty * std::max(km, kp) / hn;
+        km[q] = trace(E.m, true, T.s[q], Nm[q], dm[q]), kp[q] = trace(E.p, false, T.s[q], Np[q], dp[q]);
+        melt = melt && km[q] == 1 && kp[q] == 1;
+      }
+      auto& cached = (E.vertical ? melt_vertical_ : melt_horizontal_)[grid_.element_j(E.p)];
+      std::array<std::array<double, 16>, 4> blocks{};
+      auto& [Amm, Amp, Apm, App] = blocks;
+      if (melt && cached) blocks = *cached;
+      for (int q = 0; q < 3 && !(melt && cached); ++q) {
+        const double wq = 0.5 * len * T.w[q] * ip, sigma = penalty * std::max(km[q], kp[q]) / hn;
         // A[i][j] += wq (−½ k_b dn_bj ε_a N_ai − ½ k_a dn_ai ε_b N_bj + σ ε_a ε_b N_ai N_bj)
         auto add = [&](std::array<double, 16>& B, const std::array<double, 4>& Na,
                        const std::array<double, 4>& da, double ka, double ea, const std::array<double, 4>& Nb,
@@ -155,11 +188,12 @@ void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, d
               B[4 * i + j] += wq * (-0.5 * kb * db[j] * ea * Na[i] - 0.5 * ka * da[i] * eb * Nb[j] +
                                     sigma * ea * eb * Na[i] * Nb[j]);
         };
-        add(Amm, Nm, dm, km, 1, Nm, dm, km, 1);
-        add(Amp, Nm, dm, km, 1, Np, dp, kp, -1);
-        add(Apm, Np, dp, kp, -1, Nm, dm, km, 1);
-        add(App, Np, dp, kp, -1, Np, dp, kp, -1);
+        add(Amm, Nm[q], dm[q], km[q], 1, Nm[q], dm[q], km[q], 1);
+        add(Amp, Nm[q], dm[q], km[q], 1, Np[q], dp[q], kp[q], -1);
+        add(Apm, Np[q], dp[q], kp[q], -1, Nm[q], dm[q], km[q], 1);
+        add(App, Np[q], dp[q], kp[q], -1, Np[q], dp[q], kp[q], -1);
       }
+      if (melt && !cached) cached = blocks;
       for (int kl = 0; kl < 16; ++kl) {
         val[diag_offset_[E.m][kl]] += Amm[kl];
         val[diag_offset_[E.p][kl]] += App[kl];
@@ -209,7 +243,7 @@ void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, d
 }
 
 void EnergyOperator::factorize() {
-  if (!factor_->analyzed) {
+  if (factor_->analyses == 0) {
     // METIS nested dissection (measured on the paper's mesh: 0.30 s a factorization against AMD's
     // 0.41-0.50 s, docs/decisions.md)
     auto& cm = factor_->llt.cholmod();
@@ -217,13 +251,17 @@ void EnergyOperator::factorize() {
     cm.method[0].ordering = CHOLMOD_METIS;
     cm.postorder = 1;
     factor_->llt.analyzePattern(A_);
-    factor_->analyzed = true;
+    ++factor_->analyses;
   }
   factor_->llt.factorize(A_);
+  ++factor_->factorizations;
   if (factor_->llt.info() != Eigen::Success)
     throw std::runtime_error(
         "energy: the factorization of the diffusion system failed (not positive definite)");
 }
+
+int EnergyOperator::analyses() const { return factor_->analyses; }
+int EnergyOperator::factorizations() const { return factor_->factorizations; }
 
 void EnergyOperator::solve(std::span<double> b) const {
   Eigen::Map<Eigen::VectorXd> x(b.data(), static_cast<Eigen::Index>(b.size()));

@@ -19,6 +19,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -49,8 +50,14 @@ class EnergyOperator {
   /// what boundary_inflow() needs.
   void assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt,
                 bool factorize = true);
-  /// Factorizes the assembled matrix (what assemble does with factorize = true).
+  /// Factorizes the assembled matrix (what assemble does with factorize = true). The pattern is the
+  /// grid's (element blocks and face neighbours), fixed at construction: CHOLMOD's symbolic analysis
+  /// (METIS ordering, supernodes) is done at the first call only, later calls refactorize the values.
   void factorize();
+  /// How many symbolic analyses and numeric factorizations this operator has done (1 and the number of
+  /// factorize() calls, by the above).
+  int analyses() const;
+  int factorizations() const;
   /// The system's matrix (after assemble).
   const Eigen::SparseMatrix<double>& matrix() const { return A_; }
   /// g/Pe of the last assemble.
@@ -93,6 +100,11 @@ class EnergyOperator {
   std::vector<double> g_;
   double peclet_ = 1;
   Eigen::SparseMatrix<double> A_;
+  // the melt's blocks per row (c* = k* = 1 at every point; see assemble), for 1/Pe = cache_ip_:
+  // element [M, K] per row j, interior edges' [mm, mp, pm, pp] per row j of p
+  double cache_ip_ = 0;
+  std::vector<std::optional<std::array<std::array<double, 16>, 2>>> melt_element_;
+  std::vector<std::optional<std::array<std::array<double, 16>, 4>>> melt_vertical_, melt_horizontal_;
   struct Factor;  // the sparse Cholesky factorization (EnergyOperator.cpp)
   std::unique_ptr<Factor> factor_;
 };

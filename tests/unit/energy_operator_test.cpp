@@ -1,0 +1,76 @@
+// The energy equation's implicit system (src/thermal/EnergyOperator): its pattern is fixed by the grid,
+// so CHOLMOD's symbolic analysis is done once and every later step refactorizes the values alone.
+// Over steps whose materials and wall conditions change (a moving front, moving disks of other
+// c*, k*, walls wetted as the front passes), the reused analysis gives the θ of a fresh operator
+// (analysed anew every step) bit for bit: the same ordering, the same arithmetic.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "particles/ParticleSet.h"
+#include "thermal/EnergyOperator.h"
+
+namespace moldfill {
+namespace {
+
+using mesh::Side;
+using thermal::WallPoint;
+
+TEST(EnergyOperatorReuse, OneAnalysisOverManyStepsGivesTheThetaOfAFreshAnalysis) {
+  const mesh::Grid g(40, 8, 4.0, 1.0);
+  thermal::ThermalSpec spec;
+  spec.peclet = 50;
+  spec.particle_capacity = 0.5, spec.particle_conductivity = 3;
+  const double dt = 0.01;
+  thermal::EnergyOperator reused(g);
+  std::vector<double> th(reused.n_dofs()), th_fresh(reused.n_dofs());
+  for (int e = 0; e < g.n_elements(); ++e)
+    for (int k = 0; k < 4; ++k) th[4 * e + k] = g.element_center(e)[0] < 2 ? 1.0 : 0.2;
+  th_fresh = th;
+  const int steps = 6;
+  for (int s = 0; s < steps; ++s) {
+    // the front at x_f (φ nodal: 1 behind it), two disks moving across elements
+    const double xf = 2 + 0.17 * s;
+    std::vector<double> phi(4 * g.n_elements());
+    for (int e = 0; e < g.n_elements(); ++e) {
+      const auto c = g.element_center(e);
+      const double xs[4] = {c[0] - 0.5 * g.hx(), c[0] + 0.5 * g.hx(), c[0] + 0.5 * g.hx(),
+                            c[0] - 0.5 * g.hx()};
+      for (int k = 0; k < 4; ++k) phi[4 * e + k] = xs[k] < xf ? 1.0 : 0.0;
+    }
+    particles::ParticleSet P;
+    P.add(0, 1, 1.2 + 0.05 * s, 0.5, 0.15, 8);
+    P.add(1, 1, 1.7 + 0.04 * s, 0.3 + 0.03 * s, 0.12, 8);
+    const thermal::Materials mat(g, spec, phi, &P);
+    const thermal::WallCondition wall = [xf](Side side, double x) -> WallPoint {
+      if (side == Side::left) return {WallPoint::dirichlet, 1.0};
+      if (side == Side::right || x > xf) return {};
+      return {WallPoint::dirichlet, 0.0};
+    };
+    auto step = [&](thermal::EnergyOperator& op, std::vector<double>& theta) {
+      op.assemble(mat, wall, spec.peclet, dt);
+      std::vector<double> b(theta.size());
+      op.mass_times(theta, b);
+      for (std::size_t k = 0; k < b.size(); ++k) b[k] = b[k] / dt + op.dirichlet_rhs()[k];
+      op.solve(b);
+      theta = b;
+    };
+    step(reused, th);
+    thermal::EnergyOperator fresh(g);
+    step(fresh, th_fresh);
+    EXPECT_EQ(fresh.analyses(), 1);
+    double diff = 0, size = 0;
+    for (std::size_t k = 0; k < th.size(); ++k)
+      diff = std::max(diff, std::abs(th[k] - th_fresh[k])), size = std::max(size, std::abs(th[k]));
+    EXPECT_EQ(diff, 0.0) << "step " << s << ": max |θ_reused − θ_fresh| = " << diff << " (max |θ| " << size
+                         << ")";
+  }
+  EXPECT_EQ(reused.analyses(), 1);
+  EXPECT_EQ(reused.factorizations(), steps);
+}
+
+}  // namespace
+}  // namespace moldfill
