@@ -10,8 +10,9 @@ endif()
 
 option(MOLDFILL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOLDFILL_FUZZ "Build the libFuzzer target of the case parser (clang only)" OFF)
+option(MOLDFILL_BENCH "Build the benchmark programs of bench/ (make bench)" ON)
 if(MOLDFILL_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -97,9 +98,16 @@ target_link_libraries(moldfill_tests PRIVATE moldfill_lib GTest::gtest_main PkgC
 target_compile_definitions(moldfill_tests PRIVATE MOLDFILL_BINARY="$<TARGET_FILE:moldfill>"
                            MOLDFILL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(moldfill_tests moldfill)
+# The test programs' own code is drivers and checks: -O1 compiles it in ~2/3 of the time of -O3,
+# and the library they exercise keeps the build type's flags (IEEE arithmetic is the same at
+# every level: no -ffast-math, no FMA contraction on x86-64).
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(moldfill_tests PRIVATE -O1)
+endif()
 gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
-# Benchmarks (make bench), never part of ctest.
+# Benchmarks (make bench), never part of ctest; CI compiles them in the Release tree only.
+if(MOLDFILL_BENCH)
 add_executable(solver_orderings bench/solver_orderings.cpp)
 target_link_libraries(solver_orderings PRIVATE moldfill_lib)
 add_executable(ring_radius bench/ring_radius.cpp)
@@ -113,8 +121,15 @@ add_executable(near_wall bench/near_wall.cpp)
 target_link_libraries(near_wall PRIVATE moldfill_lib)
 target_compile_definitions(near_wall PRIVATE
   NEAR_WALL_REFERENCES="${CMAKE_CURRENT_SOURCE_DIR}/tests/reference/bodyfitted/references.json")
+endif()
 
+# The fuzzer's coverage instrumentation only on what it exercises (the case parser, src/io/case_*)
+# and on itself: the same tree runs the whole test suite under the sanitizers, and coverage
+# callbacks on every comparison of the numerical code made those tests slower for nothing.
 if(MOLDFILL_FUZZ)
+  file(GLOB CASE_PARSER_SOURCES ${CMAKE_SOURCE_DIR}/src/io/case_*.cpp)
+  set_source_files_properties(${CASE_PARSER_SOURCES} fuzz/case_fuzzer.cpp
+                              PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
   add_executable(case_fuzzer fuzz/case_fuzzer.cpp)
   target_link_libraries(case_fuzzer PRIVATE moldfill_lib)
   target_link_options(case_fuzzer PRIVATE -fsanitize=fuzzer)

@@ -32,14 +32,23 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # clang, so that the same tree also builds the fuzzer (make fuzz): CI compiles the sanitized
-# library once, not twice
+# library once, not twice. -gline-tables-only: the sanitizers' reports keep file and line, and the
+# compile takes ~20 % less than with full debug information. The benchmarks are compiled in the
+# Release tree only.
 $(ASAN_BUILD)/build.ninja: | deps
 	CC=clang CXX=clang++ cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DMOLDFILL_SANITIZE=ON -DMOLDFILL_FUZZ=ON $(LAUNCHER)
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
+	  -DMOLDFILL_SANITIZE=ON -DMOLDFILL_FUZZ=ON -DMOLDFILL_BENCH=OFF $(LAUNCHER)
+
+# Under the sanitizers every test runs except the accuracy studies named here: each repeats, over a
+# refinement, position or step-size series, operators that cheaper tests of the same pass already
+# run under the sanitizers (docs/decisions.md "CI under 30 minutes"). They all run in `make test`;
+# `make test-asan ASAN_SKIP=` runs them under the sanitizers too.
+ASAN_SKIP ?= ^NearWall\.|^RingRadius\.(TorqueOfATurnedDisk|DragOfATowedDisk)|^ConcentrationConvergence\.(LimitedSpatial|GradedRows)|^Concentration\.CflFactorIsBelow|^ConcentrationGraded\.StepBoundsUseTheRowHeights$$|^ThermalIdentity\.CapacityChangeTermConverges
 
 test-asan: deps $(ASAN_BUILD)/build.ninja
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) $(if $(ASAN_SKIP),-E '$(ASAN_SKIP)')
 
 FUZZ_BUILD := $(ASAN_BUILD)
 FUZZ_SECONDS ?= 60

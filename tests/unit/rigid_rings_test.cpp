@@ -18,8 +18,6 @@ using test::add_ring;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
 int n_active(const stokes::RigidRings& rr) {
   int n = 0;
   for (const auto& p : rr.points) n += p.active;
