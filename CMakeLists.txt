@@ -106,21 +106,24 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
-# Benchmarks (make bench), never part of ctest; CI compiles them in the Release tree only.
+# Benchmarks, never part of ctest and not of the default build: `make bench` builds them
+# (target bench_programs); CI does not compile them.
 if(MOLDFILL_BENCH)
-add_executable(solver_orderings bench/solver_orderings.cpp)
+add_executable(solver_orderings EXCLUDE_FROM_ALL bench/solver_orderings.cpp)
 target_link_libraries(solver_orderings PRIVATE moldfill_lib)
-add_executable(ring_radius bench/ring_radius.cpp)
+add_executable(ring_radius EXCLUDE_FROM_ALL bench/ring_radius.cpp)
 target_link_libraries(ring_radius PRIVATE moldfill_lib)
-add_executable(graded_rows bench/graded_rows.cpp)
+add_executable(graded_rows EXCLUDE_FROM_ALL bench/graded_rows.cpp)
 target_link_libraries(graded_rows PRIVATE moldfill_lib)
-add_executable(thermal_factor bench/thermal_factor.cpp)
+add_executable(thermal_factor EXCLUDE_FROM_ALL bench/thermal_factor.cpp)
 target_link_libraries(thermal_factor PRIVATE moldfill_lib ${CHOLMOD})
 target_include_directories(thermal_factor SYSTEM PRIVATE ${SUITESPARSE_INCLUDE})
-add_executable(near_wall bench/near_wall.cpp)
+add_executable(near_wall EXCLUDE_FROM_ALL bench/near_wall.cpp)
 target_link_libraries(near_wall PRIVATE moldfill_lib)
 target_compile_definitions(near_wall PRIVATE
   NEAR_WALL_REFERENCES="${CMAKE_CURRENT_SOURCE_DIR}/tests/reference/bodyfitted/references.json")
+add_custom_target(bench_programs)
+add_dependencies(bench_programs solver_orderings ring_radius graded_rows thermal_factor near_wall)
 endif()
 
 # The fuzzer's coverage instrumentation only on what it exercises (the case parser, src/io/case_*)

@@ -33,8 +33,7 @@ test: build
 
 # clang, so that the same tree also builds the fuzzer (make fuzz): CI compiles the sanitized
 # library once, not twice. -gline-tables-only: the sanitizers' reports keep file and line, and the
-# compile takes ~20 % less than with full debug information. The benchmarks are compiled in the
-# Release tree only.
+# compile takes ~20 % less than with full debug information. No benchmark programs here.
 $(ASAN_BUILD)/build.ninja: | deps
 	CC=clang CXX=clang++ cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
@@ -71,6 +70,7 @@ format-check: deps
 	@clang-format --dry-run --Werror $(FORMAT_FILES) && echo "clang-format: $(words $(FORMAT_FILES)) files clean"
 
 bench: build
+	cmake --build $(BUILD) -j $(JOBS) --target bench_programs
 	bash bench/run.sh $(BUILD)
 
 clean:
