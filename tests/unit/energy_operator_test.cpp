@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "mesh/Grid.h"
 #include "particles/ParticleSet.h"
 #include "thermal/EnergyOperator.h"
 
@@ -70,6 +71,39 @@ TEST(EnergyOperatorReuse, OneAnalysisOverManyStepsGivesTheThetaOfAFreshAnalysis)
   }
   EXPECT_EQ(reused.analyses(), 1);
   EXPECT_EQ(reused.factorizations(), steps);
+}
+
+// The melt's element and edge blocks are computed once per row and copied (EnergyOperator::assemble):
+// on graded rows every row has its own blocks. θ = y/H between a wall at θ = 0 and one at θ = 1, melt
+// everywhere (every block but the first of each row a copy), is a steady solution that the Q1disc
+// SIPG system holds exactly: one backward-Euler step from it must return it to round-off. A block of
+// the wrong row (another height) breaks the balance in that row.
+TEST(EnergyOperatorGraded, SteadyLinearConductionAcrossGradedRowsIsKeptToRoundOff) {
+  const mesh::Grid g(12, 14, 2.0, 1.0, /*periodic_x=*/true, /*wall_cell=*/0.01);
+  ASSERT_TRUE(g.graded());
+  ASSERT_GT(g.hy_max() / g.hy_min(), 5);
+  thermal::ThermalSpec spec;
+  spec.peclet = 20;
+  const std::vector<double> phi(4 * g.n_elements(), 1.0);
+  const thermal::Materials mat(g, spec, phi, nullptr);
+  const thermal::WallCondition wall = [](Side side, double) -> WallPoint {
+    return {WallPoint::dirichlet, side == Side::top ? 1.0 : 0.0};
+  };
+  thermal::EnergyOperator op(g);
+  const double dt = 0.01;
+  op.assemble(mat, wall, spec.peclet, dt);
+  std::vector<double> theta(op.n_dofs()), b(op.n_dofs());
+  for (int e = 0; e < g.n_elements(); ++e) {
+    const double yc = g.element_center(e)[1], h = g.hy(g.element_j(e));
+    const double ys[4] = {yc - 0.5 * h, yc - 0.5 * h, yc + 0.5 * h, yc + 0.5 * h};  // corners 0..3
+    for (int k = 0; k < 4; ++k) theta[4 * e + k] = ys[k] / g.height();
+  }
+  op.mass_times(theta, b);
+  for (std::size_t k = 0; k < b.size(); ++k) b[k] = b[k] / dt + op.dirichlet_rhs()[k];
+  op.solve(b);
+  double worst = 0;
+  for (std::size_t k = 0; k < b.size(); ++k) worst = std::max(worst, std::abs(b[k] - theta[k]));
+  EXPECT_LT(worst, 1e-12) << "max |θ¹ − θ⁰| after one step from the steady linear profile";
 }
 
 }  // namespace
