@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/sim_util.h"
 #include "io/case_file.h"
 #include "linalg/DirectSolver.h"
 #include "sim/Simulation.h"
@@ -22,21 +23,6 @@
 using namespace moldfill;
 
 namespace {
-
-class Recorder final : public sim::Observer {
- public:
-  explicit Recorder(const sim::Simulation& s) : sim_(s) {}
-  void on_step(const sim::StepStats&) override {
-    const auto& P = sim_.state().particles;
-    std::vector<double> v;
-    for (int i = 0; i < P.size(); ++i) v.insert(v.end(), {P.u[i], P.v[i], P.omega[i]});
-    velocities.push_back(std::move(v));
-  }
-  std::vector<std::vector<double>> velocities;
-
- private:
-  const sim::Simulation& sim_;
-};
 
 struct RunResult {
   std::vector<std::vector<double>> velocities;  // (U, V, ω) of every particle after every step
@@ -62,10 +48,10 @@ RunResult run(const std::string& reuse, int processes) {
   const sim::Case c = io::parse_case(io::builtin_case_text("bench-450"), "bench-450", set);
   const linalg::ScopedParallelism parallelism({processes, 1000});  // this mesh has ≈ 22 000 unknowns
   sim::Simulation s(c);
-  Recorder rec(s);
+  test::VelocityRecorder rec(s);
   s.run({&rec});
   RunResult r;
-  r.velocities = std::move(rec.velocities);
+  r.velocities = std::move(rec.steps);
   const auto& P = s.state().particles;
   for (int i = 0; i < P.size(); ++i) r.positions.insert(r.positions.end(), {P.x[i], P.y[i]});
   r.analyses = s.totals().analyses;
@@ -74,15 +60,6 @@ RunResult run(const std::string& reuse, int processes) {
     EXPECT_GT(linalg::solver_workers_peak_memory_bytes(), 0) << "the two-subdomain solver did not split";
   }
   return r;
-}
-
-double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double scale = 0, err = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    scale = std::max(scale, std::abs(b[k]));
-    err = std::max(err, std::abs(a[k] - b[k]));
-  }
-  return scale > 0 ? err / scale : err;
 }
 
 }  // namespace
@@ -105,11 +82,11 @@ TEST(AnalysisReuse, ReusedAnalysisSolvesEqualFreshAnalysesWhileThePatternChanges
     double worst = 0;
     for (std::size_t n = 0; n < opt.velocities.size(); ++n) {
       ASSERT_EQ(opt.velocities[n].size(), 9u);
-      const double d = max_relative_difference(opt.velocities[n], plain.velocities[n]);
+      const double d = test::max_relative_difference(opt.velocities[n], plain.velocities[n]);
       worst = std::max(worst, d);
       EXPECT_LE(d, 1e-12) << "step " << n << ", " << processes << " process(es)";
     }
-    const double dx = max_relative_difference(opt.positions, plain.positions);
+    const double dx = test::max_relative_difference(opt.positions, plain.positions);
     EXPECT_LE(dx, 1e-14) << processes << " process(es)";
     std::printf(
         "%d process(es): %d analyses for %d factorizations (plain: %d); velocities differ by %.3g, "

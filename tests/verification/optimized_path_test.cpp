@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/sim_util.h"
 #include "io/case_file.h"
 #include "linalg/DirectSolver.h"
 #include "sim/Simulation.h"
@@ -18,22 +19,6 @@
 using namespace moldfill;
 
 namespace {
-
-/// Records (U, V, ω) of every particle after every step.
-class Recorder final : public sim::Observer {
- public:
-  explicit Recorder(const sim::Simulation& s) : sim_(s) {}
-  void on_step(const sim::StepStats&) override {
-    const auto& P = sim_.state().particles;
-    std::vector<double> v;
-    for (int i = 0; i < P.size(); ++i) v.insert(v.end(), {P.u[i], P.v[i], P.omega[i]});
-    steps.push_back(std::move(v));
-  }
-  std::vector<std::vector<double>> steps;
-
- private:
-  const sim::Simulation& sim_;
-};
 
 std::vector<std::vector<double>> run(const std::string& fluid, const std::string& reuse, long* factorizations,
                                      int processes = 1) {
@@ -58,7 +43,7 @@ std::vector<std::vector<double>> run(const std::string& fluid, const std::string
   const sim::Case c = io::parse_case(io::builtin_case_text("bench-450"), "bench-450", set);
   const linalg::ScopedParallelism parallelism({processes, 1000});  // this mesh has ≈ 22 000 unknowns
   sim::Simulation s(c);
-  Recorder rec(s);
+  test::VelocityRecorder rec(s);
   s.run({&rec});
   if (factorizations) *factorizations = s.totals().factorizations;
   if (processes == 2) {
@@ -80,12 +65,8 @@ void compare(const std::string& fluid, double tol) {
     for (std::size_t n = 0; n < opt.size(); ++n) {
       ASSERT_EQ(opt[n].size(), plain[n].size());
       ASSERT_GE(opt[n].size(), 3u * 30);
-      double scale = 0, err = 0;
-      for (std::size_t k = 0; k < opt[n].size(); ++k) {
-        scale = std::max(scale, std::abs(plain[n][k]));
-        err = std::max(err, std::abs(opt[n][k] - plain[n][k]));
-      }
-      EXPECT_LE(err, tol * scale) << fluid << ", step " << n << ", " << processes << " process(es)";
+      EXPECT_LE(test::max_relative_difference(opt[n], plain[n]), tol)
+          << fluid << ", step " << n << ", " << processes << " process(es)";
     }
     if (fluid == "carreau") {
       EXPECT_LT(f_opt, f_plain) << "the optimized path should factorize less often (" << processes
