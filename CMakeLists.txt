@@ -10,7 +10,6 @@ endif()
 
 option(MOLDFILL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOLDFILL_FUZZ "Build the libFuzzer target of the case parser (clang only)" OFF)
-option(MOLDFILL_BENCH "Build the benchmark programs of bench/ (make bench)" ON)
 if(MOLDFILL_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -108,7 +107,6 @@ gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # Benchmarks, never part of ctest and not of the default build: `make bench` builds them
 # (target bench_programs); CI does not compile them.
-if(MOLDFILL_BENCH)
 add_executable(solver_orderings EXCLUDE_FROM_ALL bench/solver_orderings.cpp)
 target_link_libraries(solver_orderings PRIVATE moldfill_lib)
 add_executable(ring_radius EXCLUDE_FROM_ALL bench/ring_radius.cpp)
@@ -124,7 +122,6 @@ target_compile_definitions(near_wall PRIVATE
   NEAR_WALL_REFERENCES="${CMAKE_CURRENT_SOURCE_DIR}/tests/reference/bodyfitted/references.json")
 add_custom_target(bench_programs)
 add_dependencies(bench_programs solver_orderings ring_radius graded_rows thermal_factor near_wall)
-endif()
 
 # The fuzzer's coverage instrumentation only on what it exercises (the case parser, src/io/case_*)
 # and on itself: the same tree runs the whole test suite under the sanitizers, and coverage

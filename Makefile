@@ -33,11 +33,11 @@ test: build
 
 # clang, so that the same tree also builds the fuzzer (make fuzz): CI compiles the sanitized
 # library once, not twice. -gline-tables-only: the sanitizers' reports keep file and line, and the
-# compile takes ~20 % less than with full debug information. No benchmark programs here.
+# compile takes ~20 % less than with full debug information.
 $(ASAN_BUILD)/build.ninja: | deps
 	CC=clang CXX=clang++ cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
-	  -DMOLDFILL_SANITIZE=ON -DMOLDFILL_FUZZ=ON -DMOLDFILL_BENCH=OFF $(LAUNCHER)
+	  -DMOLDFILL_SANITIZE=ON -DMOLDFILL_FUZZ=ON $(LAUNCHER)
 
 # Under the sanitizers every test runs except the accuracy studies named here: each repeats, over a
 # refinement, position or step-size series, operators that cheaper tests of the same pass already

@@ -82,26 +82,25 @@ int main(int argc, char** argv) {
     if (side == mesh::Side::right || s > front) return {};
     return {thermal::WallPoint::dirichlet, s < 1 ? 1.0 : 0.0};
   };
+  // median time of `rounds` assemblies (no factorization)
+  auto assembly_time = [&](thermal::EnergyOperator& o, const thermal::Materials& m) {
+    std::vector<double> t;
+    for (int r = 0; r < rounds; ++r) {
+      const double t0 = now();
+      o.assemble(m, wall, spec.peclet, 0.0025, false);
+      t.push_back(now() - t0);
+    }
+    return median(t);
+  };
   thermal::EnergyOperator op(grid);
-  std::vector<double> ta;
-  for (int r = 0; r < rounds; ++r) {
-    const double t0 = now();
-    op.assemble(mat, wall, spec.peclet, 0.0025, false);
-    ta.push_back(now() - t0);
-  }
+  const double ta = assembly_time(op, mat);
   {  // the same with no melt (φ = 0: every block computed at its quadrature points)
     const std::vector<double> air(phi.size(), 0.0);
     const thermal::Materials mat_air(grid, spec, air, nullptr);
     thermal::EnergyOperator op_air(grid);
-    std::vector<double> tb;
-    for (int r = 0; r < rounds; ++r) {
-      const double t0 = now();
-      op_air.assemble(mat_air, wall, spec.peclet, 0.0025, false);
-      tb.push_back(now() - t0);
-    }
     std::printf(
-        "assembly: median %.4f s (melt to x = %g: its blocks copied), %.4f s (no melt: all computed)\n",
-        median(ta), front, median(tb));
+        "assembly: median %.4f s (melt to x = %g: its blocks copied), %.4f s (no melt: all computed)\n", ta,
+        front, assembly_time(op_air, mat_air));
   }
   Lower A(op.matrix());
   const int n = static_cast<int>(A.s.nrow);
