@@ -1,7 +1,8 @@
 # moldfill — the two set-up commands are `make run` and `make test` (see README.md).
 DEB_PACKAGES := cmake ninja-build g++ pkg-config git libmumps-seq-dev libopenblas-dev libeigen3-dev \
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libcairo2-dev libhdf5-dev \
-  libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev clang-format
+  libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev clang-format \
+  snakemake libboost-math-dev
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= 2

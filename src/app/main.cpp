@@ -6,6 +6,7 @@
 //   moldfill cases
 //   moldfill analyze OUTDIR [--compare OTHER_OUTDIR]
 //   moldfill figures OUTDIR [--compare OTHER_OUTDIR]
+//   moldfill ensemble CASE --seeds N [--first-seed S] -o DIR [--set key.path=value ...]
 //
 // The command line is fixed (README, docs/method.md §5). Errors are caught once: "error: <message>", exit 1.
 #include <CLI/CLI.hpp>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "app/analyze.h"
+#include "app/ensemble.h"
 #include "app/run.h"
 #include "figures/run_figures.h"
 #include "io/case_file.h"
@@ -59,6 +61,19 @@ int run_main(int argc, char** argv) {
 
   // cases
   auto* cases = app.add_subcommand("cases", "list the built-in cases");
+
+  // ensemble
+  auto* ensemble =
+      app.add_subcommand("ensemble", "one case per seed and a Snakemake workflow that runs them");
+  moldfill::app::EnsembleOptions eopt;
+  ensemble->add_option("CASE", eopt.case_arg, "YAML case file or built-in case name")->required();
+  ensemble->add_option("--seeds", eopt.seeds, "number of seeds N (>= 1)")->required();
+  ensemble->add_option("--first-seed", eopt.first_seed, "the first seed S (>= 1; S + N - 1 the last)")
+      ->capture_default_str();
+  ensemble->add_option("-o", eopt.dir, "the ensemble's directory")->required();
+  ensemble->add_option("--set", eopt.sets, "override a case key: --set key.path=value (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
 
   // analyze, figures
   std::string outdir, compare;
@@ -128,6 +143,7 @@ int run_main(int argc, char** argv) {
       std::cout << b.name << std::string(width + 2 - b.name.size(), ' ') << b.description << "\n";
     return 0;
   }
+  if (*ensemble) return moldfill::app::ensemble_command(eopt);
   // analyze and figures read a run that is not running (the lock), and what they write into a
   // directory is listed in its manifest
   const moldfill::io::OutputDirLock reading(outdir, /*shared=*/true);
