@@ -7,6 +7,7 @@
 //   moldfill analyze OUTDIR [--compare OTHER_OUTDIR]
 //   moldfill figures OUTDIR [--compare OTHER_OUTDIR]
 //   moldfill ensemble CASE --seeds N [--first-seed S] -o DIR [--set key.path=value ...]
+//   moldfill analyze --ensemble DIR [--compare OTHER_DIR]
 //
 // The command line is fixed (README, docs/method.md §5). Errors are caught once: "error: <message>", exit 1.
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@
 
 #include "app/analyze.h"
 #include "app/ensemble.h"
+#include "app/ensemble_analyze.h"
 #include "app/run.h"
 #include "figures/run_figures.h"
 #include "io/case_file.h"
@@ -76,13 +78,17 @@ int run_main(int argc, char** argv) {
       ->type_name("KEY=VALUE");
 
   // analyze, figures
-  std::string outdir, compare;
+  std::string outdir, compare, ensemble_dir;
   auto* analyze = app.add_subcommand("analyze", "the paper's findings in numbers for a finished run");
   auto* figures = app.add_subcommand("figures", "(re)draw the figures of a finished run");
   for (auto* sub : {analyze, figures}) {
-    sub->add_option("OUTDIR", outdir, "output directory of a finished run")->required();
+    auto* o = sub->add_option("OUTDIR", outdir, "output directory of a finished run");
+    if (sub == figures) o->required();
     sub->add_option("--compare", compare, "a second run's output directory to overlay");
   }
+  analyze->add_option("--ensemble", ensemble_dir,
+                      "an ensemble's directory (moldfill ensemble): every finding over its seeds; with "
+                      "--compare, paired with the other ensemble's seeds");
   moldfill::analysis::Options aopt;
   double at = 0;
   auto* at_opt = analyze->add_option("--at", at, "analysis time (an output time; default: the last one)");
@@ -144,6 +150,14 @@ int run_main(int argc, char** argv) {
     return 0;
   }
   if (*ensemble) return moldfill::app::ensemble_command(eopt);
+  if (*analyze && (ensemble_dir.empty() == outdir.empty()))
+    throw std::invalid_argument(outdir.empty() ? "analyze: give a run's OUTDIR or --ensemble DIR"
+                                               : "analyze: give either OUTDIR or --ensemble DIR, not both");
+  if (*analyze && !ensemble_dir.empty()) {
+    if (*at_opt) aopt.at = at;
+    return moldfill::app::ensemble_analyze_command(
+        ensemble_dir, compare.empty() ? std::nullopt : std::optional<std::string>(compare), aopt);
+  }
   // analyze and figures read a run that is not running (the lock), and what they write into a
   // directory is listed in its manifest
   const moldfill::io::OutputDirLock reading(outdir, /*shared=*/true);

@@ -1,0 +1,42 @@
+// Statistics over the seeds of an ensemble (docs/method.md "Ensembles"): the sample mean, standard
+// deviation and Student-t confidence interval of a finding, the paired t-test of two ensembles and
+// Holm's step-down correction of a family of p-values. The Student t distribution is Boost.Math's
+// (boost/math/distributions/students_t.hpp, Debian libboost-math-dev).
+#pragma once
+
+#include <vector>
+
+namespace moldfill::analysis::stats {
+
+/// The Student t distribution with nu > 0 degrees of freedom: its CDF and its q-quantile (0 < q < 1).
+double student_t_cdf(double t, double nu);
+double student_t_quantile(double q, double nu);
+
+struct Summary {
+  int n = 0;
+  double mean = 0, sd = 0;         ///< sd: the sample standard deviation (divisor n − 1); NaN for n < 2
+  double ci_low = 0, ci_high = 0;  ///< mean ∓ t_{0.975, n−1} sd / √n; NaN for n < 2
+};
+/// n, mean, SD and the two-sided Student-t interval of level `level` (default 95 %) of x.
+/// NaN entries for an empty sample (mean) or n < 2 (sd, interval).
+Summary summarize(const std::vector<double>& x, double level = 0.95);
+
+struct PairedTest {
+  int n = 0;
+  double mean_difference = 0, sd_difference = 0;
+  double ci_low = 0, ci_high = 0;  ///< Student-t interval of the mean difference
+  double t = 0;                    ///< mean / (sd / √n)
+  double p = 0;                    ///< two-sided: 2 (1 − F_{n−1}(|t|)); NaN when untestable
+  bool testable = false;           ///< n >= 2 and the differences not all equal
+};
+/// The paired t-test of a − b (a[i] and b[i] the same seed). When every difference is equal (sd 0)
+/// the test is not testable: p NaN (t ±inf or NaN).
+/// @throws std::invalid_argument when a and b differ in size.
+PairedTest paired_t_test(const std::vector<double>& a, const std::vector<double>& b, double level = 0.95);
+
+/// Holm's step-down adjusted p-values of a family (same order as p; NaN entries are not counted in
+/// the family and stay NaN): sorted ascending p_(1) ≤ ... ≤ p_(m), adjusted p_(i) =
+/// max_{j ≤ i} min(1, (m − j + 1) p_(j)).
+std::vector<double> holm(const std::vector<double>& p);
+
+}  // namespace moldfill::analysis::stats

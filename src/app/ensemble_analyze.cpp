@@ -1,0 +1,183 @@
+#include "app/ensemble_analyze.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include "analysis/ensemble.h"
+#include "app/analyze.h"
+#include "figures/ensemble_figures.h"
+#include "io/output_dir.h"
+#include "io/vtk.h"
+
+namespace moldfill::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using analysis::ensemble::Seed;
+using nlohmann::json;
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// The seed names of an ensemble directory: its case files cases/seed-XXXX.yaml, sorted.
+std::vector<std::string> seed_names(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  const fs::path cases = fs::path(dir) / "cases";
+  if (fs::is_directory(cases, ec))
+    for (const auto& e : fs::directory_iterator(cases, ec)) {
+      const std::string f = e.path().filename().string();
+      if (f.starts_with("seed-") && f.ends_with(".yaml") && f.size() > 10 &&
+          f.substr(5, f.size() - 10).find_first_not_of("0123456789") == std::string::npos)
+        names.push_back(f.substr(0, f.size() - 5));
+    }
+  std::sort(names.begin(), names.end());
+  if (names.empty())
+    throw std::invalid_argument(
+        "analyze --ensemble: '" + dir +
+        "' holds no cases/seed-XXXX.yaml: not an ensemble directory (moldfill ensemble "
+        "CASE --seeds N -o DIR makes one)");
+  return names;
+}
+
+/// One seed: analysed (its analysis.json made or refreshed when older than summary.json) or not.
+Seed load_seed(const std::string& dir, const std::string& name, const analysis::Options& opt) {
+  Seed s;
+  s.name = name;
+  const fs::path run = fs::path(dir) / name;
+  std::error_code ec;
+  if (!fs::exists(run / "summary.json", ec)) {
+    const bool started = fs::is_directory(run, ec);
+    s.reason = !started
+                   ? "not started (no directory " + run.string() + ")"
+                   : "not finished (no summary.json; the workflow continues it from its latest checkpoint)";
+    return s;
+  }
+  const fs::path aj = run / "analysis.json";
+  const bool stale =
+      !fs::exists(aj, ec) || fs::last_write_time(aj, ec) < fs::last_write_time(run / "summary.json", ec);
+  try {
+    if (stale) {
+      std::printf("%s: analysing\n", run.string().c_str());
+      std::fflush(stdout);
+      const io::OutputDirLock reading(run.string(), /*shared=*/true);
+      const io::ManifestScope manifest(run.string(), /*create=*/true);
+      analysis::Options o = opt;
+      o.write_to.clear();
+      analyze_command(run.string(), std::nullopt, o);
+    }
+    s.findings = analysis::ensemble::numeric_findings(json::parse(read_all(aj)));
+    s.finished = true;
+  } catch (const std::exception& e) {
+    s.reason = std::string("its analysis failed: ") + e.what();
+  }
+  return s;
+}
+
+std::vector<Seed> load_seeds(const std::string& dir, const analysis::Options& opt) {
+  std::vector<Seed> seeds;
+  for (const auto& name : seed_names(dir)) seeds.push_back(load_seed(dir, name, opt));
+  return seeds;
+}
+
+/// particles.injection.seed and particles.random.seed of a seed's case file ("" when absent).
+std::string case_seeds(const std::string& dir, const std::string& name) {
+  const YAML::Node c = YAML::LoadFile((fs::path(dir) / "cases" / (name + ".yaml")).string());
+  std::string r;
+  for (const char* part : {"injection", "random"})
+    if (c["particles"] && c["particles"][part] && c["particles"][part]["seed"])
+      r += std::string(part) + " " + c["particles"][part]["seed"].Scalar() + " ";
+  return r;
+}
+
+std::string case_name(const std::string& dir) {
+  try {
+    const YAML::Node e = YAML::LoadFile((fs::path(dir) / "ensemble.yaml").string());
+    return e["name"] ? e["name"].Scalar() : "";
+  } catch (const YAML::Exception&) {
+    return "";
+  }
+}
+
+void report_unfinished(const std::string& dir, const std::vector<Seed>& seeds) {
+  for (const auto& s : seeds)
+    if (!s.finished)
+      std::fprintf(stderr, "warning: %s/%s is left out: %s\n", dir.c_str(), s.name.c_str(), s.reason.c_str());
+}
+
+std::string num(const json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "n/a"; }
+
+}  // namespace
+
+int ensemble_analyze_command(const std::string& dir, const std::optional<std::string>& compare,
+                             const analysis::Options& opt) {
+  const std::vector<Seed> a = load_seeds(dir, opt);
+  std::vector<Seed> b;
+  if (compare) {
+    b = load_seeds(*compare, opt);
+    for (const auto& s : a)
+      for (const auto& t : b)
+        if (s.name == t.name && case_seeds(dir, s.name) != case_seeds(*compare, t.name))
+          throw std::invalid_argument(
+              fmt::format("analyze --ensemble: {} has other seeds in '{}' ({}) than in '{}' ({}): a paired "
+                          "comparison needs "
+                          "the same seeds (both ensembles made by moldfill ensemble)",
+                          s.name, dir, case_seeds(dir, s.name), *compare, case_seeds(*compare, t.name)));
+  }
+  report_unfinished(dir, a);
+  if (compare) report_unfinished(*compare, b);
+  const auto finished = [](const std::vector<Seed>& v) {
+    return std::count_if(v.begin(), v.end(), [](const Seed& s) { return s.finished; });
+  };
+  if (finished(a) == 0)
+    throw std::invalid_argument("analyze --ensemble: no seed of '" + dir +
+                                "' has finished (see the warnings)");
+  json out = analysis::ensemble::aggregate(dir, a, compare.value_or(""), compare ? &b : nullptr);
+  out["case_name"] = case_name(dir);
+  if (compare) out["compare"]["case_name"] = case_name(*compare);
+  const fs::path to(opt.write_to.empty() ? dir : opt.write_to);
+  fs::create_directories(to);
+  io::write_file_atomically((to / "ensemble.json").string(), out.dump(2) + "\n");
+  const auto figs = figures::draw_ensemble_figures((to / "figures").string(), out);
+
+  std::printf("%s: %ld of %zu seeds finished", dir.c_str(), static_cast<long>(finished(a)), a.size());
+  if (compare) {
+    long paired = 0;
+    for (const auto& s : a)
+      paired += s.finished && std::any_of(b.begin(), b.end(),
+                                          [&](const Seed& t) { return t.finished && t.name == s.name; });
+    std::printf("; %s: %ld of %zu; %ld seeds paired", compare->c_str(), static_cast<long>(finished(b)),
+                b.size(), paired);
+  }
+  std::printf("\n");
+  // the scalar findings that vary over the seeds
+  for (const auto& [path, f] : out["findings"].items()) {
+    if (path.find('[') != std::string::npos || !f["sd"].is_number() || f["sd"].get<double>() == 0) continue;
+    std::string line = fmt::format("  {}: {} [{}, {}] (n {})", path, num(f["mean"]), num(f["ci95"][0]),
+                                   num(f["ci95"][1]), f["n"].get<int>());
+    if (compare && out["compare"]["findings"].contains(path)) {
+      const auto& g = out["compare"]["findings"][path];
+      line += fmt::format("; compare {} [{}, {}]", num(g["mean"]), num(g["ci95"][0]), num(g["ci95"][1]));
+      if (out["paired"]["findings"].contains(path))
+        line += fmt::format("; p {} (Holm {})", num(out["paired"]["findings"][path]["p"]),
+                            num(out["paired"]["findings"][path]["p_holm"]));
+    }
+    std::printf("%s\n", line.c_str());
+  }
+  std::printf("%s\n", (to / "ensemble.json").string().c_str());
+  for (const auto& f : figs) std::printf("%s\n", f.c_str());
+  return 0;
+}
+
+}  // namespace moldfill::app

@@ -1,0 +1,211 @@
+// moldfill analyze --ensemble (analysis/ensemble.h, docs/method.md §8): the findings named by their
+// path in analysis.json (array elements by set / slot, never by id), the aggregate over seeds with
+// the unfinished ones listed, the paired test over the seeds finished in both, Holm per family; and
+// the command on two tiny ensembles.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../common/process_util.h"
+#include "../common/test_util.h"
+#include "analysis/ensemble.h"
+#include "analysis/statistics.h"
+
+namespace moldfill {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace analysis::ensemble;
+using nlohmann::json;
+using namespace moldfill::test;
+
+TEST(EnsembleFindings, NamedByPathWithArrayElementsBySetAndSlotNeverById) {
+  const json a = json::parse(R"({"a": 1, "b": {"c": 2.5, "d": "x", "e": true, "f": null},
+    "bands": [{"set": 1, "wall": "bottom", "width": 0.3, "id": 7}, {"set": 2, "wall": "top", "width": 0.4}],
+    "hist": [1, 2], "particles": [{"id": 9, "set": 1, "slot": 4, "dx": 0.5}],
+    "compare": {"a": 5}, "shear_rate_ratio_to_compare": {"mean": 2}})");
+  const auto f = numeric_findings(a);
+  const std::vector<std::pair<std::string, double>> expected = {{"a", 1},
+                                                                {"b.c", 2.5},
+                                                                {"bands[set=1,wall=bottom].width", 0.3},
+                                                                {"bands[set=2,wall=top].width", 0.4},
+                                                                {"hist[0]", 1},
+                                                                {"hist[1]", 2},
+                                                                {"particles[set=1,slot=4].dx", 0.5}};
+  EXPECT_EQ(f, expected);
+  EXPECT_EQ(family_of("bands[set=1,wall=bottom].width"), "bands[*].width");
+  EXPECT_EQ(family_of("hist[1]"), "hist[*]");
+  EXPECT_EQ(family_of("b.c"), "scalars");
+}
+
+Seed seed(const std::string& name, std::vector<std::pair<std::string, double>> f) {
+  Seed s;
+  s.name = name;
+  s.finished = true;
+  s.findings = std::move(f);
+  return s;
+}
+
+Seed unfinished(const std::string& name) {
+  Seed s;
+  s.name = name;
+  s.reason = "not finished";
+  return s;
+}
+
+TEST(EnsembleFindings, AggregateListsUnfinishedSeedsAndPairsTheSeedsFinishedInBoth) {
+  // x: A 1, 2, 3 (seed 4 unfinished), B 0.5, 1.8, 2.2, 9 -> differences 0.5, 0.2, 0.8 over seeds 1-3:
+  // mean 0.5, sd 0.3, t = 0.5 / (0.3 / sqrt 3), p = 1 - t / sqrt(t^2 + 2) (the t CDF for 2 degrees)
+  std::vector<Seed> a = {seed("seed-0001", {{"x", 1}, {"y", 5}}), seed("seed-0002", {{"x", 2}, {"y", 6}}),
+                         seed("seed-0003", {{"x", 3}, {"y", 9}}), unfinished("seed-0004")};
+  std::vector<Seed> b = {seed("seed-0001", {{"x", 0.5}, {"y", 5}}), seed("seed-0002", {{"x", 1.8}, {"y", 6}}),
+                         seed("seed-0003", {{"x", 2.2}, {"y", 9}}), seed("seed-0004", {{"x", 9}, {"y", 1}})};
+  const json e = aggregate("A", a, "B", &b);
+  EXPECT_EQ(e["seeds"], json({"seed-0001", "seed-0002", "seed-0003"}));
+  ASSERT_EQ(e["seeds_not_finished"].size(), 1u);
+  EXPECT_EQ(e["seeds_not_finished"][0]["seed"], "seed-0004");
+  const json& x = e["findings"]["x"];
+  EXPECT_EQ(x["n"], 3);
+  EXPECT_DOUBLE_EQ(x["mean"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(x["sd"].get<double>(), 1.0);
+  EXPECT_NEAR(x["ci95"][1].get<double>(), 2 + 4.302652730 / std::sqrt(3.0), 1e-8);
+  EXPECT_EQ(e["compare"]["findings"]["x"]["n"], 4);
+  EXPECT_EQ(e["paired"]["seeds_unpaired"], json({"seed-0004"}));
+  const json& px = e["paired"]["findings"]["x"];
+  EXPECT_EQ(px["n"], 3);
+  EXPECT_NEAR(px["mean_difference"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(px["sd_difference"].get<double>(), 0.3, 1e-12);
+  const double t = 0.5 / (0.3 / std::sqrt(3.0));
+  EXPECT_NEAR(px["t"].get<double>(), t, 1e-9);
+  const double p = 1 - t / std::sqrt(t * t + 2);
+  EXPECT_NEAR(px["p"].get<double>(), p, 1e-9);
+  // y: the same in both (differences 0): untestable, outside the family; x alone in "scalars"
+  EXPECT_TRUE(e["paired"]["findings"]["y"]["p"].is_null());
+  EXPECT_EQ(px["family"], "scalars");
+  EXPECT_EQ(px["family_size"], 1);
+  EXPECT_NEAR(px["p_holm"].get<double>(), p, 1e-12);
+}
+
+TEST(EnsembleFindings, PerParticleFindingsPairBySetAndSlotAndHolmRunsPerFamily) {
+  // the other fluid's particles in another order and with other ids (a skipped injection)
+  const json a1 = json::parse(
+      R"({"p": [{"id": 1, "set": 1, "slot": 0, "dx": 1.0}, {"id": 2, "set": 1, "slot": 1, "dx": 2.0}],
+                                  "s": 1, "r": 10})");
+  const json a2 = json::parse(
+      R"({"p": [{"id": 1, "set": 1, "slot": 0, "dx": 1.2}, {"id": 2, "set": 1, "slot": 1, "dx": 2.6}],
+                                  "s": 2, "r": 20})");
+  const json a3 = json::parse(
+      R"({"p": [{"id": 1, "set": 1, "slot": 0, "dx": 0.9}, {"id": 2, "set": 1, "slot": 1, "dx": 2.1}],
+                                  "s": 3, "r": 31})");
+  const json b1 = json::parse(
+      R"({"p": [{"id": 4, "set": 1, "slot": 1, "dx": 2.5}, {"id": 3, "set": 1, "slot": 0, "dx": 1.5}],
+                                  "s": 1.5, "r": 10.1})");
+  const json b2 = json::parse(
+      R"({"p": [{"id": 4, "set": 1, "slot": 1, "dx": 3.0}, {"id": 3, "set": 1, "slot": 0, "dx": 1.6}],
+                                  "s": 2.4, "r": 20.3})");
+  const json b3 = json::parse(
+      R"({"p": [{"id": 4, "set": 1, "slot": 1, "dx": 2.7}, {"id": 3, "set": 1, "slot": 0, "dx": 1.3}],
+                                  "s": 3.6, "r": 31.2})");
+  std::vector<Seed> a = {seed("seed-0001", numeric_findings(a1)), seed("seed-0002", numeric_findings(a2)),
+                         seed("seed-0003", numeric_findings(a3))};
+  std::vector<Seed> b = {seed("seed-0001", numeric_findings(b1)), seed("seed-0002", numeric_findings(b2)),
+                         seed("seed-0003", numeric_findings(b3))};
+  const json e = aggregate("A", a, "B", &b);
+  const json& f = e["paired"]["findings"];
+  const auto check = [&](const std::string& path, std::vector<double> xa, std::vector<double> xb) -> double {
+    const auto t = analysis::stats::paired_t_test(xa, xb);
+    EXPECT_TRUE(f.contains(path)) << path;
+    if (!f.contains(path)) return NAN;
+    EXPECT_NEAR(f[path]["mean_difference"].get<double>(), t.mean_difference, 1e-12) << path;
+    EXPECT_NEAR(f[path]["p"].get<double>(), t.p, 1e-12) << path;
+    return t.p;
+  };
+  const double p0 = check("p[set=1,slot=0].dx", {1.0, 1.2, 0.9}, {1.5, 1.6, 1.3});
+  const double p1 = check("p[set=1,slot=1].dx", {2.0, 2.6, 2.1}, {2.5, 3.0, 2.7});
+  const double ps = check("s", {1, 2, 3}, {1.5, 2.4, 3.6});
+  const double pr = check("r", {10, 20, 31}, {10.1, 20.3, 31.2});
+  const auto hp = analysis::stats::holm({p0, p1});
+  const auto hs = analysis::stats::holm({ps, pr});
+  EXPECT_EQ(f["p[set=1,slot=0].dx"]["family"], "p[*].dx");
+  EXPECT_EQ(f["p[set=1,slot=0].dx"]["family_size"], 2);
+  EXPECT_NEAR(f["p[set=1,slot=0].dx"]["p_holm"].get<double>(), hp[0], 1e-12);
+  EXPECT_NEAR(f["p[set=1,slot=1].dx"]["p_holm"].get<double>(), hp[1], 1e-12);
+  EXPECT_NEAR(f["s"]["p_holm"].get<double>(), hs[0], 1e-12);
+  EXPECT_NEAR(f["r"]["p_holm"].get<double>(), hs[1], 1e-12);
+  EXPECT_EQ(f["s"]["family_size"], 2);
+}
+
+// 40 x 8, sets at t = 0, 0.2, 0.4: about a second a run
+const char* tiny_case = R"(name: tiny-ensemble
+domain: {length: 4, height: 1}
+mesh: {nx: 40, ny: 8}
+fluid: {model: newtonian, viscosity: 1}
+filling: {inlet_velocity: 1, buffer_length: 1}
+particles:
+  radius: 0.05
+  injection: {per_set: 5, interval: 0.2, until: 0.4, seed: 3, min_gap: 0.01}
+time: {dt: 0.01, end: 0.6}
+output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}
+)";
+
+TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed) {
+  TempDir tmp;
+  const fs::path cf = tmp.path() / "tiny.yaml";
+  std::ofstream(cf) << tiny_case;
+  const fs::path A = tmp.path() / "newtonian", B = tmp.path() / "carreau";
+  ASSERT_EQ(
+      run_moldfill_logged({"ensemble", cf.string(), "--seeds", "3", "-o", A.string()}, tmp.path() / "a.log"),
+      0);
+  ASSERT_EQ(
+      run_moldfill_logged({"ensemble", cf.string(), "--seeds", "3", "-o", B.string(), "--set",
+                           "fluid={model: carreau-yasuda, eta0: 1, eta_inf: 0.01, lambda: 2, n: 0.4, a: 2}"},
+                          tmp.path() / "b.log"),
+      0)
+      << read_text(tmp.path() / "b.log");
+  // seeds 1 and 2 run in both, seed 3 in neither
+  for (const auto& d : {A, B})
+    for (const char* s : {"seed-0001", "seed-0002"})
+      ASSERT_EQ(run_moldfill_logged({"run", (d / "cases" / (std::string(s) + ".yaml")).string(), "-o",
+                                     (d / s).string(), "--quiet"},
+                                    tmp.path() / "run.log"),
+                0)
+          << read_text(tmp.path() / "run.log");
+  const fs::path log = tmp.path() / "analyze.log";
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--compare", B.string()}, log), 0)
+      << read_text(log);
+  const std::string out = read_text(log);
+  EXPECT_NE(out.find("seed-0003 is left out: not started"), std::string::npos) << out;
+  const json e = json::parse(read_text(A / "ensemble.json"));
+  EXPECT_EQ(e["seeds"], json({"seed-0001", "seed-0002"}));
+  EXPECT_EQ(e["seeds_not_finished"][0]["seed"], "seed-0003");
+  EXPECT_EQ(e["paired"]["seeds_unpaired"], json({"seed-0003"}));
+  ASSERT_TRUE(e["findings"].contains("wall_order.n_near_wall.bottom"))
+      << e["findings"].dump(1).substr(0, 2000);
+  EXPECT_EQ(e["findings"]["wall_order.n_near_wall.bottom"]["n"], 2);
+  ASSERT_TRUE(e["paired"]["findings"].contains("wall_arrivals.n_events"));
+  EXPECT_EQ(e["paired"]["findings"]["wall_arrivals.n_events"]["n"], 2);
+  EXPECT_TRUE(e["findings"].contains("newer_in_core.slices[x0=1].rank_correlation")) << e["findings"].dump(1);
+  EXPECT_TRUE(fs::exists(A / "figures" / "ensemble_findings_01.png"));
+  // each seed's analysis made once: a second analyze reuses it, a newer summary.json redoes it
+  const fs::path aj = A / "seed-0001" / "analysis.json";
+  ASSERT_TRUE(fs::exists(aj));
+  const auto old = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  fs::last_write_time(aj, old);
+  fs::last_write_time(A / "seed-0001" / "summary.json", old - std::chrono::minutes(1));
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_EQ(fs::last_write_time(aj), old);
+  fs::last_write_time(A / "seed-0001" / "summary.json", old + std::chrono::minutes(1));
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_GT(fs::last_write_time(aj), old);
+  // errors: not an ensemble, other seeds
+  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", tmp.path().string()}, log), 1);
+  EXPECT_NE(read_text(log).find("not an ensemble directory"), std::string::npos) << read_text(log);
+}
+
+}  // namespace
+}  // namespace moldfill
