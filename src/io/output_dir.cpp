@@ -136,6 +136,7 @@ bool is_output_name(const std::string& rel_in) {
                                               "analysis.json",
                                               "wall_arrivals.csv",
                                               "frozen.csv",
+                                              "wall_contacts.csv",
                                               manifest_file_name,
                                               lock_file_name,
                                               "figures/front_contours.csv",
@@ -150,6 +151,7 @@ bool is_output_name(const std::string& rel_in) {
                                               "figures/analysis_wall_order.png",
                                               "figures/analysis_profiles.png",
                                               "figures/analysis_wall_arrivals.png",
+                                              "figures/analysis_wall_contacts.png",
                                               "figures/analysis_shear.png"};
   if (fixed.count(rel)) return true;
   return digits_between(rel, "fields/fields_", ".vtu") ||

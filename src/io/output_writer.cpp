@@ -131,6 +131,30 @@ std::string created(std::string dir) {
   fs::create_directories(dir);
   return dir;
 }
+/// The contact fraction c of wall_contacts.csv's contact level: the lubrication cutoff (its default
+/// when lubrication is off).
+double contact_fraction(const sim::Case& c) {
+  return c.particles.lubrication.enabled ? c.particles.lubrication.cutoff : stokes::LubricationSpec{}.cutoff;
+}
+/// A restart: the events wall_contacts.csv already holds (rows kept before the checkpoint time).
+void mark_recorded_contacts(const std::string& path, particles::FirstWallContacts& d) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::istringstream is(line);
+    std::string f[6];
+    int n = 0;
+    while (n < 6 && std::getline(is, f[n], ',')) ++n;
+    if (n < 6) continue;
+    try {
+      d.mark(std::stoi(f[2]), f[4] == "top" ? particles::Wall::top : particles::Wall::bottom,
+             f[5] == "near" ? particles::ContactLevel::near : particles::ContactLevel::contact);
+    } catch (const std::exception&) {
+      // a torn row: drop_csv_rows_from removed those
+    }
+  }
+}
 /// The rows of log.csv (log_columns) as step statistics without a stage breakdown.
 std::vector<sim::StepStats> read_log_steps(const std::string& path) {
   std::vector<sim::StepStats> r;
@@ -180,11 +204,26 @@ OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::stri
       append_(append),
       particles_csv_((fs::path(outdir_) / "particles.csv").string(),
                      columns_of(particle_columns, c.thermal.has_value()), append),
-      particles_pvd_((fs::path(outdir_) / "particles.pvd").string(), append) {
+      particles_pvd_((fs::path(outdir_) / "particles.pvd").string(), append),
+      wall_contacts_(contact_fraction(c)) {
+  const std::string contacts_path = (fs::path(outdir_) / "wall_contacts.csv").string();
+  if (!append || fs::exists(contacts_path)) {
+    if (append) mark_recorded_contacts(contacts_path, wall_contacts_);
+    wall_contacts_csv_.emplace(contacts_path, split_columns(wall_contact_columns), append);
+  }
   summary_.case_name = c.name;
   summary_.resolved_case = std::move(resolved_case);
   if (append) previous_steps_ = read_log_steps((fs::path(outdir_) / "log.csv").string());
   if (c.output.fields) fs::create_directories(fs::path(outdir_) / "fields");
+}
+
+void OutputWriter::on_solve(const sim::State& s) {
+  if (!wall_contacts_csv_) return;
+  const auto events = wall_contacts_.update(s.particles, grid_.height());
+  for (const auto& e : events)
+    wall_contacts_csv_->row({s.t, s.step, e.id, e.set, particles::wall_name(e.wall),
+                             particles::contact_level_name(e.level), e.threshold, e.x, e.y, e.gap});
+  if (!events.empty()) wall_contacts_csv_->flush();
 }
 
 void OutputWriter::on_output(const sim::State& s) {
@@ -237,6 +276,7 @@ void OutputWriter::on_finish(const sim::State& s, const std::vector<sim::StepSta
         earlier + std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   write_summary((fs::path(outdir_) / "summary.json").string(), summary_);
   particles_csv_.flush();
+  if (wall_contacts_csv_) wall_contacts_csv_->flush();
   if (contours_csv_) contours_csv_->flush();
 }
 

@@ -19,6 +19,7 @@
 #include "io/summary.h"
 #include "io/vtk.h"
 #include "mesh/Grid.h"
+#include "particles/wall_contacts.h"
 #include "sim/Case.h"
 #include "sim/State.h"
 
@@ -54,6 +55,8 @@ class OutputWriter : public sim::Observer {
   static constexpr const char* log_columns =
       "step,t,seconds,picard_iterations,n_particles,overlaps,wall_penetrations,points_outside,"
       "dropped_points,skipped_injections";
+  /// wall_contacts.csv: each particle's first step at each wall and level (particles/wall_contacts.h)
+  static constexpr const char* wall_contact_columns = "t,step,id,set,wall,level,threshold,x,y,gap";
 
   /// Opens (truncating, or appending when append is true: a restart) probes.csv and log.csv in
   /// outdir, creating outdir and outdir/fields as needed. Call prepare_output_dir first for a
@@ -61,6 +64,7 @@ class OutputWriter : public sim::Observer {
   OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::string outdir, nlohmann::json resolved_case,
                bool append = false);
 
+  void on_solve(const sim::State& s) override;
   void on_output(const sim::State& s) override;
   void on_step(const sim::StepStats& st) override;
   void on_finish(const sim::State& s, const std::vector<sim::StepStats>& steps) override;
@@ -91,6 +95,10 @@ class OutputWriter : public sim::Observer {
   CsvWriter particles_csv_;
   PvdCollection particles_pvd_;
   std::optional<CsvWriter> contours_csv_;  // opened at the first output (trimmed on a restart)
+  // wall_contacts.csv at every step (a restart: trimmed by the caller, its events remembered here;
+  // none for the restart of a run whose steps before the checkpoint wrote none: an older version)
+  particles::FirstWallContacts wall_contacts_;
+  std::optional<CsvWriter> wall_contacts_csv_;
 };
 
 }  // namespace moldfill::io

@@ -382,6 +382,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       solve_steady(st);  // the steady flow and θ together
     else
       solve_flow(st);  // 1
+    for (auto* o : observers) o->on_solve(state_);
     if (is_output_step(n)) {
       stage_ = "the output (probes, fields, particles, figure data)";
       const double to = now();

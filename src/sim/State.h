@@ -99,6 +99,9 @@ class Observer {
   /// Called at checkpoint times and at the start of the last step, at the start of a step (before
   /// stage 0): the state to restart from.
   virtual void on_checkpoint(const State&) {}
+  /// Called at every step right after the flow solve (X^n with U^n at t^n), before the outputs of
+  /// an output step: per-step detectors (the first wall contacts of wall_contacts.csv).
+  virtual void on_solve(const State&) {}
   /// Called at every output time with a consistent state (φ^n, X^n, u^n at t^n).
   virtual void on_output(const State&) {}
   /// Called after every step with its statistics.

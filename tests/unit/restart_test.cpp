@@ -1,5 +1,6 @@
 // Restart (docs/method.md §2, §5): a run continued from a checkpoint writes, byte for byte, the
-// uninterrupted run's particles.csv, front.csv, probes.csv and log.csv (its seconds column aside)
+// uninterrupted run's particles.csv, front.csv, probes.csv, wall_contacts.csv and log.csv (its
+// seconds column aside)
 // and ends in the same state bit for bit; SIGINT/SIGTERM stop a run with a restartable
 // checkpoint (exit 130/143); a run killed between a checkpoint's write and rename keeps the
 // previous checkpoint and whole CSV files. Tiny cases (40 × 8, under a second a run in Release).
@@ -61,7 +62,7 @@ std::string log_without_seconds(const fs::path& p) {
 
 /// docs/method.md §5: the files a restart reproduces byte for byte.
 void expect_same_run_files(const fs::path& reference, const fs::path& other) {
-  for (const char* f : {"particles.csv", "front.csv", "probes.csv"}) {
+  for (const char* f : {"particles.csv", "front.csv", "probes.csv", "wall_contacts.csv"}) {
     const std::string a = read_text(reference / f), b = read_text(other / f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_TRUE(a == b) << f << " differs between " << reference << " and " << other;
@@ -147,6 +148,61 @@ TEST_F(RestartTest, ReproducesTheUninterruptedRunByteForByte) {
             0)
       << read_text(log);
   expect_same_run_files(reference_, dir);
+}
+
+// Two disks driven at the bottom wall (prescribed, R = 0.05, no lubrication: contact below 0.025):
+// A from y = 0.146 at v = −0.25 (near, gap ≤ R, from t = 0.184: step 0.19; contact from 0.284: 0.29),
+// B from y = 0.353 at v = −1 (near from 0.253: 0.26; contact from 0.278: 0.28); a checkpoint at 0.2
+// between A's first event and the others.
+const char* contacts_case = R"(name: contacts
+domain: {length: 2, height: 1, periodic_x: true}
+mesh: {nx: 40, ny: 20}
+fluid: {model: newtonian, viscosity: 1}
+boundaries: {bottom: {type: no_slip}, top: {type: velocity, value: [1, 0]}}
+particles:
+  radius: 0.05
+  list: [{x: 0.5, y: 0.146, motion: prescribed, velocity: [0, -0.25]},
+         {x: 1.5, y: 0.353, motion: prescribed, velocity: [0, -1]}]
+time: {dt: 0.01, end: 0.3}
+output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}
+)";
+
+TEST_F(RestartTest, WallContactsAfterTheCheckpointAreCutAndRedone) {
+  const fs::path c = root_ / "contacts.yaml", ref = root_ / "contacts-ref";
+  std::ofstream(c) << contacts_case;
+  const fs::path log = root_ / "contacts.log";
+  ASSERT_EQ(run_moldfill_logged({"run", c.string(), "-o", ref.string(), "--quiet"}, log), 0)
+      << read_text(log);
+  const auto rows = read_lines(ref / "wall_contacts.csv");
+  ASSERT_EQ(rows.size(), 5u) << read_text(ref / "wall_contacts.csv");
+  EXPECT_EQ(rows[1].substr(0, 24), "0.19,19,0,0,bottom,near,");
+  EXPECT_EQ(rows[2].substr(0, 24), "0.26,26,1,0,bottom,near,");
+  EXPECT_EQ(rows[3].substr(0, 27), "0.28,28,1,0,bottom,contact,");
+  EXPECT_EQ(rows[4].substr(0, 27), "0.29,29,0,0,bottom,contact,");
+  // a restart at t = 0.2 (a copy of the finished run, as a killed run would have left it): the rows
+  // from 0.2 on are cut and redone, A's near row is kept and not reported again
+  const fs::path dir = root_ / "contacts-restarted";
+  fs::remove_all(dir);
+  fs::copy(ref, dir, fs::copy_options::recursive);
+  ASSERT_EQ(run_moldfill_logged({"run", c.string(), "--restart",
+                                 (dir / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet"},
+                                log),
+            0)
+      << read_text(log);
+  EXPECT_EQ(read_text(dir / "wall_contacts.csv"), read_text(ref / "wall_contacts.csv"));
+  // a run of a version without the file: its restart writes none (it would miss the earlier
+  // steps' events), and the analysis falls back to the output times
+  const fs::path old = root_ / "contacts-older";
+  fs::remove_all(old);
+  fs::copy(ref, old, fs::copy_options::recursive);
+  fs::remove(old / "wall_contacts.csv");
+  ASSERT_EQ(run_moldfill_logged({"run", c.string(), "--restart",
+                                 (old / "checkpoints" / "checkpoint_000020.h5").string(), "--quiet"},
+                                log),
+            0)
+      << read_text(log);
+  EXPECT_FALSE(fs::exists(old / "wall_contacts.csv"));
+  EXPECT_EQ(read_text(old / "particles.csv"), read_text(ref / "particles.csv"));
 }
 
 TEST_F(RestartTest, FinalStateIsBitIdentical) {
