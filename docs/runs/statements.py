@@ -42,6 +42,38 @@ def maxima(m):
             f"({m['n_particles_used']} particles)")
 
 
+def near_front_core(j, t):
+    for e in j["first_set_near_front"]["at"]:
+        if abs(e["t"] - t) < 1e-9 and e.get("reached") and "n_near_front_core" in e:
+            return f"{e['n_near_front_core']} (all: {e['n_near_front']})"
+    return "n/a"
+
+
+def first_contact(j, s, level):
+    tf = j.get("threshold_free")
+    if not tf:
+        return "n/a"
+    for e in tf["first_wall_contacts"][level]["per_set"]:
+        if e["set"] == s and e["n_events"]:
+            return f"x {e['x_median']:.2f}, t {e['t_after_injection_median']:.3g} after injection, n {e['n_events']}"
+    return "none"
+
+
+def overlap(j, deposits):
+    tf = j.get("threshold_free")
+    if not tf or tf["deposit_overlap"][deposits]["mean_p_downstream"] is None:
+        return "n/a"
+    return f"{tf['deposit_overlap'][deposits]['mean_p_downstream']:.2f}"
+
+
+def phase(sr, key):
+    p = sr.get(key)
+    if not p or not p["n_particles"]:
+        return "n/a"
+    return (f"{p['mean_distance_to_diagonal_deg']:.1f}°, {100 * p['fraction_within_15deg_of_diagonal']:.0f} % "
+            f"(chance {100 * p['chance']['fraction_within_15deg']:.0f} %, {p['n_particles']} particles)")
+
+
 def signed(v):
     return "n/a" if v is None else f"{v:+.2f}"
 
@@ -77,6 +109,17 @@ def rows(j):
         ("10 maxima, sheared regions", maxima(sr["maxima_around_particles_high_shear"])),
         ("10 maxima, low-shear regions", maxima(sr["maxima_around_particles"])),
         ("11 γ̇ p10 with particles", f"{sr['p10']:.2f}"),
+        # threshold-free measures (n/a in analyses made before them)
+        ("1 first set near the front in the core |y - H/2| < H/4, t = 3", near_front_core(j, 3)),
+        ("2 set-1 first wall contact (gap <= R): median x, t", first_contact(j, 1, "near")),
+        ("3 set-2 first wall contact (gap <= R)", first_contact(j, 2, "near")),
+        ("4 P(set k deposit downstream of set k+1), mean over k, deposits at t",
+         overlap(j, "near_wall_at_analysis_time")),
+        ("10 chance within 15° for the 5° sampling of the maxima",
+         f"{100 * sr['maxima_around_particles']['chance_for_5deg_sampling']['fraction_within_15deg']:.1f} %"
+         if "chance_for_5deg_sampling" in sr["maxima_around_particles"] else "n/a"),
+        ("10 4th-mode phase, sheared regions", phase(sr, "ring_phase_high_shear")),
+        ("10 4th-mode phase, low-shear regions", phase(sr, "ring_phase")),
     ]
 
 

@@ -106,10 +106,14 @@ std::vector<NearFront> first_set_near_front(const RunData& d) {
       any = true;
       if (p.set != 1) continue;
       ++nf.n_first_set;
-      if (p.x >= f.front_x_center - h) ++nf.n_near;
+      if (p.x >= f.front_x_center - h) {
+        ++nf.n_near;
+        if (std::abs(p.y - 0.5 * h) < 0.25 * h) ++nf.n_near_core;
+      }
     }
     if (!any) continue;
     nf.fraction = nf.n_first_set ? static_cast<double>(nf.n_near) / nf.n_first_set : 0.0;
+    nf.fraction_core = nf.n_first_set ? static_cast<double>(nf.n_near_core) / nf.n_first_set : 0.0;
     r.push_back(nf);
   }
   return r;
@@ -347,16 +351,12 @@ ShearStats shear_stats(const FieldSnapshot& s, const RunInfo& info, bool area_we
   return st;
 }
 
-RingMaxima shear_maxima_around_particles(const FieldSnapshot& s, const RunInfo& info, double median,
-                                         bool low_shear) {
-  RingMaxima rm;
-  if (s.particles.empty()) return rm;
-  constexpr int n = 72, kRingModes = 4;
-  double sum_dist = 0;
-  int within = 0;
+std::vector<std::vector<double>> ring_samples(const FieldSnapshot& s, const RunInfo& info, double median,
+                                              bool low_shear) {
+  std::vector<std::vector<double>> out;
+  constexpr int n = 72;
   for (const auto& p : s.particles) {
     const double r = p.r;
-    rm.ring_radius = 1.5 * r;
     if (p.y < 3 * r || p.y > s.height - 3 * r || p.x < info.buffer_length + 3 * r || p.x > s.length - 3 * r)
       continue;
     // the whole 3R ring in the fluid, its mean below the median: a low-shear region
@@ -368,12 +368,27 @@ RingMaxima shear_maxima_around_particles(const FieldSnapshot& s, const RunInfo& 
       bg += lattice_value(s, s.shear_rate, x, y) / n;
     }
     if (!in_fluid || (bg < median) != low_shear) continue;
-    std::array<double, n> g{};
+    std::vector<double> g(n);
     for (int k = 0; k < n; ++k) {
       const double a = 2 * M_PI * k / n;
-      g[k] = lattice_value(s, s.shear_rate, p.x + rm.ring_radius * std::cos(a),
-                           p.y + rm.ring_radius * std::sin(a));
+      g[k] = lattice_value(s, s.shear_rate, p.x + 1.5 * r * std::cos(a), p.y + 1.5 * r * std::sin(a));
     }
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+RingMaxima shear_maxima_around_particles(const FieldSnapshot& s, const RunInfo& info, double median,
+                                         bool low_shear) {
+  RingMaxima rm;
+  if (s.particles.empty()) return rm;
+  constexpr int n = 72, kRingModes = 4;
+  double sum_dist = 0;
+  int within = 0;
+  rm.ring_radius = 1.5 * s.particles.back().r;
+  for (const auto& ring : ring_samples(s, info, median, low_shear)) {
+    std::array<double, n> g{};
+    std::copy(ring.begin(), ring.end(), g.begin());
     ++rm.n_particles_used;
     // low-pass to the Fourier modes 0..4 (the lattice spacing is R/2: the raw ring samples carry
     // interpolation ripple that would give spurious maxima); at most four maxima remain
@@ -493,6 +508,7 @@ RunAnalysis analyze(const RunData& d, const Options& opt) {
       s.median_x = quantile(xa, 0.5);
       pf.arrivals.per_set.push_back(s);
     }
+    r.measures = threshold_free_measures(d, t);
     r.particles = std::move(pf);
   }
 
@@ -502,6 +518,8 @@ RunAnalysis analyze(const RunData& d, const Options& opt) {
     sf.stats = shear_stats(*d.last, d.info);
     sf.low_shear = shear_maxima_around_particles(*d.last, d.info, sf.stats.p50, true);
     sf.high_shear = shear_maxima_around_particles(*d.last, d.info, sf.stats.p50, false);
+    sf.low_shear_phase = ring_phase(ring_samples(*d.last, d.info, sf.stats.p50, true));
+    sf.high_shear_phase = ring_phase(ring_samples(*d.last, d.info, sf.stats.p50, false));
     r.shear = std::move(sf);
   }
   return r;

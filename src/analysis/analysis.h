@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/measures.h"
 #include "rundata/RunData.h"
 
 namespace moldfill::analysis {
@@ -71,6 +72,10 @@ struct NearFront {
   double t = 0, front_x_center = 0;
   int n_first_set = 0, n_near = 0;
   double fraction = 0;
+  /// The same restricted to the core |y − H/2| < H/4 (the fountain's inflow, away from both walls):
+  /// n_near_core of the n_first_set (fraction_core = n_near_core / n_first_set).
+  int n_near_core = 0;
+  double fraction_core = 0;
 };
 /// At every output time of the run that has both a front row and particle rows.
 std::vector<NearFront> first_set_near_front(const RunData& d);
@@ -155,6 +160,12 @@ struct RingMaxima {
 RingMaxima shear_maxima_around_particles(const FieldSnapshot& s, const RunInfo& info, double median,
                                          bool low_shear = true);
 
+/// The raw γ̇ samples (72, from θ = 0) on the ring r = 1.5R of each particle that
+/// shear_maxima_around_particles selects with the same arguments (its 3R ring in the fluid, clear
+/// of walls, buffer and outlet; mean below / at or above the median).
+std::vector<std::vector<double>> ring_samples(const FieldSnapshot& s, const RunInfo& info, double median,
+                                              bool low_shear = true);
+
 /// Bilinear interpolation of a lattice field of s at (x, y) (clamped to the domain).
 double lattice_value(const FieldSnapshot& s, const std::vector<double>& f, double x, double y);
 
@@ -193,6 +204,7 @@ struct ParticleFindings {
 struct ShearFindings {
   ShearStats stats;
   RingMaxima low_shear, high_shear;  ///< particles whose 3R ring mean is below / at or above the median
+  RingPhase low_shear_phase, high_shear_phase;  ///< the 4th-mode phase on the same rings (measures.h)
 };
 
 /// Everything above for one run.
@@ -202,6 +214,8 @@ struct RunAnalysis {
   std::optional<ParticleFindings> particles;  ///< empty for a run without particles
   std::optional<ShearFindings> shear;         ///< empty without a last state
   std::vector<std::string> data_warnings;     ///< RunData::warnings: what incomplete data left out
+  std::optional<Measures> measures;           ///< the threshold-free measures (with particles)
+  std::optional<PairedDisplacement> paired;   ///< with a compare run of the same particles (analyze_pair)
   bool has_particles() const { return particles.has_value(); }
 };
 

@@ -26,6 +26,18 @@ json definitions() {
            "Spearman correlation of |y - H/2| against set number per cross-section, "
            "count-weighted mean (negative: newer sets nearer the centre line)"},
           {"shear_rate", "nodal shear rate over fluid (phi >= 0.5), outside particles, x >= buffer length"},
+          {"core", "|y - H/2| < H/4 (n_near_front_core: near the front and in the core)"},
+          {"first_wall_contacts",
+           "per particle, the first step with its gap to a wall (y - R or H - y - R) below the level: "
+           "contact gap < c R (c the lubrication cutoff, 0.5 without lubrication), near gap <= R; past "
+           "the buffer zone (x >= d), the earliest of both walls; particles near a wall at injection left "
+           "out; t after the set's injection"},
+          {"deposit_overlap",
+           "for consecutive sets k, k+1: P(set-k deposit x > set-(k+1) deposit x) + P(equal)/2 over all "
+           "pairs (0: set k entirely nearer the gate, 0.5: one distribution)"},
+          {"ring_phase",
+           "phase theta0 in [0, 90) deg of the 4th Fourier mode of the shear rate on the ring r = 1.5R "
+           "(72 samples, background a + b cos + c sin removed by least squares); distance |theta0 - 45|"},
           {"maxima_angles",
            "local maxima of the shear rate on the ring r = 1.5R around particles in low-shear "
            "regions (mean on r = 3R below the fluid median), degrees from +x"}};
@@ -46,6 +58,8 @@ void add_particle_findings(json& j, const ParticleFindings& pf) {
       e["n_first_set"] = at.value->n_first_set;
       e["n_near_front"] = at.value->n_near;
       e["fraction"] = at.value->fraction;
+      e["n_near_front_core"] = at.value->n_near_core;
+      e["fraction_core"] = at.value->fraction_core;
     }
     nfj.push_back(e);
   }
@@ -115,6 +129,90 @@ void add_particle_findings(json& j, const ParticleFindings& pf) {
                         {"events_file", "wall_arrivals.csv"}};
 }
 
+json measures_json(const Measures& m) {
+  json fcs = json::object();
+  for (const auto& fc : m.first_contacts) {
+    json per_set = json::array();
+    for (const auto& s : fc.per_set)
+      per_set.push_back({{"set", s.set},
+                         {"n_particles", s.n_particles},
+                         {"n_events", s.n_events},
+                         {"n_left_out_started_near_wall", s.n_left_out_started_near_wall},
+                         {"x_mean", num_or_null(s.x_mean)},
+                         {"x_median", num_or_null(s.x_median)},
+                         {"x_min", num_or_null(s.x_min)},
+                         {"x_max", num_or_null(s.x_max)},
+                         {"t_after_injection_mean", num_or_null(s.t_mean)},
+                         {"t_after_injection_median", num_or_null(s.t_median)},
+                         {"t_after_injection_min", num_or_null(s.t_min)}});
+    fcs[fc.level] = {
+        {"gap_over_radius", fc.gap_over_radius}, {"n_events", fc.events.size()}, {"per_set", per_set}};
+  }
+  json overlaps = json::object();
+  for (const auto& o : m.deposit_overlap) {
+    json pairs = json::array();
+    for (const auto& p : o.pairs)
+      pairs.push_back({{"set", p.set},
+                       {"next_set", p.set + 1},
+                       {"n", p.n},
+                       {"n_next", p.n_next},
+                       {"p_downstream", num_or_null(p.p_downstream)}});
+    overlaps[o.deposits] = {{"pairs", pairs}, {"mean_p_downstream", num_or_null(o.mean_p_downstream)}};
+  }
+  json cumulative = json::object();
+  for (const auto& c : m.cumulative_arrivals) {
+    json per_set = json::array();
+    for (std::size_t k = 0; k < c.sets.size(); ++k)
+      per_set.push_back({{"set", c.sets[k]}, {"n", c.n_by_set[k]}});
+    cumulative[c.level] = {{"t", c.t}, {"total", c.n_total}, {"per_set", per_set}};
+  }
+  json out = {{"source", m.contacts_source},
+              {"time_resolution", m.contacts_resolution},
+              {"first_wall_contacts", fcs},
+              {"deposit_overlap", overlaps},
+              {"cumulative_wall_arrivals", cumulative}};
+  if (!m.warnings.empty()) out["warnings"] = m.warnings;
+  return out;
+}
+
+json phase_json(const RingPhase& p) {
+  return {{"n_particles", p.n_particles},
+          {"mean_distance_to_diagonal_deg", num_or_null(p.mean_distance_to_diagonal)},
+          {"fraction_within_15deg_of_diagonal", num_or_null(p.fraction_within_15)},
+          {"chance",
+           {{"mean_distance_deg", p.chance_mean_distance},
+            {"fraction_within_15deg", p.chance_fraction_within_15},
+            {"sampling", "theta0 continuous"}}},
+          {"mean_mode_phase_deg", num_or_null(p.mean_mode_phase)},
+          {"mean_mode_distance_to_diagonal_deg", num_or_null(p.mean_mode_distance_to_diagonal)},
+          {"resultant_length", num_or_null(p.resultant_length)},
+          {"rayleigh_p", num_or_null(p.rayleigh_p)},
+          {"mean_relative_amplitude", num_or_null(p.mean_relative_amplitude)}};
+}
+
+json paired_json(const PairedDisplacement& p) {
+  json per_set = json::array();
+  for (const auto& s : p.per_set)
+    per_set.push_back({{"set", s.set},
+                       {"n", s.n},
+                       {"dx_mean", s.dx_mean},
+                       {"dy_mean", s.dy_mean},
+                       {"distance_mean", s.distance_mean},
+                       {"d_centre_distance_mean", s.d_centre_distance_mean}});
+  return {{"t", p.t},
+          {"pairing", "same id with the same first row (set, time, x, y) in both runs"},
+          {"n_paired", p.n_paired},
+          {"n_only_one_run", p.n_only_one_run},
+          {"n_different_start", p.n_different_start},
+          {"dx_mean", num_or_null(p.dx_mean)},
+          {"dx_median", num_or_null(p.dx_median)},
+          {"dy_mean", num_or_null(p.dy_mean)},
+          {"distance_mean", num_or_null(p.distance_mean)},
+          {"distance_rms", num_or_null(p.distance_rms)},
+          {"d_centre_distance_mean", num_or_null(p.d_centre_distance_mean)},
+          {"per_set", per_set}};
+}
+
 json maxima_json(const RingMaxima& rm, bool low) {
   return json{
       {"selection", low ? "3R-ring mean below the fluid median" : "3R-ring mean at or above the median"},
@@ -124,6 +222,10 @@ json maxima_json(const RingMaxima& rm, bool low) {
       {"mean_distance_to_diagonal_deg", rm.n_maxima ? json(rm.mean_distance_to_diagonal) : json()},
       {"fraction_within_15deg_of_diagonal", rm.n_maxima ? json(rm.fraction_within_15) : json()},
       {"uniform_expectation", {{"mean_distance_deg", 22.5}, {"fraction_within_15deg", 1.0 / 3.0}}},
+      // the chance level of the angles as sampled (every 5 degrees): 7 of 18 within 15 degrees
+      {"chance_for_5deg_sampling",
+       {{"mean_distance_deg", chance_mean_distance_to_diagonal(5)},
+        {"fraction_within_15deg", chance_within_of_diagonal(5, 15)}}},
       {"angle_histogram_10deg", rm.angle_histogram_10deg()}};
 }
 
@@ -138,6 +240,7 @@ json to_json(const RunAnalysis& a) {
   j["definitions"] = definitions();
   if (!a.data_warnings.empty()) j["data_warnings"] = a.data_warnings;  // the data were incomplete
   if (a.particles) add_particle_findings(j, *a.particles);
+  if (a.measures) j["threshold_free"] = measures_json(*a.measures);
   if (a.shear) {
     const ShearStats& st = a.shear->stats;
     j["shear_rate"] = {{"t", st.t},
@@ -150,7 +253,9 @@ json to_json(const RunAnalysis& a) {
                        {"max", st.max},
                        {"histogram", {{"log10_edges", st.log10_edges}, {"fraction", st.fraction}}},
                        {"maxima_around_particles", maxima_json(a.shear->low_shear, true)},
-                       {"maxima_around_particles_high_shear", maxima_json(a.shear->high_shear, false)}};
+                       {"maxima_around_particles_high_shear", maxima_json(a.shear->high_shear, false)},
+                       {"ring_phase", phase_json(a.shear->low_shear_phase)},
+                       {"ring_phase_high_shear", phase_json(a.shear->high_shear_phase)}};
   }
   return j;
 }
@@ -168,6 +273,7 @@ json analysis_json(const std::vector<RunAnalysis>& runs, const std::vector<std::
       out["shear_rate_ratio_to_compare"] = {{"mean", b > 0 ? json(a / b) : json()},
                                             {"median", mb > 0 ? json(ma / mb) : json()}};
     }
+    if (runs[0].paired) out["paired_displacement_to_compare"] = paired_json(*runs[0].paired);
   }
   return out;
 }

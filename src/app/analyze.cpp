@@ -43,6 +43,24 @@ void print_headline(const RunAnalysis& a) {
         fmt_num(w.mean_band_width_top).c_str());
     std::printf("  newer in the core (rank corr. of |y - H/2| with set): %s over %d sections (%d negative)\n",
                 fmt_num(pf.core.mean_rank_corr).c_str(), pf.core.n_slices_used, pf.core.n_slices_negative);
+    if (a.measures) {
+      const auto& m = *a.measures;
+      for (const auto& fc : m.first_contacts) {
+        std::string sets;
+        for (const auto& st : fc.per_set)
+          if (st.n_events > 0)
+            sets += fmt::format(" {}: {} at x {} t+{};", st.set, st.n_events, fmt_num(st.x_median),
+                                fmt_num(st.t_median));
+        std::printf(
+            "  first wall contact (%s, gap %s %gR; from %s), by set (n, median x, median t after "
+            "injection):%s\n",
+            fc.level.c_str(), fc.level == "contact" ? "<" : "<=", fc.gap_over_radius,
+            m.contacts_source.c_str(), sets.empty() ? " none" : sets.c_str());
+      }
+      for (const auto& o : m.deposit_overlap)
+        std::printf("  P(set-k deposit downstream of set k+1), %s: mean %s\n", o.deposits.c_str(),
+                    fmt_num(o.mean_p_downstream).c_str());
+    }
   }
   if (a.shear) {
     const auto& s = a.shear->stats;
@@ -59,6 +77,15 @@ void print_headline(const RunAnalysis& a) {
           "regions %s deg (%d maxima, %d particles), sheared regions %s deg (%d maxima, %d particles)\n",
           distance(m).c_str(), m.n_maxima, m.n_particles_used, distance(mh).c_str(), mh.n_maxima,
           mh.n_particles_used);
+      const auto& p = a.shear->low_shear_phase;
+      const auto& ph = a.shear->high_shear_phase;
+      std::printf(
+          "  gamma-dot 4th-mode phase, mean distance to +-45/+-135 deg (chance 22.5), within 15 deg (chance "
+          "33.3 %%): "
+          "low-shear %s deg, %s (%d particles); sheared %s deg, %s (%d particles)\n",
+          fmt_num(p.mean_distance_to_diagonal).c_str(), fmt_num(p.fraction_within_15).c_str(), p.n_particles,
+          fmt_num(ph.mean_distance_to_diagonal).c_str(), fmt_num(ph.fraction_within_15).c_str(),
+          ph.n_particles);
     }
   }
 }
@@ -89,7 +116,14 @@ int analyze_command(const std::string& outdir, const std::optional<std::string>&
     if (k > 0 && opt.profile_x.empty())  // the same cross-sections in both runs
       for (const auto& p : results[0].particles->profiles) o.profile_x.push_back(p.x);
     results.push_back(analysis::analyze(runs[k], o));
+    if (results.back().measures)
+      for (const auto& w : results.back().measures->warnings)
+        std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
+  // the same particles in both runs (same seed, same injection pattern): paired by id and first row
+  if (results.size() > 1 && results[0].particles && results[1].particles &&
+      has_output_at(runs[1], results[0].particles->analysis_time))
+    results[0].paired = analysis::paired_displacement(runs[0], runs[1], results[0].particles->analysis_time);
   const nlohmann::json out = analysis::analysis_json(results, dirs);
   const fs::path dir(opt.write_to.empty() ? outdir : opt.write_to);
   fs::create_directories(dir);

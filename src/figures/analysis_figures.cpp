@@ -291,7 +291,65 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir, const 
     written.push_back(f);
   }
 
-  // 5. shear rate: distribution and the angles of the maxima around particles
+  // 5. first wall contacts (every step, or the output times of older runs) and cumulative arrivals
+  if (std::any_of(results.begin(), results.begin() + static_cast<long>(n),
+                  [](const RunAnalysis& a) { return a.measures.has_value(); })) {
+    std::vector<PanelSpec> panels;
+    for (std::size_t r = 0; r < n; ++r) {
+      if (!results[r].measures) continue;
+      const auto m = std::make_shared<analysis::Measures>(*results[r].measures);
+      double t_max = 1;
+      for (const auto& p : runs[r].particles) t_max = std::max(t_max, p.t);
+      std::vector<LegendItem> sets;
+      for (int k = 1; k <= std::min(max_set(runs[r]), 9); ++k)
+        sets.push_back({fmt::format("set {}", k), set_colour(k), 1});
+      PanelSpec p{
+          fmt::format("{}: first wall contact past the buffer (small: gap <= R, large: gap < {:g} R; {})",
+                      runs[r].info.name, m->first_contacts[0].gap_over_radius, m->contacts_source),
+          "t",
+          "x",
+          0,
+          t_max,
+          0,
+          runs[r].info.length,
+          nullptr,
+          sets};
+      p.draw = [m](cairo_t* cr, const Axes& a) {
+        for (const auto& fc : m->first_contacts)
+          for (const auto& e : fc.events)
+            dot(cr, a, e.t, e.x, fc.level == "contact" ? 10 : 5, set_colour(e.set));
+      };
+      panels.push_back(p);
+      const auto& ca = m->cumulative_arrivals[1];  // the near level
+      int n_max = 1;
+      for (const auto& row : ca.n_by_set)
+        for (const int v : row) n_max = std::max(n_max, v);
+      PanelSpec q{fmt::format("{}: cumulative wall arrivals (gap <= R) by set", runs[r].info.name),
+                  "t",
+                  "particles",
+                  0,
+                  t_max,
+                  0,
+                  n_max * 1.05,
+                  nullptr,
+                  {}};
+      q.draw = [m](cairo_t* cr, const Axes& a) {
+        const auto& c = m->cumulative_arrivals[1];
+        for (std::size_t k = 0; k < c.sets.size(); ++k) {
+          std::vector<std::array<double, 2>> pts;
+          for (std::size_t i = 0; i < c.t.size(); ++i)
+            pts.push_back({c.t[i], static_cast<double>(c.n_by_set[k][i])});
+          polyline(cr, a, pts, set_colour(c.sets[k]), 4);
+        }
+      };
+      panels.push_back(q);
+    }
+    const std::string f = (dir / "analysis_wall_contacts.png").string();
+    draw_panels(f, names + ": first wall contacts coloured by set", panels, 520);
+    written.push_back(f);
+  }
+
+  // 6. shear rate: distribution and the angles of the maxima around particles
   if (std::any_of(results.begin(), results.begin() + static_cast<long>(n),
                   [](const RunAnalysis& a) { return a.shear.has_value(); })) {
     double fmax = 0.01, amax = 0.01;

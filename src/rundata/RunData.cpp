@@ -46,6 +46,8 @@ RunInfo run_info(const sim::Case& c) {
   }
   if (c.particles.injection) r.injection_interval = c.particles.injection->interval;
   r.particle_radius = c.particles.radius;
+  r.contact_fraction = c.particles.lubrication.enabled ? c.particles.lubrication.cutoff : 0.5;
+  r.dt = c.time.dt;
   return r;
 }
 
@@ -69,7 +71,11 @@ RunInfo run_info(const nlohmann::json& j) {
     r.particle_radius = number_at(p, {"radius"}, 0.025);
     if (p.contains("injection") && p["injection"].is_object())
       r.injection_interval = number_at(p, {"injection", "interval"}, 1);
+    if (p.contains("lubrication") && p["lubrication"].is_object() && p["lubrication"].contains("enabled") &&
+        p["lubrication"]["enabled"].is_boolean() && p["lubrication"]["enabled"].get<bool>())
+      r.contact_fraction = number_at(p, {"lubrication", "cutoff"}, 0.5);
   }
+  r.dt = number_at(j, {"time", "dt"}, 0);
   return r;
 }
 
@@ -163,6 +169,49 @@ Table read_table(const std::string& path) {
     t.torn_what = why;
   }
   return t;
+}
+
+/// wall_contacts.csv (columns by name; wall and level are words); a last line cut short is dropped.
+std::vector<WallContactRow> read_wall_contacts(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open '" + path + "'");
+  std::string line;
+  std::vector<WallContactRow> out;
+  if (!std::getline(in, line)) return out;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::map<std::string, std::size_t> col;
+  {
+    std::stringstream ss(line);
+    std::string name;
+    for (std::size_t k = 0; std::getline(ss, name, ','); ++k) col[name] = k;
+  }
+  for (const char* c : {"t", "step", "id", "set", "wall", "level", "threshold", "x", "y", "gap"})
+    if (!col.count(c)) throw std::invalid_argument("'" + path + "' has no column '" + c + "'");
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (in.eof()) break;  // no line end: cut short
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) f.push_back(v);
+    const bool last = in.peek() == std::char_traits<char>::eof();
+    try {
+      if (f.size() != col.size()) throw std::invalid_argument("field count");
+      auto num = [&](const char* c) { return std::stod(f.at(col.at(c))); };
+      WallContactRow r;
+      r.t = num("t"), r.step = static_cast<int>(num("step")), r.id = static_cast<int>(num("id"));
+      r.set = static_cast<int>(num("set"));
+      r.wall = f[col.at("wall")], r.level = f[col.at("level")];
+      r.threshold = num("threshold"), r.x = num("x"), r.y = num("y"), r.gap = num("gap");
+      out.push_back(r);
+    } catch (const std::exception&) {
+      if (last) break;
+      throw std::invalid_argument(
+          fmt::format("'{}' line {}: not a row of the table; the file is damaged "
+                      "before its end (a cut or edited copy?): use the run's own files",
+                      path, number));
+    }
+  }
+  return out;
 }
 
 /// The rows of column c (a time) in blocks of one value each: (value, first row, row count).
@@ -340,6 +389,12 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
   }
   if (const auto p = dir / "figures" / "last_state.bin"; fs::exists(p))
     d.last = io::read_field_snapshot(p.string());
+  if (const auto p = dir / "wall_contacts.csv"; fs::exists(p)) {
+    d.wall_contacts = read_wall_contacts(p.string());
+    auto& w = *d.wall_contacts;
+    w.erase(std::remove_if(w.begin(), w.end(), [&](const WallContactRow& r) { return !(r.t < keep_below); }),
+            w.end());
+  }
   if (keep_below < std::numeric_limits<double>::infinity()) {
     double kept = -std::numeric_limits<double>::infinity();
     for (const auto& f : d.front) kept = std::max(kept, f.t);

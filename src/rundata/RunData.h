@@ -4,6 +4,8 @@
 //   front.csv                      the front diagnostics
 //   figures/front_contours.csv     the φ = 0.5 contour segments at every output time (io/front_contour.h)
 //   figures/last_state.bin         the nodal fields and particles of the last output (io/last_state.h)
+//   wall_contacts.csv              each particle's first step at each wall and contact level (absent
+//                                  in runs of older versions: the analysis falls back to output times)
 //   summary.json (resolved_case)   L, H, U, d, the injection interval, the particle radius (only
 //                                  without a Case: the end of a run passes its own)
 // Reading only: the files are written by io::OutputWriter. Folder order: sim → io → rundata →
@@ -35,6 +37,9 @@ struct RunInfo {
   double buffer_length = 0;   ///< d (0 without filling)
   std::optional<double> injection_interval;
   double particle_radius = 0.025;  ///< for particles that are not in the last state
+  /// c of the contact level (particles/wall_contacts.h): the lubrication cutoff, 0.5 without lubrication
+  double contact_fraction = 0.5;
+  double dt = 0;  ///< time.dt (0: unknown)
 };
 
 /// One row of particles.csv (the columns the readers use).
@@ -42,6 +47,15 @@ struct ParticleRow {
   double t = 0;
   int id = 0, set = 0;
   double x = 0, y = 0;
+};
+
+/// One row of wall_contacts.csv: a particle's first step at a wall ("bottom", "top") and a level
+/// ("contact": gap < c R; "near": gap <= R).
+struct WallContactRow {
+  double t = 0;
+  int step = 0, id = 0, set = 0;
+  std::string wall, level;
+  double threshold = 0, x = 0, y = 0, gap = 0;
 };
 
 /// The φ = 0.5 contour at one output time.
@@ -62,6 +76,8 @@ struct RunData {
   std::vector<FrontContour> contours;  ///< by time
   std::vector<FrontRow> front;
   std::optional<FieldSnapshot> last;
+  /// wall_contacts.csv (events detected at every step); empty optional: the run has no such file
+  std::optional<std::vector<WallContactRow>> wall_contacts;
   /// What was left out of incomplete data (load_run), each naming the file and line: empty for a
   /// finished run's whole files.
   std::vector<std::string> warnings;
