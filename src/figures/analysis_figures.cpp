@@ -303,17 +303,17 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir, const 
       std::vector<LegendItem> sets;
       for (int k = 1; k <= std::min(max_set(runs[r]), 9); ++k)
         sets.push_back({fmt::format("set {}", k), set_colour(k), 1});
-      PanelSpec p{
-          fmt::format("{}: first wall contact past the buffer (small: gap <= R, large: gap < {:g} R; {})",
-                      runs[r].info.name, m->first_contacts[0].gap_over_radius, m->contacts_source),
-          "t",
-          "x",
-          0,
-          t_max,
-          0,
-          runs[r].info.length,
-          nullptr,
-          sets};
+      PanelSpec p{fmt::format("{}: first wall contact, {} (small: gap <= R, large: < {:g} R)",
+                              runs[r].info.name, runs[r].wall_contacts ? "every step" : "output times",
+                              m->first_contacts[0].gap_over_radius),
+                  "t",
+                  "x",
+                  0,
+                  t_max,
+                  0,
+                  runs[r].info.length,
+                  nullptr,
+                  sets};
       p.draw = [m](cairo_t* cr, const Axes& a) {
         for (const auto& fc : m->first_contacts)
           for (const auto& e : fc.events)
