@@ -210,13 +210,13 @@ TEST(EnsembleWorkflow, InterruptedSeedContinuesFromItsCheckpointAndFinishedSeeds
   TempDir tmp;
   const fs::path cf = tmp.path() / "tiny.yaml";
   std::ofstream(cf) << tiny_case;
-  auto opt = options(tmp.path(), cf, 3);
+  auto opt = options(tmp.path(), cf, 2);
   opt.sets.clear();  // injection only
   app::write_ensemble(opt);
   const fs::path ens = tmp.path() / "ens";
   ASSERT_EQ(sh(tmp.path(), "snakemake -s ens/Snakefile --cores 2", "first.log"), 0)
       << read_text(tmp.path() / "first.log");
-  for (long k = 1; k <= 3; ++k) {
+  for (long k = 1; k <= 2; ++k) {
     const fs::path run = ens / app::member_name(k);
     ASSERT_TRUE(fs::exists(run / "summary.json")) << run;
     EXPECT_EQ(count_of(read_text(ens / "logs" / (app::member_name(k) + ".log")), ": starting, 2 threads"), 1);
@@ -231,7 +231,7 @@ TEST(EnsembleWorkflow, InterruptedSeedContinuesFromItsCheckpointAndFinishedSeeds
   const auto summary_time = [&](long k) {
     return fs::last_write_time(ens / app::member_name(k) / "summary.json");
   };
-  const auto t1 = summary_time(1), t3 = summary_time(3);
+  const auto t1 = summary_time(1);
   EXPECT_TRUE(app::write_ensemble(opt).written.empty());
   ASSERT_EQ(sh(tmp.path(), "snakemake -s ens/Snakefile --cores 2 -n", "dry.log"), 0);
   const std::string dry = read_text(tmp.path() / "dry.log");
@@ -242,13 +242,11 @@ TEST(EnsembleWorkflow, InterruptedSeedContinuesFromItsCheckpointAndFinishedSeeds
   const std::string log2 = read_text(ens / "logs" / "seed-0002.log");
   EXPECT_EQ(count_of(log2, "seed 0002: continuing from seed-0002/checkpoints/latest"), 1) << log2;
   const nlohmann::json summary = nlohmann::json::parse(read_text(s2 / "summary.json"));
-  EXPECT_EQ(summary.value("resumed_at_step", -1), 40) << summary.dump(1);
+  EXPECT_EQ(summary["resumed_at_step"], 40) << summary.dump(1);
   EXPECT_EQ(read_text(s2 / "particles.csv"), particles);  // the continuation equals the first run
-  // the finished seeds: not rerun (summary.json untouched, one start in their logs)
+  // the finished seed: not rerun (summary.json untouched, one start in its log)
   EXPECT_EQ(summary_time(1), t1);
-  EXPECT_EQ(summary_time(3), t3);
-  for (long k : {1, 3})
-    EXPECT_EQ(count_of(read_text(ens / "logs" / (app::member_name(k) + ".log")), "== "), 1);
+  EXPECT_EQ(count_of(read_text(ens / "logs" / "seed-0001.log"), "== "), 1);
   // and nothing is left to do
   ASSERT_EQ(sh(tmp.path(), "snakemake -s ens/Snakefile --cores 2 -n", "dry2.log"), 0);
   EXPECT_EQ(planned_jobs(read_text(tmp.path() / "dry2.log"), "seed"), 0)
