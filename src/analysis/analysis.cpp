@@ -446,6 +446,35 @@ std::vector<double> RingMaxima::angle_histogram_10deg() const {
   return hist;
 }
 
+ArrivalSummary summarize_arrivals(const RunData& d, const std::vector<Arrival>& events, double t) {
+  std::vector<Arrival> arr = events;
+  arr.erase(std::remove_if(arr.begin(), arr.end(), [&](const Arrival& a) { return a.t > t + 1e-9; }),
+            arr.end());
+  std::map<int, std::vector<const Arrival*>> by_set;
+  std::map<int, std::set<int>> ids_of_set;
+  for (const auto& p : d.particles)
+    if (p.t <= t + 1e-9) ids_of_set[p.set].insert(p.id);
+  for (const auto& a : arr)
+    if (!a.started_near_wall) by_set[a.set].push_back(&a);
+  ArrivalSummary r;
+  r.up_to_t = t;
+  r.n_events = static_cast<int>(arr.size());
+  for (const auto& [set, ids] : ids_of_set) {
+    std::vector<double> ta, xa;
+    for (const auto* a : by_set[set]) ta.push_back(a->t - a->t_first), xa.push_back(a->x);
+    SetArrivals s;
+    s.set = set;
+    s.n_particles = static_cast<int>(ids.size());
+    s.n_arrived = static_cast<int>(ta.size());
+    for (const auto& a : arr) s.n_started_near_wall += a.set == set && a.started_near_wall;
+    s.median_time_after_injection = quantile(ta, 0.5);
+    s.first_time_after_injection = quantile(ta, 0.0);
+    s.median_x = quantile(xa, 0.5);
+    r.per_set.push_back(s);
+  }
+  return r;
+}
+
 RunAnalysis analyze(const RunData& d, const Options& opt) {
   const auto times = particle_times(d);
   RunAnalysis r;
@@ -484,32 +513,12 @@ RunAnalysis analyze(const RunData& d, const Options& opt) {
       pf.profiles.push_back(concentration_profile(d, t, x, opt.profile_window, opt.profile_bins));
 
     // wall arrivals up to the analysis time (the events file has them all)
-    std::vector<Arrival> arr = wall_arrivals(d);
-    arr.erase(std::remove_if(arr.begin(), arr.end(), [&](const Arrival& a) { return a.t > t + 1e-9; }),
-              arr.end());
-    std::map<int, std::vector<const Arrival*>> by_set;
-    std::map<int, std::set<int>> ids_of_set;
-    for (const auto& p : d.particles)
-      if (p.t <= t + 1e-9) ids_of_set[p.set].insert(p.id);
-    for (const auto& a : arr)
-      if (!a.started_near_wall) by_set[a.set].push_back(&a);
-    pf.arrivals.up_to_t = t;
-    pf.arrivals.n_events = static_cast<int>(arr.size());
-    for (const auto& [set, ids] : ids_of_set) {
-      std::vector<double> ta, xa;
-      for (const auto* a : by_set[set]) ta.push_back(a->t - a->t_first), xa.push_back(a->x);
-      SetArrivals s;
-      s.set = set;
-      s.n_particles = static_cast<int>(ids.size());
-      s.n_arrived = static_cast<int>(ta.size());
-      for (const auto& a : arr) s.n_started_near_wall += a.set == set && a.started_near_wall;
-      s.median_time_after_injection = quantile(ta, 0.5);
-      s.first_time_after_injection = quantile(ta, 0.0);
-      s.median_x = quantile(xa, 0.5);
-      pf.arrivals.per_set.push_back(s);
-    }
+    pf.arrivals = summarize_arrivals(d, wall_arrivals(d), t);
+    r.thermal = thermal_findings(d, t);
     r.measures = threshold_free_measures(d, t);
     r.particles = std::move(pf);
+  } else {
+    r.thermal = thermal_findings(d, d.frozen.empty() ? 0.0 : d.frozen.back().t);
   }
 
   // shear rate

@@ -207,12 +207,58 @@ struct ShearFindings {
   RingPhase low_shear_phase, high_shear_phase;  ///< the 4th-mode phase on the same rings (measures.h)
 };
 
+// --- thermal runs with a frozen layer (analysis/thermal_analysis.cpp) ---------------------------
+//   skin thickness     frozen.csv's frozen_bottom / frozen_top at its stations; along the mold at
+//                      time t piecewise linear in x through 0 at the buffer zone's end d, the stations
+//                      with a value, and 0 at the wetted front front_x_wall(t) (a fresh contact has
+//                      no skin yet)
+//   against the skin   the particles' distance to the wall replaced by their distance to the skin's
+//                      edge: y − δ_bottom(x, t) in the lower half, H − δ_top(x, t) − y in the upper;
+//                      the wall arrivals and the wall order of the isothermal analysis recomputed
+//                      with it (near the skin: within D of its edge)
+//   in contact         at the last state: the gap from a particle's surface to the θ = θ_nf contour
+//                      of the melt (the skin's edge, found along the particle's vertical line in the
+//                      lattice from each wall) below R
+
+/// The frozen thickness at one station over time (frozen.csv; NaN where the melt had not come).
+struct SkinSeries {
+  double x = 0;
+  std::vector<double> t, bottom, top;
+};
+struct SkinContact {
+  int id = 0, set = 0;
+  double x = 0, y = 0;
+  std::string wall;
+  double skin = 0;  ///< the skin's thickness at x
+  double gap = 0;   ///< surface to the skin's edge (negative: the disk reaches into the skin)
+};
+struct ThermalFindings {
+  double no_flow_temperature = 0;
+  std::vector<SkinSeries> stations;
+  double max_thickness = 0, max_thickness_t = 0, max_thickness_x = 0;  ///< over the stations and times
+  // at the last state
+  double contact_t = 0;
+  int n_particles = 0;
+  std::vector<SkinContact> in_contact;  ///< gap below R
+  // the isothermal wall findings restated against the skin (at the analysis time)
+  WallOrder wall_order_skin;
+  ArrivalSummary arrivals_skin;
+  int n_arrivals_wall = 0,
+      n_arrivals_skin = 0;          ///< wall arrivals to the analysis time: to the wall / to the skin
+  double median_arrival_shift = 0;  ///< median over the particles of both of t(wall) − t(skin) (≥ 0: earlier)
+};
+/// The skin's thickness δ at (x, t) at one wall (above), from the frozen.csv rows of time t.
+double skin_thickness(const RunData& d, double t, double x, bool bottom);
+/// The thermal findings (empty without frozen.csv or without a frozen layer).
+std::optional<ThermalFindings> thermal_findings(const RunData& d, double analysis_time);
+
 /// Everything above for one run.
 struct RunAnalysis {
   std::string case_name, label;
   double particle_radius = 0;
   std::optional<ParticleFindings> particles;  ///< empty for a run without particles
   std::optional<ShearFindings> shear;         ///< empty without a last state
+  std::optional<ThermalFindings> thermal;     ///< thermal runs with a frozen layer
   std::vector<std::string> data_warnings;     ///< RunData::warnings: what incomplete data left out
   std::optional<Measures> measures;           ///< the threshold-free measures (with particles)
   std::optional<PairedDisplacement> paired;   ///< with a compare run of the same particles (analyze_pair)
@@ -222,6 +268,12 @@ struct RunAnalysis {
 /// The analysis of one run.
 /// @throws std::invalid_argument when opt.at is not an output time of the run.
 RunAnalysis analyze(const RunData& d, const Options& opt);
+
+/// analysis.json's "frozen_layer" (thermal runs with a frozen layer).
+nlohmann::json thermal_json(const ThermalFindings& f);
+
+/// The per-set summary of arrivals up to t (wall_arrivals of d, the particles of d).
+ArrivalSummary summarize_arrivals(const RunData& d, const std::vector<Arrival>& events, double t);
 
 /// analysis.json: runs[0]'s results with "run": dirs[0]; with a second run, its results under
 /// "compare" and the ratios of the shear-rate mean and median.

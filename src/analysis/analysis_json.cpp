@@ -241,6 +241,7 @@ json to_json(const RunAnalysis& a) {
   if (!a.data_warnings.empty()) j["data_warnings"] = a.data_warnings;  // the data were incomplete
   if (a.particles) add_particle_findings(j, *a.particles);
   if (a.measures) j["threshold_free"] = measures_json(*a.measures);
+  if (a.thermal) j["frozen_layer"] = thermal_json(*a.thermal);
   if (a.shear) {
     const ShearStats& st = a.shear->stats;
     j["shear_rate"] = {{"t", st.t},
@@ -276,6 +277,61 @@ json analysis_json(const std::vector<RunAnalysis>& runs, const std::vector<std::
     if (runs[0].paired) out["paired_displacement_to_compare"] = paired_json(*runs[0].paired);
   }
   return out;
+}
+
+json thermal_json(const ThermalFindings& f) {
+  json stations = json::array();
+  for (const auto& s : f.stations) {
+    json b = json::array(), t = json::array();
+    for (std::size_t k = 0; k < s.t.size(); ++k)
+      b.push_back(num_or_null(s.bottom[k])), t.push_back(num_or_null(s.top[k]));
+    stations.push_back({{"x", s.x}, {"t", s.t}, {"bottom", b}, {"top", t}});
+  }
+  json contacts = json::array();
+  for (const auto& c : f.in_contact)
+    contacts.push_back({{"id", c.id},
+                        {"set", c.set},
+                        {"x", c.x},
+                        {"y", c.y},
+                        {"wall", c.wall},
+                        {"skin", c.skin},
+                        {"gap", c.gap}});
+  const WallOrder& w = f.wall_order_skin;
+  json per_set = json::array();
+  for (const auto& s : f.arrivals_skin.per_set)
+    per_set.push_back({{"set", s.set},
+                       {"n_particles", s.n_particles},
+                       {"n_arrived", s.n_arrived},
+                       {"median_time_after_injection", num_or_null(s.median_time_after_injection)},
+                       {"median_x", num_or_null(s.median_x)}});
+  return {{"no_flow_temperature", f.no_flow_temperature},
+          {"thickness_along_the_mold", stations},
+          {"max_thickness", {{"value", f.max_thickness}, {"t", f.max_thickness_t}, {"x", f.max_thickness_x}}},
+          {"particles_against_the_skin",
+           {{"t", f.contact_t},
+            {"n_particles", f.n_particles},
+            {"n_in_contact", f.in_contact.size()},
+            {"gap_below", "R"},
+            {"particles", contacts}}},
+          {"against_the_skin",
+           {{"definition",
+             "the wall findings with the distance to the skin's edge in place of the distance "
+             "to the wall (near: within D of the edge)"},
+            {"wall_order",
+             {{"t", w.t},
+              {"n_bottom", w.n_bottom},
+              {"n_top", w.n_top},
+              {"rank_corr",
+               {{"bottom", num_or_null(w.rank_corr_bottom)},
+                {"top", num_or_null(w.rank_corr_top)},
+                {"both", num_or_null(w.rank_corr_both)}}},
+              {"discordant_pairs", num_or_null(w.discordant_pairs)}}},
+            {"wall_arrivals",
+             {{"up_to_t", f.arrivals_skin.up_to_t},
+              {"n_to_the_wall", f.n_arrivals_wall},
+              {"n_to_the_skin", f.n_arrivals_skin},
+              {"median_time_earlier_than_to_the_wall", num_or_null(f.median_arrival_shift)},
+              {"per_set", per_set}}}}}};
 }
 
 void write_wall_arrivals_csv(const std::string& path, const std::vector<Arrival>& arr) {

@@ -88,6 +88,20 @@ void print_headline(const RunAnalysis& a) {
           ph.n_particles);
     }
   }
+  if (a.thermal) {
+    const auto& th = *a.thermal;
+    std::printf(
+        "  frozen layer (theta < %g): thickest %s at x = %g, t = %g; %zu of %d particles within R of it "
+        "at t = %g\n",
+        th.no_flow_temperature, fmt_num(th.max_thickness).c_str(), th.max_thickness_x, th.max_thickness_t,
+        th.in_contact.size(), th.n_particles, th.contact_t);
+    const auto& w = th.wall_order_skin;
+    std::printf(
+        "  against the skin: wall order bottom %s, top %s; arrivals %d (to the wall %d), a median %s "
+        "earlier\n",
+        fmt_num(w.rank_corr_bottom).c_str(), fmt_num(w.rank_corr_top).c_str(), th.n_arrivals_skin,
+        th.n_arrivals_wall, fmt_num(th.median_arrival_shift).c_str());
+  }
 }
 
 bool has_output_at(const rundata::RunData& d, double t) {

@@ -380,7 +380,7 @@ int run_case(sim::Case c, const RunOptions& options) {
                    "continuation may differ from an uninterrupted run in the last bits\n",
                    path.c_str(), ck.threads, options.threads);
     const double cut = t - 1e-9 * std::max(1.0, std::abs(t));
-    for (const char* table : {"particles.csv", "front.csv", "probes.csv", "wall_contacts.csv"})
+    for (const char* table : {"particles.csv", "front.csv", "probes.csv", "wall_contacts.csv", "frozen.csv"})
       io::drop_csv_rows_from((fs::path(outdir) / table).string(), 0, cut);
     io::drop_csv_rows_from((fs::path(outdir) / "log.csv").string(), 1, cut);  // step,t,...
     for (const char* series : {"fields.pvd", "particles.pvd"})                // and their files from t on

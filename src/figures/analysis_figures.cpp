@@ -431,6 +431,78 @@ std::vector<std::string> draw_analysis_figures(const std::string& figdir, const 
     draw_panels(f, names + ": shear rate at the last output time", {h, g});
     written.push_back(f);
   }
+
+  // 6. the frozen layer (thermal runs): the skin along the mold at whole times, each station over time
+  if (n > 0 && results[0].thermal && !results[0].thermal->stations.empty()) {
+    const auto& th = *results[0].thermal;
+    const RunData& d = runs[0];
+    double t_max = 0, d_max = 1e-3;
+    for (const auto& st : th.stations)
+      for (std::size_t k = 0; k < st.t.size(); ++k) {
+        t_max = std::max(t_max, st.t[k]);
+        for (const double v : {st.bottom[k], st.top[k]})
+          if (std::isfinite(v)) d_max = std::max(d_max, v);
+      }
+    std::vector<double> times;  // whole times with rows, and the last
+    for (const auto& t : th.stations.front().t)
+      if (std::abs(t - std::round(t)) < 1e-9 || t == th.stations.front().t.back()) times.push_back(t);
+    auto colour = [&](std::size_t k, std::size_t m) {
+      return set_colour(1 + static_cast<int>((k * 9) / std::max<std::size_t>(1, m)));
+    };
+    std::vector<LegendItem> lt;
+    for (std::size_t k = 0; k < times.size(); ++k)
+      lt.push_back({fmt::format("t = {:g}", times[k]), colour(k, times.size()), 1});
+    lt.push_back({"bottom solid, top dashed", {0.3, 0.3, 0.3}, 2});
+    PanelSpec along{fmt::format("frozen thickness (θ < {:g}) along the mold, from frozen.csv's stations",
+                                th.no_flow_temperature),
+                    "x",
+                    "thickness / H",
+                    0,
+                    d.info.length,
+                    0,
+                    1.1 * d_max,
+                    nullptr,
+                    lt};
+    along.draw = [&, times](cairo_t* cr, const Axes& a) {
+      for (std::size_t k = 0; k < times.size(); ++k)
+        for (const bool bottom : {true, false}) {
+          std::vector<std::array<double, 2>> pts;
+          for (double x = 0; x <= d.info.length + 1e-9; x += d.info.length / 400)
+            pts.push_back({x, analysis::skin_thickness(d, times[k], x, bottom)});
+          polyline(cr, a, pts, colour(k, times.size()), 4, !bottom);
+        }
+    };
+    std::vector<LegendItem> ls;
+    for (std::size_t k = 0; k < th.stations.size(); ++k)
+      ls.push_back({fmt::format("x = {:g}", th.stations[k].x), colour(k, th.stations.size()), 1});
+    PanelSpec over{"frozen thickness at each station against t (bottom solid, top dashed)",
+                   "t",
+                   "thickness / H",
+                   0,
+                   std::max(1.0, t_max),
+                   0,
+                   1.1 * d_max,
+                   nullptr,
+                   ls};
+    over.draw = [&](cairo_t* cr, const Axes& a) {
+      for (std::size_t k = 0; k < th.stations.size(); ++k)
+        for (const bool bottom : {true, false}) {
+          std::vector<std::array<double, 2>> pts;
+          const auto& st = th.stations[k];
+          for (std::size_t m = 0; m < st.t.size(); ++m) {
+            const double v = bottom ? st.bottom[m] : st.top[m];
+            if (std::isfinite(v)) pts.push_back({st.t[m], v});
+          }
+          polyline(cr, a, pts, colour(k, th.stations.size()), 4, !bottom);
+        }
+    };
+    const std::string f = (dir / "analysis_frozen_layer.png").string();
+    draw_panels(f,
+                fmt::format("{}: the frozen layer ({} of {} particles against it at t = {:g})",
+                            runs[0].info.name, th.in_contact.size(), th.n_particles, th.contact_t),
+                {along, over});
+    written.push_back(f);
+  }
   return written;
 }
 

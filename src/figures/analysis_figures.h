@@ -11,7 +11,8 @@
 namespace moldfill::figures {
 
 /// Draws analysis_near_front.png, analysis_wall_order.png, analysis_profiles.png,
-/// analysis_wall_arrivals.png, analysis_wall_contacts.png and (with a last state) analysis_shear.png into figdir (created);
+/// analysis_wall_arrivals.png, analysis_wall_contacts.png, (with a last state) analysis_shear.png and
+/// (thermal runs with a frozen layer) analysis_frozen_layer.png into figdir (created);
 /// runs[0] and results[0] are OUTDIR's, runs[1] and results[1] (if any) OTHER's. Returns the paths.
 std::vector<std::string> draw_analysis_figures(const std::string& figdir,
                                                const std::vector<rundata::RunData>& runs,

@@ -1,5 +1,6 @@
 // figures/temperature.png of a thermal run (docs/method.md §7): θ over the melt at the last output
-// time, the air grey, the particles as circles; the whole mold and a zoom on the front when it is long.
+// time, the air grey, the frozen layer's edge θ = θ_nf (with no_flow) as a cyan line, the particles as
+// circles; the whole mold and a zoom on the front when it is long.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 
 #include "figures/plot.h"
 #include "figures/run_figures.h"
+#include "io/front_contour.h"
 
 namespace moldfill::figures {
 
@@ -51,6 +53,17 @@ void draw_temperature(const std::string& png, const RunInfo& info, const FieldSn
       t_max = std::max(t_max, s.temperature[n]);
       x_fluid = std::max(x_fluid, I * s.length / (s.n_cols - 1));
     }
+  // the frozen layer's edge: θ = θ_nf in the melt (the air counted as warm, so that only the melt's
+  // isotherm is drawn)
+  std::vector<io::Segment> frozen_edge;
+  if (info.no_flow_temperature) {
+    const double tn = *info.no_flow_temperature;
+    std::vector<double> f(s.temperature.size());
+    for (std::size_t n = 0; n < f.size(); ++n) f[n] = s.phi[n] >= 0.5 ? s.temperature[n] : tn + 1;
+    std::vector<double> ys(s.n_rows);
+    for (int J = 0; J < s.n_rows; ++J) ys[J] = s.row_y(J);
+    frozen_edge = io::level_contour(f, s.n_cols, s.length / (s.n_cols - 1), ys, tn);
+  }
   struct View {
     double x0, x1;
     std::string label;
@@ -83,7 +96,10 @@ void draw_temperature(const std::string& png, const RunInfo& info, const FieldSn
   text(cr, kLeft, 120,
        "\xCE\xB8 = (T \xE2\x88\x92 T_wall) / (T_melt \xE2\x88\x92 T_wall) in the melt (\xCF\x86 \xE2\x89\xA5 "
        "0.5); air "
-       "grey; particles as circles",
+       "grey; particles as circles" +
+           (info.no_flow_temperature
+                ? fmt::format("; cyan: the frozen layer's edge \xCE\xB8 = {}", num(*info.no_flow_temperature))
+                : std::string()),
        0, 0.5);
   for (std::size_t k = 0; k < views.size(); ++k) {
     const Axes& a = axes[k];
@@ -109,6 +125,14 @@ void draw_temperature(const std::string& png, const RunInfo& info, const FieldSn
     cairo_paint(cr);
     cairo_surface_destroy(img);
     clip_to(cr, a);
+    cairo_set_source_rgb(cr, 0.0, 0.9, 1.0);
+    cairo_set_line_width(cr, k == 0 ? 2 : 3);
+    for (const auto& sg : frozen_edge) {
+      if (std::max(sg.x0, sg.x1) < a.x0 || std::min(sg.x0, sg.x1) > a.x1) continue;
+      cairo_move_to(cr, a.X(sg.x0), a.Y(sg.y0));
+      cairo_line_to(cr, a.X(sg.x1), a.Y(sg.y1));
+    }
+    cairo_stroke(cr);
     for (const auto& d : s.particles) {
       if (d.x + d.r < a.x0 || d.x - d.r > a.x1) continue;
       cairo_arc(cr, a.X(d.x), a.Y(d.y), std::max(2.0, d.r * a.scale_x()), 0, 2 * M_PI);

@@ -91,11 +91,32 @@ const Key<ThermalSpec> kShiftKeys[] = {
      .why = "required for model exponential"},
 };
 
-[[noreturn]] void frozen_layer_not_yet(const std::string& p) {
-  fail(p,
-       "the frozen layer (no_flow) and its stations are not implemented in this version of moldfill; "
-       "remove the key (the flow is then non-isothermal without a frozen layer)");
-}
+const Key<ThermalSpec> kNoFlowKeys[] = {
+    {.name = "temperature",
+     .read =
+         [](Context&, ThermalSpec& t, const YAML::Node& n, const std::string& p) {
+           const double v = to_double(n, p);
+           const double w = thermal::NoFlow::half_width;
+           if (!(v > w && v < 1 - w))
+             fail(p, "must be in (" + num(w) + ", " + num(1 - w) +
+                         ") (θ_nf, the no-flow temperature between the mold at 0 and the melt at 1; the "
+                         "viscosity is blended over θ_nf ± " +
+                         num(w) + "), got " + num(v));
+           t.no_flow.temperature = v;
+         },
+     .write = [](const ThermalSpec& t) { return num(t.no_flow.temperature); },
+     .required = true},
+    {.name = "viscosity_ratio",
+     .read =
+         [](Context&, ThermalSpec& t, const YAML::Node& n, const std::string& p) {
+           const double v = to_double(n, p);
+           if (!(v >= 1 && v <= 1e12))
+             fail(p, "must be in [1, 1e12] (the frozen melt's viscosity over the melt's), got " + num(v));
+           t.no_flow.viscosity_ratio = v;
+         },
+     .write = [](const ThermalSpec& t) { return num(t.no_flow.viscosity_ratio); },
+     .required = true},
+};
 
 const Key<ThermalSpec> kThermalKeys[] = {
     {.name = "peclet",
@@ -128,11 +149,38 @@ const Key<ThermalSpec> kThermalKeys[] = {
                 const std::string& p) { read_mapping<ThermalSpec>(ctx, n, p, t, kShiftKeys); },
      .write = [](const ThermalSpec& t) { return flow<ThermalSpec>(t, kShiftKeys); }},
     {.name = "no_flow",
-     .read = [](Context&, ThermalSpec&, const YAML::Node&, const std::string& p) { frozen_layer_not_yet(p); },
-     .write = [](const ThermalSpec&) { return std::string(); }},
+     .read =
+         [](Context& ctx, ThermalSpec& t, const YAML::Node& n, const std::string& p) {
+           t.no_flow.enabled = true;
+           read_mapping<ThermalSpec>(ctx, n, p, t, kNoFlowKeys);
+         },
+     .write = [](const ThermalSpec& t) { return t.no_flow.enabled ? flow<ThermalSpec>(t, kNoFlowKeys) : ""; },
+     .comment = [](const ThermalSpec&) { return std::string("no_flow: none (no frozen layer)"); }},
     {.name = "stations",
-     .read = [](Context&, ThermalSpec&, const YAML::Node&, const std::string& p) { frozen_layer_not_yet(p); },
-     .write = [](const ThermalSpec&) { return std::string(); }},
+     .read =
+         [](Context& ctx, ThermalSpec& t, const YAML::Node& n, const std::string& p) {
+           if (!n.IsSequence() || n.size() == 0)
+             fail(p, "expected a non-empty list of x positions [x0, x1, ...], got " + describe(n));
+           for (std::size_t i = 0; i < n.size(); ++i) {
+             const double x = to_double(n[i], index(p, i));
+             if (!(x >= 0 && x <= ctx.c.length))
+               fail(index(p, i), "x = " + num(x) + " is outside the domain [0, " + num(ctx.c.length) + "]");
+             if (i > 0 && !(x > t.stations.back()))
+               fail(index(p, i),
+                    "the stations must increase, got " + num(x) + " after " + num(t.stations.back()));
+             t.stations.push_back(x);
+           }
+         },
+     .write =
+         [](const ThermalSpec& t) {
+           std::string r;
+           for (double x : t.stations) r += (r.empty() ? "" : ", ") + num(x);
+           return t.stations.empty() ? r : "[" + r + "]";
+         },
+     .comment =
+         [](const ThermalSpec&) {
+           return std::string("stations: default (every unit of length past the buffer zone)");
+         }},
 };
 
 const Key<thermal::ThermalBc> kSegmentThermalKeys[] = {

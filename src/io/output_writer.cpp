@@ -58,6 +58,7 @@ PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::
   r.p = r.phi = r.shear_rate = r.viscosity = r.temperature = 0;
   const bool has_phi = !s.phi.empty(), has_theta = !s.theta.empty();
   const thermal::Shift shift = c.thermal ? c.thermal->shift : thermal::Shift{};
+  const thermal::NoFlow no_flow = c.thermal ? c.thermal->no_flow : thermal::NoFlow{};
   for (int a = 0; a < ax.n; ++a)
     for (int b = 0; b < ay.n; ++b) {
       const int i = ax.index[a], j = ay.index[b];
@@ -82,8 +83,10 @@ PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::
       r.phi += phi;
       r.shear_rate += g;
       r.temperature += theta;
-      r.viscosity += rheology::mixture_viscosity(
-          rheology::melt_viscosity(c.fluid, g, has_theta ? shift(theta) : 1.0), c.air_viscosity, phi);
+      r.viscosity +=
+          rheology::mixture_viscosity(rheology::melt_viscosity(c.fluid, g, has_theta ? shift(theta) : 1.0) *
+                                          (has_theta ? no_flow(theta) : 1.0),
+                                      c.air_viscosity, phi);
     }
   const double w = 1.0 / (ax.n * ay.n);
   r.p *= w;
@@ -215,6 +218,8 @@ OutputWriter::OutputWriter(const sim::Case& c, const mesh::Grid& grid, std::stri
   summary_.resolved_case = std::move(resolved_case);
   if (append) previous_steps_ = read_log_steps((fs::path(outdir_) / "log.csv").string());
   if (c.output.fields) fs::create_directories(fs::path(outdir_) / "fields");
+  if (c.thermal)
+    frozen_csv_.emplace((fs::path(outdir_) / "frozen.csv").string(), split_columns(frozen_columns), append);
 }
 
 void OutputWriter::on_solve(const sim::State& s) {
@@ -238,6 +243,12 @@ void OutputWriter::on_output(const sim::State& s) {
   probes_csv_.flush();
   front_csv_.row({s.t, s.front.fluid_volume, s.front.front_x_center, s.front.front_x_wall});
   front_csv_.flush();
+  if (frozen_csv_) {
+    for (const auto& r : s.stations)
+      frozen_csv_->row({s.t, r.x, r.frozen_bottom, r.frozen_top, r.bulk_temperature, r.wall_heat_flux_bottom,
+                        r.wall_heat_flux_top});
+    frozen_csv_->flush();
+  }
   log_csv_.flush();
   if (case_.output.fields) {
     char name[48];

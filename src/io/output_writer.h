@@ -52,6 +52,9 @@ class OutputWriter : public sim::Observer {
   /// probes.csv and particles.csv with thermal: one more column at the end
   static constexpr const char* temperature_column = "temperature";
   static constexpr const char* front_columns = "t,fluid_volume,front_x_center,front_x_wall";
+  /// thermal runs: per output time and station (thermal/frozen_layer.h)
+  static constexpr const char* frozen_columns =
+      "t,x,frozen_bottom,frozen_top,bulk_temperature,wall_heat_flux_bottom,wall_heat_flux_top";
   static constexpr const char* log_columns =
       "step,t,seconds,picard_iterations,n_particles,overlaps,wall_penetrations,points_outside,"
       "dropped_points,skipped_injections";
@@ -81,6 +84,7 @@ class OutputWriter : public sim::Observer {
   std::string outdir_;
   std::vector<ProbePoint> probes_;
   CsvWriter probes_csv_, log_csv_, front_csv_;
+  std::optional<CsvWriter> frozen_csv_;  // thermal runs
   PvdCollection fields_pvd_;
   SummaryData summary_;
   std::vector<sim::StepStats> previous_steps_;  // a restart: the steps before it, from log.csv

@@ -48,6 +48,7 @@ RunInfo run_info(const sim::Case& c) {
   r.particle_radius = c.particles.radius;
   r.contact_fraction = c.particles.lubrication.enabled ? c.particles.lubrication.cutoff : 0.5;
   r.dt = c.time.dt;
+  if (c.thermal && c.thermal->no_flow.enabled) r.no_flow_temperature = c.thermal->no_flow.temperature;
   return r;
 }
 
@@ -76,6 +77,9 @@ RunInfo run_info(const nlohmann::json& j) {
       r.contact_fraction = number_at(p, {"lubrication", "cutoff"}, 0.5);
   }
   r.dt = number_at(j, {"time", "dt"}, 0);
+  if (j.contains("thermal") && j["thermal"].is_object() && j["thermal"].contains("no_flow") &&
+      j["thermal"]["no_flow"].is_object())
+    r.no_flow_temperature = number_at(j["thermal"], {"no_flow", "temperature"}, 0.3);
   return r;
 }
 
@@ -355,7 +359,8 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
     return fs::exists(p) ? read_table(p.string()) : absent_table(p.string());
   };
   Table particles = table(dir / "particles.csv"), front = table(dir / "front.csv"),
-        contours = table(dir / "figures" / "front_contours.csv"), log = table(dir / "log.csv");
+        contours = table(dir / "figures" / "front_contours.csv"), log = table(dir / "log.csv"),
+        frozen = table(dir / "frozen.csv");
   // a summary of the run that wrote these tables (not checked at the end of a run: info given)
   std::optional<nlohmann::json> summary;
   if (!info && has_summary) summary = summary_json;
@@ -364,7 +369,7 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
     d.warnings.push_back(fmt::format("'{}' line {} is cut short ({}): left out", contours.path,
                                      contours.torn_line, contours.torn_what));
   if (keep_below < std::numeric_limits<double>::infinity()) {
-    for (Table* t : {&particles, &front, &contours})
+    for (Table* t : {&particles, &front, &contours, &frozen})
       if (!t->column.empty()) t->keep_before(t->col("t"), keep_below);
   }
   if (!particles.column.empty()) {
@@ -378,6 +383,13 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
     const int ct = front.col("t"), cv = front.col("fluid_volume"), cc = front.col("front_x_center"),
               cw = front.col("front_x_wall");
     for (const auto& r : front.rows) d.front.push_back({r[ct], r[cv], r[cc], r[cw]});
+  }
+  if (!frozen.column.empty()) {
+    const int ct = frozen.col("t"), cx = frozen.col("x"), cb = frozen.col("frozen_bottom"),
+              ctop = frozen.col("frozen_top"), cbulk = frozen.col("bulk_temperature"),
+              cqb = frozen.col("wall_heat_flux_bottom"), cqt = frozen.col("wall_heat_flux_top");
+    for (const auto& r : frozen.rows)
+      d.frozen.push_back({r[ct], r[cx], r[cb], r[ctop], r[cbulk], r[cqb], r[cqt]});
   }
   if (!contours.column.empty()) {
     const int ct = contours.col("t"), a = contours.col("x0"), b = contours.col("y0"), c = contours.col("x1"),

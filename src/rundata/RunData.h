@@ -39,7 +39,8 @@ struct RunInfo {
   double particle_radius = 0.025;  ///< for particles that are not in the last state
   /// c of the contact level (particles/wall_contacts.h): the lubrication cutoff, 0.5 without lubrication
   double contact_fraction = 0.5;
-  double dt = 0;  ///< time.dt (0: unknown)
+  double dt = 0;                              ///< time.dt (0: unknown)
+  std::optional<double> no_flow_temperature;  ///< θ_nf of a thermal run with a frozen layer
 };
 
 /// One row of particles.csv (the columns the readers use).
@@ -69,12 +70,19 @@ struct FrontRow {
   double t = 0, fluid_volume = 0, front_x_center = 0, front_x_wall = 0;
 };
 
+/// One row of frozen.csv (thermal runs; thermal/frozen_layer.h).
+struct FrozenRow {
+  double t = 0, x = 0, frozen_bottom = 0, frozen_top = 0, bulk_temperature = 0;
+  double wall_heat_flux_bottom = 0, wall_heat_flux_top = 0;
+};
+
 /// Everything read from one run's directory.
 struct RunData {
   RunInfo info;
   std::vector<ParticleRow> particles;  ///< particles.csv in file order
   std::vector<FrontContour> contours;  ///< by time
   std::vector<FrontRow> front;
+  std::vector<FrozenRow> frozen;  ///< frozen.csv (thermal runs; empty otherwise)
   std::optional<FieldSnapshot> last;
   /// wall_contacts.csv (events detected at every step); empty optional: the run has no such file
   std::optional<std::vector<WallContactRow>> wall_contacts;

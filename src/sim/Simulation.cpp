@@ -242,6 +242,7 @@ stokes::FlowProblem Simulation::flow_problem(stokes::RigidRings* rings) const {
   if (case_.thermal) {
     problem.theta = state_.theta;
     problem.shift = case_.thermal->shift;
+    problem.no_flow = case_.thermal->no_flow;
   }
   return problem;
 }
@@ -311,6 +312,17 @@ void Simulation::update_front() {
   fr.phi_max = hi;
   state_.totals.phi_min = std::min(state_.totals.phi_min, lo);
   state_.totals.phi_max = std::max(state_.totals.phi_max, hi);
+}
+
+void Simulation::update_stations() {
+  state_.stations.clear();
+  if (!case_.thermal) return;
+  const auto mat = materials(state_.phi);
+  const auto wall = wall_condition();
+  const double d = case_.filling ? case_.filling->buffer_length : 0.0;
+  for (double x : thermal::station_positions(*case_.thermal, d, case_.length))
+    state_.stations.push_back(thermal::measure_station(grid_, mat, wall, state_.theta, state_.phi,
+                                                       state_.flow.velocity, case_.thermal->no_flow, x));
 }
 
 void Simulation::run(const std::vector<Observer*>& observers) {
@@ -387,6 +399,7 @@ void Simulation::run_steps(const std::vector<Observer*>& observers) {
       stage_ = "the output (probes, fields, particles, figure data)";
       const double to = now();
       update_front();
+      update_stations();
       for (auto* o : observers) o->on_output(state_);
       st.t_output = now() - to;
     }
@@ -533,9 +546,10 @@ double Simulation::energy_now() const {
 }
 
 void Simulation::solve_steady(StepStats& st) {
-  // η depends on θ only through the shift: iterate flow and θ until θ settles (picard_tol)
+  // η depends on θ through the shift and the frozen layer: iterate flow and θ until θ settles
+  // (picard_tol)
   const auto& th = *case_.thermal;
-  const int max_iter = th.shift.exponential ? case_.solver.picard_max_iter : 1;
+  const int max_iter = th.shift.exponential || th.no_flow.enabled ? case_.solver.picard_max_iter : 1;
   for (int it = 1;; ++it) {
     solve_flow(st);
     auto& op = theta_transport();

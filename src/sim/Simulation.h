@@ -59,6 +59,7 @@ class Simulation {
   void update_wetting();
   void solve_flow(StepStats& st);
   void update_front();
+  void update_stations();  // state_.stations (thermal runs)
   void add_initial_particles();
   void inject_set(int set_number);
   stokes::RigidRings build_rings() const;

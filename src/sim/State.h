@@ -9,6 +9,7 @@
 #include "particles/ParticleSet.h"
 #include "stokes/Solution.h"
 #include "thermal/energy.h"
+#include "thermal/frozen_layer.h"
 
 namespace moldfill::sim {
 
@@ -66,6 +67,9 @@ struct State {
   /// The energy identity's terms summed over the steps so far (docs/method.md §7), and ∫c*θ at t = 0.
   thermal::EnergyBudget energy;
   double initial_energy = 0;
+  /// frozen.csv's rows at the stations (thermal runs), updated before every output from θ, φ and the
+  /// flow: derived, so not in the checkpoints (a restart recomputes them at its first output).
+  std::vector<thermal::StationRow> stations;
 };
 
 /// Timing and solver statistics of one step (one row of log.csv).

@@ -37,9 +37,11 @@ struct FlowProblem {
   /// cutoff with η* of its first iterate and puts them into rings->lubrication.
   LubricationSpec lubrication{};
   /// θ, Q1disc (4 per element; a view); empty: isothermal. The melt's viscosity is
-  /// a_T η_f(a_T γ̇) with a_T = shift(θ), before the blend with air (docs/method.md §7).
+  /// no_flow(θ) a_T η_f(a_T γ̇) with a_T = shift(θ), before the blend with air (docs/method.md §7).
   std::span<const double> theta{};
   thermal::Shift shift{};
+  /// The frozen layer's factor on the melt's η (after the shift, before the air blend).
+  thermal::NoFlow no_flow{};
 };
 
 }  // namespace moldfill::stokes

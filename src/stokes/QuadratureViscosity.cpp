@@ -22,12 +22,15 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
   for (int q = 0; q < n_quad; ++q) Q1v[q] = fe::Q1::values(quad.xi[q], quad.eta[q]);
   const double eta_const = newtonian ? rheology::fluid_viscosity(fluid, 0.0) : 0.0;
   // the temperature shift of the melt (docs/method.md §7): a_T(θ) at the point, θ Q1disc
+  // and the frozen layer's factor on it (docs/method.md §7, thermal::NoFlow)
   const bool shifted = !problem.theta.empty() && problem.shift.exponential;
-  auto a_T = [&](int e, int q) {
+  const bool frozen = !problem.theta.empty() && problem.no_flow.enabled;
+  auto theta_at = [&](int e, int q) {
     double th = 0;
     for (int k = 0; k < 4; ++k) th += Q1v[q][k] * problem.theta[4 * e + k];
-    return problem.shift(th);
+    return th;
   };
+  auto a_T = [&](int e, int q) { return problem.shift(theta_at(e, q)); };
   // the shape-function gradients at the quadrature points, scaled as evaluate() does (same
   // arithmetic, so the same γ̇ to the bit, without evaluate()'s shape functions per point)
   // (per row kind: graded rows differ in jy)
@@ -68,6 +71,7 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
         } else if (shifted) {
           ef = a_T(e, q) * eta_const;
         }
+        if (frozen) ef *= problem.no_flow(theta_at(e, q));
         double ph = 1;
         if (!phi.empty()) {
           ph = 0;
@@ -77,7 +81,8 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
       }
     }
   };
-  if (linalg::thread_count() >= 2 && (!newtonian || shifted) && n_el >= 1000) {  // independent elements
+  if (linalg::thread_count() >= 2 && (!newtonian || shifted || frozen) &&
+      n_el >= 1000) {  // independent elements
     std::thread first([&] { elements(0, n_el / 2); });
     elements(n_el / 2, n_el);
     first.join();

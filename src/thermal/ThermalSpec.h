@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <vector>
 
 namespace moldfill::thermal {
 
@@ -26,6 +27,24 @@ struct Shift {
   double operator()(double theta) const { return exponential ? std::exp(-b * (theta - 1)) : 1.0; }
 };
 
+/// The frozen layer (docs/method.md §7): below θ_nf = `temperature` the melt's η is multiplied by
+/// `viscosity_ratio`. log η is blended linearly in θ over θ_nf ± half_width (half_width = 0.02), so
+/// that the factor is continuous and monotone: ratio for θ ≤ θ_nf − 0.02, √ratio at θ_nf, 1 for
+/// θ ≥ θ_nf + 0.02. It multiplies the melt's a_T η_f(a_T γ̇) only, before the blend with air (cold
+/// air is never frozen).
+struct NoFlow {
+  static constexpr double half_width = 0.02;
+  bool enabled = false;
+  double temperature = 0.3;      ///< θ_nf
+  double viscosity_ratio = 1e4;  ///< η(frozen) / η(melt)
+  double operator()(double theta) const {
+    if (!enabled || theta >= temperature + half_width) return 1.0;
+    if (theta <= temperature - half_width) return viscosity_ratio;
+    const double s = (temperature + half_width - theta) / (2 * half_width);  // 0 .. 1 across the band
+    return std::exp(s * std::log(viscosity_ratio));
+  }
+};
+
 struct ThermalSpec {
   double peclet = 1;                                      ///< Pe = ρ c U H / k of the melt
   double brinkman = 0;                                    ///< Br = η0 U² / (k ΔT); 0: no viscous heating
@@ -34,6 +53,10 @@ struct ThermalSpec {
   double air_conductivity = 0.1, air_capacity = 1e-3, air_initial = 0;  ///< ratios to the melt's
   double particle_conductivity = 1, particle_capacity = 1;              ///< ratios to the melt's
   Shift shift;
+  NoFlow no_flow;  ///< absent (enabled false): no frozen layer
+  /// x of the frozen.csv stations; empty: the default (every unit of length past the buffer zone,
+  /// thermal::station_positions)
+  std::vector<double> stations;
 };
 
 }  // namespace moldfill::thermal

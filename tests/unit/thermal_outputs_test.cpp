@@ -18,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace moldfill::test;
 
-// a small non-isothermal filling with particles, the exponential shift and viscous heating
+// a small non-isothermal filling with particles, the exponential shift, viscous heating and a frozen
+// layer
 const char* thermal_case = R"(name: tiny-thermal
 domain: {length: 4, height: 1}
 mesh: {nx: 40, ny: 8}
@@ -27,7 +28,8 @@ filling: {inlet_velocity: 1, buffer_length: 1}
 particles:
   radius: 0.05
   injection: {per_set: 5, interval: 0.2, until: 0.6, seed: 3, min_gap: 0.01}
-thermal: {peclet: 50, brinkman: 0.5, shift: {model: exponential, b: 2}, particles: {conductivity: 3, capacity: 0.5}}
+thermal: {peclet: 50, brinkman: 0.5, shift: {model: exponential, b: 2}, particles: {conductivity: 3, capacity: 0.5},
+          no_flow: {temperature: 0.3, viscosity_ratio: 100}, stations: [1.1, 1.5, 3]}
 time: {dt: 0.01, end: 0.6}
 output: {interval: 0.1, fields: true, figures: true, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
          lines: [{from: [3, 0], to: [3, 1], n: 5}]}
@@ -58,6 +60,26 @@ TEST(ThermalOutputs, ColumnsFieldsSummaryAndByteExactRestart) {
   // a particle in the buffer zone at t = 0 sits in the melt at θ = 1
   ASSERT_GT(particles.size(), 1u);
   EXPECT_EQ(particles[1].substr(particles[1].rfind(',') + 1), "1");
+  // frozen.csv: 3 stations at each of the 7 output times; none covered by the melt at t = 0 (the fill
+  // ends at the buffer zone, x = 1); a skin at x = 1.1 (wetted from t ≈ 0.1) by the end, with heat
+  // flowing into the walls
+  const auto frozen = read_lines(ref / "frozen.csv");
+  EXPECT_EQ(frozen[0],
+            "t,x,frozen_bottom,frozen_top,bulk_temperature,wall_heat_flux_bottom,wall_heat_flux_top");
+  ASSERT_EQ(frozen.size(), 1u + 7 * 3);
+  EXPECT_EQ(frozen[1], "0,1.1,nan,nan,nan,0,0");
+  {
+    std::istringstream last(frozen[frozen.size() - 3]);  // t = 0.6, x = 1.1
+    std::string f[7];
+    for (auto& v : f) std::getline(last, v, ',');
+    EXPECT_EQ(f[0], "0.6");
+    EXPECT_GT(std::stod(f[2]), 0.005) << frozen[frozen.size() - 3];
+    EXPECT_GT(std::stod(f[3]), 0.005);
+    EXPECT_LT(std::stod(f[2]), 0.5);
+    EXPECT_GT(std::stod(f[4]), 0.3);
+    EXPECT_LT(std::stod(f[4]), 1.0);
+    EXPECT_GT(std::stod(f[5]), 0) << "the mold takes heat";
+  }
   // θ in the fields
   bool found = false;
   for (const auto& e : fs::directory_iterator(ref / "fields"))
@@ -81,7 +103,7 @@ TEST(ThermalOutputs, ColumnsFieldsSummaryAndByteExactRestart) {
                                 log),
             0)
       << read_text(log);
-  for (const char* f : {"particles.csv", "front.csv", "probes.csv"})
+  for (const char* f : {"particles.csv", "front.csv", "probes.csv", "frozen.csv"})
     EXPECT_TRUE(read_text(ref / f) == read_text(re / f)) << f;
   EXPECT_EQ(log_without_seconds(ref / "log.csv"), log_without_seconds(re / "log.csv"));
   EXPECT_TRUE(read_text(ref / "checkpoints" / "checkpoint_000040.h5") ==
