@@ -167,7 +167,8 @@ TEST(CheckpointTest, StateLayoutIsTheOneTheFileCovers) {
   EXPECT_EQ(sizeof(particles::ParticleSet), 18 * 24u);
   EXPECT_EQ(sizeof(sim::State), 8u + 8u + 24u + 24u + 48u + sizeof(particles::ParticleSet) +
                                     sizeof(sim::FrontDiagnostics) + 16u + sizeof(sim::InjectionState) +
-                                    sizeof(sim::RunTotals) + 24u + sizeof(thermal::EnergyBudget) + 8u);
+                                    sizeof(sim::RunTotals) + 24u + sizeof(thermal::EnergyBudget) + 8u +
+                                    24u);  // stations: derived before each output, not in the file
   EXPECT_EQ(sizeof(thermal::EnergyBudget), 8 * 8u);
 }
 
