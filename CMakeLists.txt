@@ -103,6 +103,19 @@ add_dependencies(moldfill_tests moldfill)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(moldfill_tests PRIVATE -O1)
 endif()
+# The tests are compiled in unity batches: ~8 files share one parse of gtest, Eigen and the
+# project's headers, which takes a third of the CPU of one compile per file (measured on two
+# batches: 106 → 36 s and 91 → 25 s). File-local helpers must therefore have names unique across
+# the test files (docs/extending.md). -DMOLDFILL_UNITY_TESTS=OFF compiles them one by one, for quick
+# edits of a single test file.
+option(MOLDFILL_UNITY_TESTS "Compile the test files in unity batches" ON)
+if(MOLDFILL_UNITY_TESTS)
+  set_target_properties(moldfill_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # g++ warns of a gtest fixture in an anonymous namespace once the file is not the main file
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(moldfill_tests PRIVATE -Wno-subobject-linkage)
+  endif()
+endif()
 gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # Benchmarks, never part of ctest and not of the default build: `make bench` builds them

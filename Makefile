@@ -1,8 +1,11 @@
 # moldfill — the two set-up commands are `make run` and `make test` (see README.md).
 DEB_PACKAGES := cmake ninja-build g++ pkg-config git libmumps-seq-dev libopenblas-dev libeigen3-dev \
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libcairo2-dev libhdf5-dev \
-  libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev clang-format \
-  snakemake libboost-math-dev
+  libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev clang-format libboost-math-dev
+# Installed without their recommended packages: snakemake recommends cloud storage clients,
+# cwltool, imagemagick and more (~1 450 packages in all against ~210 without; with them the
+# install took 15 minutes here). The workflow needs none of them.
+DEB_PACKAGES_BARE := snakemake
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= 2
@@ -13,11 +16,14 @@ LAUNCHER := $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache
 .PHONY: deps build run test test-asan bench fuzz format format-check clean
 
 deps:
-	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  echo "installing Debian packages:$$missing"; \
+	@missing() { for p in "$$@"; do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done; }; \
+	full=$$(missing $(DEB_PACKAGES)); bare=$$(missing $(DEB_PACKAGES_BARE)); \
+	if [ -n "$$full$$bare" ]; then \
+	  echo "installing Debian packages:" $$full $$bare; \
 	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
-	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$missing; \
+	  $$SUDO apt-get update -q || exit 1; \
+	  if [ -n "$$full" ]; then DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q $$full || exit 1; fi; \
+	  if [ -n "$$bare" ]; then DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q --no-install-recommends $$bare || exit 1; fi; \
 	fi
 
 $(BUILD)/build.ninja: | deps

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,17 @@ inline std::vector<std::string> read_lines(const std::filesystem::path& p) {
   std::string line;
   while (std::getline(in, line)) r.push_back(line);
   return r;
+}
+
+/// log.csv without its seconds column (the third): two runs of the same case compare equal.
+inline std::string log_without_seconds(const std::filesystem::path& p) {
+  std::istringstream in(read_text(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    out += line.substr(0, b) + line.substr(c) + "\n";
+  }
+  return out;
 }
 
 /// Top-level keys that every summary.json has (docs/method.md §5).

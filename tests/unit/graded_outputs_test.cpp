@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 
+#include "../common/sim_util.h"
 #include "../common/test_util.h"
 #include "analysis/analysis.h"
 #include "figures/run_figures.h"
@@ -25,23 +26,6 @@ using namespace moldfill;
 using namespace moldfill::test;
 
 namespace {
-
-/// Q2-exact nodal interpolation of (u, v)(x, y) on the grid, pressure zero.
-stokes::FlowSolution interpolate(const mesh::Grid& g,
-                                 const std::function<std::array<double, 2>(double, double)>& f) {
-  stokes::FlowSolution s;
-  s.velocity.assign(2 * g.n_q2_nodes(), 0.0);
-  for (int J = 0; J < g.n_q2_rows(); ++J)
-    for (int I = 0; I < g.n_q2_cols(); ++I) {
-      const auto x = g.q2_node_position(I, J);
-      const auto uv = f(x[0], x[1]);
-      const int n = g.q2_node(I, J);
-      s.velocity[2 * n] = uv[0];
-      s.velocity[2 * n + 1] = uv[1];
-    }
-  s.pressure.assign(3 * g.n_elements(), 0.0);
-  return s;
-}
 
 /// A snapshot of u = 1, v = 0 (no arrows), γ̇ = 6 |1 − 2y| (linear between lattice rows, so that
 /// bilinear interpolation is exact on any rows with one at y = 1/2), fluid for x < 2.5, on the
@@ -163,7 +147,7 @@ TEST(GradedOutputs, ProbesAndLinesSampleTheTrueRows) {
   c.output.probes = {{1.3, g.y_edge(1)}, {0.7, g.q2_row_y(3)}, {2.9, 0.013}};
   c.output.lines = {{.from = {1.1, 0}, .to = {1.1, 1}, .n = 23}};
   sim::State s;
-  s.flow = interpolate(g, [](double x, double y) { return std::array<double, 2>{y * y, x * y}; });
+  s.flow = q2_interpolate(g, [](double x, double y) { return std::array<double, 2>{y * y, x * y}; });
   const auto points = io::probe_points(c.output);
   ASSERT_EQ(points.size(), 26u);
   for (const auto& p : points) {

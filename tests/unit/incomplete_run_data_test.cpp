@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace moldfill::test;
 
-const char* small_case = R"(name: small
+const char* incomplete_run_case = R"(name: small
 domain: {length: 4, height: 1}
 mesh: {nx: 40, ny: 8}
 fluid: {model: newtonian, viscosity: 1}
@@ -54,7 +54,7 @@ class IncompleteRunData : public testing::Test {
   static void SetUpTestSuite() {
     root_ = temp_dir("incomplete_run_data");
     case_file_ = root_ / "small.yaml";
-    std::ofstream(case_file_) << small_case;
+    std::ofstream(case_file_) << incomplete_run_case;
     const fs::path log = root_ / "run.log";
     ASSERT_EQ(
         run_moldfill_logged({"run", case_file_.string(), "-o", (root_ / "run").string(), "--quiet"}, log), 0)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "../common/sim_util.h"
 #include "../common/test_util.h"
 #include "io/csv.h"
 #include "io/output_writer.h"
@@ -84,25 +85,7 @@ struct Vtu {
   }
 };
 
-/// Q2-exact nodal interpolation of (u, v)(x, y) on the grid.
-stokes::FlowSolution interpolate(const mesh::Grid& g,
-                                 const std::function<std::array<double, 2>(double, double)>& f) {
-  stokes::FlowSolution s;
-  s.velocity.assign(2 * g.n_q2_nodes(), 0.0);
-  for (int J = 0; J < g.n_q2_rows(); ++J)
-    for (int I = 0; I < 2 * g.nx() + 1; ++I) {
-      const auto x = g.q2_node_position(I, J);
-      const auto uv = f(x[0], x[1]);
-      const int n = g.q2_node(I, J);
-      if (g.periodic_x() && I == 2 * g.nx()) continue;
-      s.velocity[2 * n] = uv[0];
-      s.velocity[2 * n + 1] = uv[1];
-    }
-  s.pressure.assign(3 * g.n_elements(), 0.0);
-  return s;
-}
-
-sim::Case small_case(int nx, int ny, double L, double H) {
+sim::Case io_case(int nx, int ny, double L, double H) {
   sim::Case c;
   c.name = "io-test";
   c.nx = nx;
@@ -118,14 +101,14 @@ sim::Case small_case(int nx, int ny, double L, double H) {
 TEST(IoVtk, BiquadraticQuadRoundTrip) {
   TempDir tmp;
   const mesh::Grid g(3, 2, 3.0, 1.0);
-  sim::Case c = small_case(3, 2, 3.0, 1.0);
+  sim::Case c = io_case(3, 2, 3.0, 1.0);
   c.filling = sim::Filling{};
   c.filling->inlet_velocity = 1.5;
   sim::State s;
   s.t = 0.25;
   s.step = 7;
   // u = x² + y, v = x y: Q2 interpolates it exactly, so nodal γ̇ is the exact one.
-  s.flow = interpolate(g, [](double x, double y) { return std::array<double, 2>{x * x + y, x * y}; });
+  s.flow = q2_interpolate(g, [](double x, double y) { return std::array<double, 2>{x * x + y, x * y}; });
   for (int e = 0; e < g.n_elements(); ++e) {  // p = 1 + x + 2y, continuous
     const auto xc = g.element_center(e);
     s.flow.pressure[3 * e] = 1 + xc[0] + 2 * xc[1];
@@ -202,10 +185,10 @@ TEST(IoVtk, GradedRowsAreWrittenAtTheirTrueHeights) {
   TempDir tmp;
   const mesh::Grid g(3, 6, 3.0, 1.0, false, 0.05);
   ASSERT_TRUE(g.graded());
-  sim::Case c = small_case(3, 6, 3.0, 1.0);
+  sim::Case c = io_case(3, 6, 3.0, 1.0);
   c.wall_cell = 0.05;
   sim::State s;
-  s.flow = interpolate(g, [](double x, double y) { return std::array<double, 2>{x * x + y * y, x * y}; });
+  s.flow = q2_interpolate(g, [](double x, double y) { return std::array<double, 2>{x * x + y * y, x * y}; });
   const fs::path file = tmp.path() / "g.vtu";
   io::write_fields_vtu(file.string(), c, g, s);
   const Vtu vtu(read_text(file));
@@ -236,9 +219,9 @@ TEST(IoVtk, WriteErrorNamesTheFileAndTheCause) {
   // the temporary file of the write is /dev/full: every write fails with ENOSPC
   TempDir tmp;
   const mesh::Grid g(3, 2, 3.0, 1.0);
-  const sim::Case c = small_case(3, 2, 3.0, 1.0);
+  const sim::Case c = io_case(3, 2, 3.0, 1.0);
   sim::State s;
-  s.flow = interpolate(g, [](double x, double y) { return std::array<double, 2>{x, y}; });
+  s.flow = q2_interpolate(g, [](double x, double y) { return std::array<double, 2>{x, y}; });
   const fs::path file = tmp.path() / "fields_000007.vtu";
   fs::create_symlink("/dev/full", tmp.path() / "fields_000007.vtu.tmp");
   try {
@@ -254,11 +237,11 @@ TEST(IoVtk, WriteErrorNamesTheFileAndTheCause) {
 
 TEST(IoVtk, DiscontinuousFieldsAreAveragedAtSharedNodes) {
   const mesh::Grid g(2, 1, 2.0, 1.0);
-  sim::Case c = small_case(2, 1, 2.0, 1.0);
+  sim::Case c = io_case(2, 1, 2.0, 1.0);
   c.fluid = rheology::Newtonian{1.0};
   c.air_viscosity = 0.0;
   sim::State s;
-  s.flow = interpolate(g, [](double, double) { return std::array<double, 2>{0, 0}; });
+  s.flow = q2_interpolate(g, [](double, double) { return std::array<double, 2>{0, 0}; });
   s.flow.pressure = {3, 0, 0, 5, 0, 0};
   s.phi = {1, 1, 1, 1, 0, 0, 0, 0};
   const auto f = io::nodal_fields(c, g, s);
@@ -274,10 +257,10 @@ TEST(IoVtk, DiscontinuousFieldsAreAveragedAtSharedNodes) {
 
 TEST(IoVtk, PeriodicSeamColumnIsDuplicated) {
   const mesh::Grid g(2, 1, 2.0, 1.0, true);
-  sim::Case c = small_case(2, 1, 2.0, 1.0);
+  sim::Case c = io_case(2, 1, 2.0, 1.0);
   c.periodic_x = true;
   sim::State s;
-  s.flow = interpolate(g, [](double x, double y) { return std::array<double, 2>{std::cos(x) + y, y}; });
+  s.flow = q2_interpolate(g, [](double x, double y) { return std::array<double, 2>{std::cos(x) + y, y}; });
   s.flow.pressure = {1, 0, 0, 3, 0, 0};
   const auto f = io::nodal_fields(c, g, s);
   ASSERT_EQ(f.n_points(), 15);
@@ -339,7 +322,7 @@ TEST(IoCsv, HeaderOnceRowsWholeAndCellCountChecked) {
 
 TEST(IoProbes, HeaderAndValuesForALinearField) {
   TempDir tmp;
-  sim::Case c = small_case(4, 2, 2.0, 1.0);
+  sim::Case c = io_case(4, 2, 2.0, 1.0);
   c.output.fields = false;
   c.output.probes = {{0.3, 0.7}, {1.0, 0.5}};
   c.output.lines = {{{0.5, 0.0}, {0.5, 1.0}, 5}};
@@ -349,7 +332,7 @@ TEST(IoProbes, HeaderAndValuesForALinearField) {
   // u = 1 + 2x + 3y, v = 4 - x - 2y (divergence free): ux = 2, uy = 3, vx = -1, vy = -2
   auto uf = [](double x, double y) { return 1 + 2 * x + 3 * y; };
   auto vf = [](double x, double y) { return 4 - x - 2 * y; };
-  s.flow = interpolate(g, [&](double x, double y) { return std::array<double, 2>{uf(x, y), vf(x, y)}; });
+  s.flow = q2_interpolate(g, [&](double x, double y) { return std::array<double, 2>{uf(x, y), vf(x, y)}; });
   for (int e = 0; e < g.n_elements(); ++e) s.flow.pressure[3 * e] = 10 + e;  // piecewise constant
   const double gamma = std::sqrt(2 * 4.0 + 2 * 4.0 + 4.0);
   {
@@ -388,11 +371,11 @@ TEST(IoProbes, HeaderAndValuesForALinearField) {
 
 TEST(IoOutputWriter, LogFieldsAndSummary) {
   TempDir tmp;
-  sim::Case c = small_case(2, 2, 1.0, 1.0);
+  sim::Case c = io_case(2, 2, 1.0, 1.0);
   c.name = "writer-test";
   const mesh::Grid g(c.nx, c.ny, c.length, c.height);
   sim::State s;
-  s.flow = interpolate(g, [](double, double y) { return std::array<double, 2>{y, 0}; });
+  s.flow = q2_interpolate(g, [](double, double y) { return std::array<double, 2>{y, 0}; });
   s.step = 3;
   s.t = 0.75;
   const nlohmann::json resolved = {{"name", "writer-test"}, {"mesh", {{"nx", 2}, {"ny", 2}}}};

@@ -24,14 +24,14 @@ using test::add_ring;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 // [0, 2] × [0, 1], 20 × 10 elements; bottom and top as given, sides no-slip
-struct Box {
+struct LubricationBox {
   mesh::Grid grid{20, 10, 2.0, 1.0};
   stokes::VelocityConstraints bc;
-  explicit Box(stokes::SideBc bottom = test::side(BcType::no_slip),
-               stokes::SideBc top = test::side(BcType::no_slip)) {
+  explicit LubricationBox(stokes::SideBc bottom = test::side(BcType::no_slip),
+                          stokes::SideBc top = test::side(BcType::no_slip)) {
     stokes::Boundaries b;
     b.bottom = std::move(bottom), b.top = std::move(top);
     b.left = b.right = test::side(BcType::no_slip);
@@ -97,7 +97,7 @@ TEST(Lubrication, ContinuousAtTheCutoffAndPositiveBelow) {
 // The assembled contribution: the difference of the rings' rows with and without lubrication, for
 // three free rings in a row (two gaps), is Σ Gᵀ diag(r) G: symmetric PSD, zero on the rigid motions.
 TEST(Lubrication, AssembledContributionIsSymmetricPsdAndConservesMomentum) {
-  Box box(test::side(BcType::traction_free), test::side(BcType::traction_free));
+  LubricationBox box(test::side(BcType::traction_free), test::side(BcType::traction_free));
   stokes::RigidRings rr;
   const double R = 0.12;
   add_ring(rr, 0.7, 0.45, R, 16, true);
@@ -174,7 +174,7 @@ TEST(Lubrication, AssembledContributionIsSymmetricPsdAndConservesMomentum) {
 TEST(Lubrication, RelativeToTheWallsOwnVelocityAndNoneOnDryWalls) {
   const double R = 0.1, gap = 0.02;
   {
-    Box box(test::side(BcType::velocity, {0.7, 0}), test::side(BcType::traction_free));
+    LubricationBox box(test::side(BcType::velocity, {0.7, 0}), test::side(BcType::traction_free));
     stokes::RigidRings rr;
     add_ring(rr, 1.0, R + gap, R, 16, false, {0.7, 0, 0});
     add_ring(rr, 1.0, 1 - R - gap, R, 16, false, {0.7, 0, 0});  // next to the traction-free top
@@ -201,7 +201,7 @@ TEST(Lubrication, RelativeToTheWallsOwnVelocityAndNoneOnDryWalls) {
     EXPECT_NEAR(spin[0], 0.0, 1e-12 * r[1]);
   }
   {  // a dry mold wall (traction-free, as a filling's before the front) and a free-slip one: none
-    Box box(test::side(BcType::traction_free), test::side(BcType::no_slip));
+    LubricationBox box(test::side(BcType::traction_free), test::side(BcType::no_slip));
     stokes::RigidRings rr;
     add_ring(rr, 1.0, R + gap, R, 16, true);
     EXPECT_TRUE(stokes::lubrication_links(box.grid, box.bc, rr, 0.5, box.eta()).empty());
@@ -216,7 +216,7 @@ TEST(Lubrication, RelativeToTheWallsOwnVelocityAndNoneOnDryWalls) {
 }
 
 TEST(Lubrication, OnlyBelowTheCutoffWithTheLocalViscosity) {
-  Box box;
+  LubricationBox box;
   const double R = 0.1, cutoff = 0.5;
   for (const double f : {1 + 1e-9, 1 - 1e-9, 0.5}) {
     stokes::RigidRings rr;

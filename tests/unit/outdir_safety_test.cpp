@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using namespace moldfill::test;
 
 // 10 steps on a 40 × 8 mesh with one set of particles: a fraction of a second
-const char* small_case = R"(name: small
+const char* outdir_case = R"(name: small
 domain: {length: 4, height: 1}
 mesh: {nx: 40, ny: 8}
 fluid: {model: newtonian, viscosity: 1}
@@ -36,7 +36,7 @@ class OutdirSafety : public ::testing::Test {
  protected:
   void SetUp() override {
     case_file_ = tmp_.path() / "small.yaml";
-    std::ofstream(case_file_) << small_case;
+    std::ofstream(case_file_) << outdir_case;
   }
   int run(const fs::path& outdir, std::vector<std::string> extra = {}, const fs::path* case_file = nullptr) {
     std::vector<std::string> args = {"run", (case_file ? *case_file : case_file_).string(), "-o",
@@ -64,7 +64,7 @@ TEST_F(OutdirSafety, OverwriteInADirectoryWithoutARunKeepsEveryFile) {
   ASSERT_EQ(run(d, {"--overwrite"}, &case_in_d), 0) << log();
   EXPECT_EQ(read_text(d / "thesis.csv"), "x\n");
   EXPECT_EQ(read_text(d / "figures" / "my_plot.png"), "not a png\n");
-  EXPECT_EQ(read_text(case_in_d), small_case);
+  EXPECT_EQ(read_text(case_in_d), outdir_case);
   EXPECT_TRUE(fs::exists(d / "summary.json")) << log();
 }
 

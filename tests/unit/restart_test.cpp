@@ -36,7 +36,7 @@ using namespace moldfill::test;
 
 // Injections at t = 0, 0.2, 0.4, 0.6, checkpoints at 0.2 and 0.4: a restart at 0.2 has two
 // injections after it.
-const char* tiny_case = R"(name: tiny
+const char* restart_case = R"(name: tiny
 domain: {length: 4, height: 1}
 mesh: {nx: 40, ny: 8}
 fluid: {model: newtonian, viscosity: 1}
@@ -48,17 +48,6 @@ time: {dt: 0.01, end: 0.6}
 output: {interval: 0.1, fields: true, figures: false, checkpoint_interval: 0.2, probes: [[2, 0.5], [1.5, 0.2]],
          lines: [{from: [3, 0], to: [3, 1], n: 5}]}
 )";
-
-/// log.csv without its seconds column (the third).
-std::string log_without_seconds(const fs::path& p) {
-  std::istringstream in(read_text(p));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
-    out += line.substr(0, b) + line.substr(c) + "\n";
-  }
-  return out;
-}
 
 /// docs/method.md §5: the files a restart reproduces byte for byte.
 void expect_same_run_files(const fs::path& reference, const fs::path& other) {
@@ -93,7 +82,7 @@ class RestartTest : public ::testing::Test {
   static void SetUpTestSuite() {
     root_ = temp_dir("restart_suite");
     case_file_ = root_ / "tiny.yaml";
-    std::ofstream(case_file_) << tiny_case;
+    std::ofstream(case_file_) << restart_case;
     reference_ = root_ / "reference";
     ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "-o", reference_.string(), "--quiet"},
                                   root_ / "reference.log"),
@@ -207,7 +196,7 @@ TEST_F(RestartTest, WallContactsAfterTheCheckpointAreCutAndRedone) {
 
 TEST_F(RestartTest, FinalStateIsBitIdentical) {
   // in process: the uninterrupted run's final state against one continued from t = 0.2
-  const sim::Case c = io::parse_case(tiny_case, "tiny");
+  const sim::Case c = io::parse_case(restart_case, "tiny");
   const fs::path dir = root_ / "in_process";
   fs::remove_all(dir);
   io::CheckpointWriter ckw(dir.string(), io::dump_case(c), 2);
@@ -554,7 +543,7 @@ TEST_F(RestartTest, TwoProcessSolverRestartsByteForByte) {
 TEST_F(RestartTest, ExtendsTheEndTimeOfACaseWithTheDefaultInjectionEnd) {
   // particles.injection.until left at its default (time.end): a run to 0.4 continued to 0.6 keeps it a
   // default, re-resolved to the new end, and equals the uninterrupted run to 0.6 (until = end = 0.6)
-  std::string text = tiny_case;
+  std::string text = restart_case;
   const std::string until = " until: 0.6,";
   ASSERT_NE(text.find(until), std::string::npos);
   text.erase(text.find(until), until.size());

@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace moldfill::test;
 
-const char* small_case = R"(name: small
+const char* reliability_case = R"(name: small
 domain: {length: 4, height: 1}
 mesh: {nx: 40, ny: 8}
 fluid: {model: newtonian, viscosity: 1}
@@ -38,7 +38,7 @@ output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}
 
 TEST(StepBounds, SimulationRefusesMoreStepsThanAllowed) {
   // a case built in code skips the case file's checks: the simulation checks again, in 64 bits
-  sim::Case c = io::parse_case(small_case, "small");
+  sim::Case c = io::parse_case(reliability_case, "small");
   c.time.end = 42949673;  // 4294967300 steps: 4 steps once wrapped to 32 bits
   try {
     sim::Simulation s(c);
@@ -46,10 +46,10 @@ TEST(StepBounds, SimulationRefusesMoreStepsThanAllowed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("at most 1000000000 steps"), std::string::npos) << e.what();
   }
-  c = io::parse_case(small_case, "small");
+  c = io::parse_case(reliability_case, "small");
   c.particles.injection->interval = 42949673.06;  // wrapped: every 10 steps
   EXPECT_THROW(sim::Simulation{c}, std::invalid_argument);
-  c = io::parse_case(small_case, "small");
+  c = io::parse_case(reliability_case, "small");
   c.time.dt = 1e-300;
   EXPECT_THROW(sim::Simulation{c}, std::invalid_argument);
 }
@@ -105,7 +105,7 @@ output: {interval: 0.05, fields: false, figures: false}
 TEST(Figures, FalseWritesNoFigureData) {
   TempDir tmp;
   const fs::path d = tmp.path() / "d", log = tmp.path() / "log", case_file = tmp.path() / "small.yaml";
-  std::ofstream(case_file) << small_case;
+  std::ofstream(case_file) << reliability_case;
   ASSERT_EQ(run_moldfill_logged(
                 {"run", case_file.string(), "-o", d.string(), "--quiet", "--set", "time.end=0.1"}, log),
             0)
@@ -120,7 +120,7 @@ TEST(OutOfMemory, DuringAStepNamesTheStageTheStepAndTheLastCheckpoint) {
   // allocation past the memory available would
   TempDir tmp;
   const fs::path d = tmp.path() / "d", log = tmp.path() / "log", case_file = tmp.path() / "small.yaml";
-  std::ofstream(case_file) << small_case;
+  std::ofstream(case_file) << reliability_case;
   const int rc = run_moldfill_logged({"run", case_file.string(), "-o", d.string(), "--quiet"}, log,
                                      {"MOLDFILL_TEST_BAD_ALLOC=step:30"});
   const std::string out = read_text(log);
@@ -145,7 +145,7 @@ TEST(FileSizeLimit, EndsTheRunWithAMessageAndKeepsTheLastCheckpoint) {
   // checkpoints at t = 0.2, 0.4, ... (each about 64 KB)
   TempDir tmp;
   const fs::path d = tmp.path() / "d", log = tmp.path() / "log", case_file = tmp.path() / "small.yaml";
-  std::ofstream(case_file) << small_case;
+  std::ofstream(case_file) << reliability_case;
   const int rc =
       run_moldfill_in_bash("ulimit -f 120;",
                            {"run", case_file.string(), "-o", d.string(), "--quiet", "--set", "time.end=2",
@@ -170,7 +170,7 @@ TEST(FileSizeLimit, TwoProcessSolverReportsTheLimit) {
   // the worker's shared memory (a memfd sized by ftruncate) counts against the limit too
   TempDir tmp;
   const fs::path d = tmp.path() / "d", log = tmp.path() / "log", case_file = tmp.path() / "small.yaml";
-  std::ofstream(case_file) << small_case;
+  std::ofstream(case_file) << reliability_case;
   const int rc = run_moldfill_in_bash(
       "ulimit -f 400; export MOLDFILL_SPLIT_MIN=100;",
       {"run", case_file.string(), "-o", d.string(), "--quiet", "--threads", "2", "--set", "time.end=0.1"},

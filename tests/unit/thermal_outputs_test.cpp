@@ -35,16 +35,6 @@ output: {interval: 0.1, fields: true, figures: true, checkpoint_interval: 0.2, p
          lines: [{from: [3, 0], to: [3, 1], n: 5}]}
 )";
 
-std::string log_without_seconds(const fs::path& p) {
-  std::istringstream in(read_text(p));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
-    out += line.substr(0, b) + line.substr(c) + "\n";
-  }
-  return out;
-}
-
 TEST(ThermalOutputs, ColumnsFieldsSummaryAndByteExactRestart) {
   const fs::path root = temp_dir("thermal_outputs");
   const fs::path case_file = root / "tiny.yaml", ref = root / "reference", re = root / "restarted";

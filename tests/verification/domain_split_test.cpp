@@ -41,14 +41,14 @@ sim::Case split_case() {
   return c;
 }
 
-struct Result {
+struct SplitResult {
   std::vector<double> velocity, particles;
   std::int64_t worker_memory = 0;
 };
 
-Result solve(int processes) {
+SplitResult solve(int processes) {
   const linalg::ScopedParallelism parallelism({processes, 100});
-  Result r;
+  SplitResult r;
   {
     sim::Simulation s(split_case());
     s.run({});
@@ -70,7 +70,7 @@ double rel_diff(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST(DomainSplit, TwoProcessesSolveTheSameSystemAsOne) {
-  const Result one = solve(1), two = solve(2);
+  const SplitResult one = solve(1), two = solve(2);
   EXPECT_EQ(one.worker_memory, 0);
   EXPECT_GT(two.worker_memory, 0) << "the system was not split";
   ASSERT_EQ(one.velocity.size(), two.velocity.size());

@@ -26,7 +26,7 @@ using test::side;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 const std::filesystem::path kResults =
     std::filesystem::path(MOLDFILL_SOURCE_DIR) / "tests/reference/bodyfitted/results";

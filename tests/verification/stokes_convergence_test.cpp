@@ -49,7 +49,7 @@ struct Exact {
   }
 };
 
-struct Errors {
+struct StokesErrors {
   double u_l2, u_h1, p_l2;
 };
 
@@ -59,7 +59,7 @@ namespace {
 
 /// On n × n elements of the unit square; wall_fraction > 0 grades the rows with a wall row of
 /// wall_fraction / n (the same mapping at every n: the ratio tends to 1 like 1/n).
-Errors manufactured_errors(int n, bool variable_eta, double wall_fraction = 0) {
+StokesErrors manufactured_errors(int n, bool variable_eta, double wall_fraction = 0) {
   const mesh::Grid grid(n, n, 1.0, 1.0, false,
                         wall_fraction > 0 ? std::optional<double>(wall_fraction / n) : std::nullopt);
   Exact ex;
@@ -113,9 +113,9 @@ Errors manufactured_errors(int n, bool variable_eta, double wall_fraction = 0) {
 }
 
 void check_rates(bool variable_eta, double wall_fraction = 0) {
-  const Errors e1 = manufactured_errors(8, variable_eta, wall_fraction),
-               e2 = manufactured_errors(16, variable_eta, wall_fraction),
-               e3 = manufactured_errors(32, variable_eta, wall_fraction);
+  const StokesErrors e1 = manufactured_errors(8, variable_eta, wall_fraction),
+                     e2 = manufactured_errors(16, variable_eta, wall_fraction),
+                     e3 = manufactured_errors(32, variable_eta, wall_fraction);
   const double r_u1 = std::log2(e1.u_l2 / e2.u_l2), r_u2 = std::log2(e2.u_l2 / e3.u_l2);
   const double r_g1 = std::log2(e1.u_h1 / e2.u_h1), r_g2 = std::log2(e2.u_h1 / e3.u_h1);
   const double r_p1 = std::log2(e1.p_l2 / e2.p_l2), r_p2 = std::log2(e2.p_l2 / e3.p_l2);
