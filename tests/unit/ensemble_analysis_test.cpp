@@ -141,7 +141,7 @@ TEST(EnsembleFindings, PerParticleFindingsPairBySetAndSlotAndHolmRunsPerFamily) 
 }
 
 // 40 x 8, sets at t = 0, 0.2, 0.4: about a second a run
-const char* tiny_case = R"(name: tiny-ensemble
+const char* ensemble_analysis_case = R"(name: tiny-ensemble
 domain: {length: 4, height: 1}
 mesh: {nx: 40, ny: 8}
 fluid: {model: newtonian, viscosity: 1}
@@ -156,7 +156,7 @@ output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}
 TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed) {
   TempDir tmp;
   const fs::path cf = tmp.path() / "tiny.yaml";
-  std::ofstream(cf) << tiny_case;
+  std::ofstream(cf) << ensemble_analysis_case;
   const fs::path A = tmp.path() / "newtonian", B = tmp.path() / "carreau";
   ASSERT_EQ(
       run_moldfill_logged({"ensemble", cf.string(), "--seeds", "3", "-o", A.string()}, tmp.path() / "a.log"),
