@@ -5,8 +5,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <stdexcept>
 
@@ -23,38 +21,17 @@ namespace fs = std::filesystem;
 constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
 constexpr std::uint64_t kStreamOffset = 1ULL << 62;  // draws between the two streams
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 /// Writes text to p unless p holds exactly that already; true when written.
 bool write_if_changed(const fs::path& p, const std::string& text) {
   std::error_code ec;
-  if (fs::is_regular_file(p, ec) && read_all(p) == text) return false;
+  if (fs::is_regular_file(p, ec) && io::read_file(p.string()) == text) return false;
   io::write_file_atomically(p.string(), text);
   return true;
 }
 
-/// key.path -> scalar text of a YAML tree (sequence elements as key[i]).
-void flatten(const YAML::Node& n, const std::string& key, std::map<std::string, std::string>& out) {
-  if (n.IsMap()) {
-    for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
-      flatten(kv.second, key.empty() ? k : key + "." + k, out);
-    }
-  } else if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], key + "[" + std::to_string(i) + "]", out);
-  } else {
-    out[key] = n.IsScalar() ? n.Scalar() : "null";
-  }
-}
-
 /// The first (up to three) keys whose values differ between two YAML texts; empty if none.
 std::string differing_keys(const std::string& a, const std::string& b) {
-  std::map<std::string, std::string> fa, fb;
-  flatten(YAML::Load(a), "", fa);
-  flatten(YAML::Load(b), "", fb);
+  const auto fa = io::flat_keys(a), fb = io::flat_keys(b);
   std::map<std::string, std::string> keys;
   for (const auto& [k, v] : fa) keys[k];
   for (const auto& [k, v] : fb) keys[k];
@@ -172,7 +149,7 @@ EnsembleWritten write_ensemble(const EnsembleOptions& opt) {
     throw std::invalid_argument("ensemble: '" + opt.dir + "' exists and is not a directory");
   const fs::path ens_file = dir / kEnsembleFile;
   if (fs::exists(ens_file, ec)) {
-    const std::string before = read_all(ens_file);
+    const std::string before = io::read_file(ens_file.string());
     std::string diff;
     try {
       diff = differing_keys(before, base_yaml);

@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 
 #include "analysis/ensemble.h"
@@ -24,11 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using analysis::ensemble::Seed;
 using nlohmann::json;
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 /// The seed names of an ensemble directory: its case files cases/seed-XXXX.yaml, sorted.
 std::vector<std::string> seed_names(const std::string& dir) {
@@ -77,7 +70,7 @@ Seed load_seed(const std::string& dir, const std::string& name, const analysis::
       o.write_to.clear();
       analyze_command(run.string(), std::nullopt, o);
     }
-    s.findings = analysis::ensemble::numeric_findings(json::parse(read_all(aj)));
+    s.findings = analysis::ensemble::numeric_findings(json::parse(io::read_file(aj.string())));
     s.finished = true;
   } catch (const std::exception& e) {
     s.reason = std::string("its analysis failed: ") + e.what();

@@ -182,28 +182,6 @@ class SummaryFiller final : public sim::Observer {
 
 // --- restart --------------------------------------------------------------------------------
 
-/// key.path -> scalar text of a YAML tree (sequence elements as key[i]).
-void flatten(const YAML::Node& n, const std::string& key, std::map<std::string, std::string>& out) {
-  switch (n.Type()) {
-    case YAML::NodeType::Map:
-      if (n.size() == 0) out[key] = "{}";
-      for (const auto& kv : n) {
-        const std::string k = kv.first.as<std::string>();
-        flatten(kv.second, key.empty() ? k : key + "." + k, out);
-      }
-      break;
-    case YAML::NodeType::Sequence:
-      if (n.size() == 0) out[key] = "[]";
-      for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], key + "[" + std::to_string(i) + "]", out);
-      break;
-    case YAML::NodeType::Scalar:
-      out[key] = n.Scalar();
-      break;
-    default:
-      out[key] = "null";
-  }
-}
-
 /// Keys that may change on a restart: the end time and the output settings.
 bool may_change_on_restart(const std::string& key) {
   return key == "time.end" || key == "output" || key.starts_with("output.") || key.starts_with("output[");
@@ -213,8 +191,7 @@ bool may_change_on_restart(const std::string& key) {
 /// the case needs the key, or key is a list element).
 std::optional<std::string> default_value(const std::string& yaml, const std::string& key) {
   try {
-    std::map<std::string, std::string> flat;
-    flatten(YAML::Load(io::dump_case(io::parse_case(yaml, "checkpoint", {key + "=null"}))), "", flat);
+    const auto flat = io::flat_keys(io::dump_case(io::parse_case(yaml, "checkpoint", {key + "=null"})));
     const auto it = flat.find(key);
     return it == flat.end() ? std::nullopt : std::optional<std::string>(it->second);
   } catch (const std::invalid_argument&) {
@@ -227,9 +204,7 @@ std::optional<std::string> default_value(const std::string& yaml, const std::str
 /// case too stays a default, re-resolved (particles.injection.until follows a new time.end).
 void check_same_case(const std::string& checkpoint, const std::string& saved_yaml, const sim::Case& now,
                      const std::string& now_yaml) {
-  std::map<std::string, std::string> before, after;
-  flatten(YAML::Load(saved_yaml), "", before);
-  flatten(YAML::Load(now_yaml), "", after);
+  const auto before = io::flat_keys(saved_yaml), after = io::flat_keys(now_yaml);
   std::vector<std::string> keys;
   for (const auto& [k, v] : before) keys.push_back(k);
   for (const auto& [k, v] : after)

@@ -316,4 +316,33 @@ std::string builtin_case_text(const std::string& name) {
   return reinterpret_cast<const char*>(f->text);
 }
 
+namespace {
+void flatten(const YAML::Node& n, const std::string& key, std::map<std::string, std::string>& out) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      if (n.size() == 0) out[key] = "{}";
+      for (const auto& kv : n) {
+        const std::string k = kv.first.as<std::string>();
+        flatten(kv.second, key.empty() ? k : key + "." + k, out);
+      }
+      break;
+    case YAML::NodeType::Sequence:
+      if (n.size() == 0) out[key] = "[]";
+      for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], key + "[" + std::to_string(i) + "]", out);
+      break;
+    case YAML::NodeType::Scalar:
+      out[key] = n.Scalar();
+      break;
+    default:
+      out[key] = "null";
+  }
+}
+}  // namespace
+
+std::map<std::string, std::string> flat_keys(const std::string& yaml_text) {
+  std::map<std::string, std::string> out;
+  flatten(YAML::Load(yaml_text), "", out);
+  return out;
+}
+
 }  // namespace moldfill::io

@@ -6,6 +6,7 @@
 // List elements appear in key paths as `key[i]` (e.g. `boundaries.bottom[1].to`).
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -46,5 +47,10 @@ std::string builtin_case_text(const std::string& name);
 /// are derived later, such as the default collocation count, appear as comments). parse_case of
 /// the result gives back an equal case.
 std::string dump_case(const sim::Case& c);
+
+/// A YAML text (e.g. a resolved case) flattened: key.path -> the scalar's text, sequence elements
+/// as key[i], an empty map as "{}", an empty sequence as "[]", a null as "null". Two cases differ
+/// exactly where their flattened keys do (the restart's and the ensemble's same-case checks).
+std::map<std::string, std::string> flat_keys(const std::string& yaml_text);
 
 }  // namespace moldfill::io
