@@ -30,7 +30,6 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
     for (int k = 0; k < 4; ++k) th += Q1v[q][k] * problem.theta[4 * e + k];
     return th;
   };
-  auto a_T = [&](int e, int q) { return problem.shift(theta_at(e, q)); };
   // the shape-function gradients at the quadrature points, scaled as evaluate() does (same
   // arithmetic, so the same γ̇ to the bit, without evaluate()'s shape functions per point)
   // (per row kind: graded rows differ in jy)
@@ -56,6 +55,7 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
           ua[a] = flow.velocity[2 * nodes[a]], va[a] = flow.velocity[2 * nodes[a] + 1];
       }
       for (int q = 0; q < n_quad; ++q) {
+        const double th = shifted || frozen ? theta_at(e, q) : 0.0;
         double ef = eta_const;
         if (!newtonian) {
           PointValue r;
@@ -66,12 +66,12 @@ std::vector<double> quadrature_viscosity(const mesh::Grid& grid, const FlowProbl
               r.dvdx += GX[q][a] * va[a];
               r.dvdy += GY[q][a] * va[a];
             }
-          ef = shifted ? rheology::melt_viscosity(fluid, r.shear_rate(), a_T(e, q))
+          ef = shifted ? rheology::melt_viscosity(fluid, r.shear_rate(), problem.shift(th))
                        : rheology::fluid_viscosity(fluid, r.shear_rate());
         } else if (shifted) {
-          ef = a_T(e, q) * eta_const;
+          ef = problem.shift(th) * eta_const;
         }
-        if (frozen) ef *= problem.no_flow(theta_at(e, q));
+        if (frozen) ef *= problem.no_flow(th);
         double ph = 1;
         if (!phi.empty()) {
           ph = 0;
