@@ -62,6 +62,17 @@ inline std::vector<std::string> read_lines(const std::filesystem::path& p) {
   return r;
 }
 
+/// A small filling case: [0, 4] × [0, 1] on 40 × 8, sets of 5 particles of R = 0.05 every 0.2 until
+/// `until`, dt 0.01 to `end`, `output` the output section's flow mapping (about a second a run).
+inline std::string small_filling_case(const std::string& name, const std::string& until,
+                                      const std::string& end, const std::string& output) {
+  return "name: " + name +
+         "\ndomain: {length: 4, height: 1}\nmesh: {nx: 40, ny: 8}\nfluid: {model: newtonian, viscosity: 1}\n"
+         "filling: {inlet_velocity: 1, buffer_length: 1}\nparticles:\n  radius: 0.05\n"
+         "  injection: {per_set: 5, interval: 0.2, until: " +
+         until + ", seed: 3, min_gap: 0.01}\ntime: {dt: 0.01, end: " + end + "}\noutput: " + output + "\n";
+}
+
 /// log.csv without its seconds column (the third): two runs of the same case compare equal.
 inline std::string log_without_seconds(const std::filesystem::path& p) {
   std::istringstream in(read_text(p));

@@ -65,17 +65,9 @@ TEST(EnsembleSeeds, StreamsAreIndependentAndReproducible) {
 }
 
 // 40 x 8, sets at t = 0, 0.2, 0.4, checkpoints at 0.2 and 0.4: about a second a seed
-const char* tiny_case = R"(name: tiny-ensemble
-domain: {length: 4, height: 1}
-mesh: {nx: 40, ny: 8}
-fluid: {model: newtonian, viscosity: 1}
-filling: {inlet_velocity: 1, buffer_length: 1}
-particles:
-  radius: 0.05
-  injection: {per_set: 5, interval: 0.2, until: 0.4, seed: 3, min_gap: 0.01}
-time: {dt: 0.01, end: 0.6}
-output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}
-)";
+const std::string tiny_case =
+    small_filling_case("tiny-ensemble", "0.4", "0.6",
+                       "{interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}");
 
 app::EnsembleOptions options(const fs::path& dir, const fs::path& case_file, long n, long first = 1) {
   app::EnsembleOptions o;

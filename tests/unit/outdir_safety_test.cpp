@@ -20,17 +20,8 @@ namespace fs = std::filesystem;
 using namespace moldfill::test;
 
 // 10 steps on a 40 × 8 mesh with one set of particles: a fraction of a second
-const char* outdir_case = R"(name: small
-domain: {length: 4, height: 1}
-mesh: {nx: 40, ny: 8}
-fluid: {model: newtonian, viscosity: 1}
-filling: {inlet_velocity: 1, buffer_length: 1}
-particles:
-  radius: 0.05
-  injection: {per_set: 5, interval: 0.2, until: 0.6, seed: 3, min_gap: 0.01}
-time: {dt: 0.01, end: 0.1}
-output: {interval: 0.05, fields: true, figures: true, checkpoint_interval: 0.05}
-)";
+const std::string outdir_case = small_filling_case(
+    "small", "0.6", "0.1", "{interval: 0.05, fields: true, figures: true, checkpoint_interval: 0.05}");
 
 class OutdirSafety : public ::testing::Test {
  protected:

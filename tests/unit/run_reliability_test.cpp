@@ -24,17 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace moldfill::test;
 
-const char* reliability_case = R"(name: small
-domain: {length: 4, height: 1}
-mesh: {nx: 40, ny: 8}
-fluid: {model: newtonian, viscosity: 1}
-filling: {inlet_velocity: 1, buffer_length: 1}
-particles:
-  radius: 0.05
-  injection: {per_set: 5, interval: 0.2, until: 0.6, seed: 3, min_gap: 0.01}
-time: {dt: 0.01, end: 0.6}
-output: {interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}
-)";
+const std::string reliability_case = small_filling_case(
+    "small", "0.6", "0.6", "{interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}");
 
 TEST(StepBounds, SimulationRefusesMoreStepsThanAllowed) {
   // a case built in code skips the case file's checks: the simulation checks again, in 64 bits
