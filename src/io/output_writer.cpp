@@ -57,8 +57,7 @@ PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::
   r.v = at.v;
   r.p = r.phi = r.shear_rate = r.viscosity = r.temperature = 0;
   const bool has_phi = !s.phi.empty(), has_theta = !s.theta.empty();
-  const thermal::Shift shift = c.thermal ? c.thermal->shift : thermal::Shift{};
-  const thermal::NoFlow no_flow = c.thermal ? c.thermal->no_flow : thermal::NoFlow{};
+  const thermal::ThermalSpec* thermal_spec = c.thermal && has_theta ? &*c.thermal : nullptr;
   for (int a = 0; a < ax.n; ++a)
     for (int b = 0; b < ay.n; ++b) {
       const int i = ax.index[a], j = ay.index[b];
@@ -83,10 +82,8 @@ PointSample sample_point(const sim::Case& c, const mesh::Grid& grid, const sim::
       r.phi += phi;
       r.shear_rate += g;
       r.temperature += theta;
-      r.viscosity +=
-          rheology::mixture_viscosity(rheology::melt_viscosity(c.fluid, g, has_theta ? shift(theta) : 1.0) *
-                                          (has_theta ? no_flow(theta) : 1.0),
-                                      c.air_viscosity, phi);
+      r.viscosity += rheology::mixture_viscosity(thermal::melt_viscosity(c.fluid, g, theta, thermal_spec),
+                                                 c.air_viscosity, phi);
     }
   const double w = 1.0 / (ax.n * ay.n);
   r.p *= w;

@@ -84,8 +84,7 @@ NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::
   std::vector<double> sp(n_nodes, 0.0), sg(n_nodes, 0.0), se(n_nodes, 0.0), sf(n_nodes, 0.0),
       st(n_nodes, 0.0);
   const bool has_theta = !s.theta.empty();
-  const thermal::Shift shift = c.thermal ? c.thermal->shift : thermal::Shift{};
-  const thermal::NoFlow no_flow = c.thermal ? c.thermal->no_flow : thermal::NoFlow{};
+  const thermal::ThermalSpec* thermal_spec = c.thermal && has_theta ? &*c.thermal : nullptr;
   std::vector<int> count(n_nodes, 0);
   for (int e = 0; e < n_el; ++e) {
     const int i = grid.element_i(e), j = grid.element_j(e);
@@ -107,10 +106,8 @@ NodalFields nodal_fields(const sim::Case& c, const mesh::Grid& grid, const sim::
           theta = 0;
           for (int k = 0; k < 4; ++k) theta += N[k] * s.theta[4 * e + k];
         }
-        const double eta_star =
-            rheology::mixture_viscosity(rheology::melt_viscosity(c.fluid, g, has_theta ? shift(theta) : 1.0) *
-                                            (has_theta ? no_flow(theta) : 1.0),
-                                        c.air_viscosity, phi);
+        const double eta_star = rheology::mixture_viscosity(
+            thermal::melt_viscosity(c.fluid, g, theta, thermal_spec), c.air_viscosity, phi);
         const int n = nodes[a + 3 * b];
         st[n] += theta;
         sp[n] += pv.p;

@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include "rheology/Viscosity.h"
+
 namespace moldfill::thermal {
 
 /// The thermal condition of one boundary segment of a case without filling (default insulated).
@@ -58,5 +60,14 @@ struct ThermalSpec {
   /// thermal::station_positions)
   std::vector<double> stations;
 };
+
+/// The melt's viscosity at shear rate γ̇ and temperature θ: the frozen layer's factor times
+/// a_T η_f(a_T γ̇) (docs/method.md §7), before the blend with air; without a thermal section (spec
+/// null) η_f(γ̇). The quadrature viscosity of the flow (stokes) applies the same factors in its loop.
+inline double melt_viscosity(const rheology::FluidModel& m, double shear_rate, double theta,
+                             const ThermalSpec* spec) {
+  if (!spec) return rheology::melt_viscosity(m, shear_rate, 1.0);
+  return rheology::melt_viscosity(m, shear_rate, spec->shift(theta)) * spec->no_flow(theta);
+}
 
 }  // namespace moldfill::thermal
