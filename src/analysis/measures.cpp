@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "analysis/analysis.h"
+#include "particles/wall_contacts.h"
 
 namespace moldfill::analysis {
 
@@ -41,7 +42,7 @@ struct Event {
   double t, x, y;
 };
 
-/// The first events from particles.csv at the output times: the same levels as wall_contacts.csv.
+/// The first events from particles.csv at the output times, by the rule of wall_contacts.csv.
 std::vector<Event> events_at_output_times(const RunData& d) {
   const double h = d.info.height, R = d.info.particle_radius, c = d.info.contact_fraction;
   std::vector<ParticleRow> rows = d.particles;
@@ -49,12 +50,13 @@ std::vector<Event> events_at_output_times(const RunData& d) {
                    [](const ParticleRow& a, const ParticleRow& b) { return a.t < b.t; });
   std::set<std::tuple<int, std::string, std::string>> seen;
   std::vector<Event> out;
+  using particles::ContactLevel, particles::Wall;
   for (const auto& p : rows)
-    for (const char* wall : {"bottom", "top"}) {
-      const double gap = std::string(wall) == "bottom" ? p.y - R : h - p.y - R;
-      for (const char* level : {"contact", "near"}) {
-        const bool holds = std::string(level) == "contact" ? gap < c * R : gap <= R;
-        if (holds && seen.insert({p.id, wall, level}).second)
+    for (const Wall w : {Wall::bottom, Wall::top}) {
+      const double gap = particles::wall_gap(w, p.y, R, h);
+      for (const ContactLevel l : {ContactLevel::contact, ContactLevel::near}) {
+        const char *wall = particles::wall_name(w), *level = particles::contact_level_name(l);
+        if (particles::at_level(l, gap, R, c) && seen.insert({p.id, wall, level}).second)
           out.push_back({p.id, p.set, wall, level, p.t, p.x, p.y});
       }
     }

@@ -11,12 +11,12 @@ std::vector<WallContactEvent> FirstWallContacts::update(const ParticleSet& p, do
   for (int i = 0; i < p.size(); ++i) {
     const double R = p.radius[i];
     for (const Wall w : {Wall::bottom, Wall::top}) {
-      const double gap = w == Wall::bottom ? p.y[i] - R : height - p.y[i] - R;
+      const double gap = wall_gap(w, p.y[i], R, height);
       for (const ContactLevel l : {ContactLevel::contact, ContactLevel::near}) {
-        const double threshold = l == ContactLevel::contact ? c_ * R : R;
-        const bool holds = l == ContactLevel::contact ? gap < threshold : gap <= threshold;
-        if (!holds || !seen_.insert({p.id[i], static_cast<int>(w), static_cast<int>(l)}).second) continue;
-        out.push_back({p.id[i], p.set[i], w, l, p.x[i], p.y[i], gap, threshold});
+        if (!at_level(l, gap, R, c_) ||
+            !seen_.insert({p.id[i], static_cast<int>(w), static_cast<int>(l)}).second)
+          continue;
+        out.push_back({p.id[i], p.set[i], w, l, p.x[i], p.y[i], gap, level_threshold(l, R, c_)});
       }
     }
   }

@@ -24,6 +24,20 @@ enum class ContactLevel { contact = 0, near = 1 };
 const char* wall_name(Wall w);
 const char* contact_level_name(ContactLevel l);
 
+/// δ = y − R at the bottom wall (y = 0), H − y − R at the top (y = H).
+inline double wall_gap(Wall w, double y, double radius, double height) {
+  return w == Wall::bottom ? y - radius : height - y - radius;
+}
+/// The level's gap threshold for a particle of this radius: c R (contact) or R (near).
+inline double level_threshold(ContactLevel l, double radius, double contact_fraction) {
+  return l == ContactLevel::contact ? contact_fraction * radius : radius;
+}
+/// Whether a gap is at the level: δ < c R (contact), δ ≤ R (near).
+inline bool at_level(ContactLevel l, double gap, double radius, double contact_fraction) {
+  const double threshold = level_threshold(l, radius, contact_fraction);
+  return l == ContactLevel::contact ? gap < threshold : gap <= threshold;
+}
+
 struct WallContactEvent {
   int id = 0, set = 0;
   Wall wall = Wall::bottom;
