@@ -279,6 +279,10 @@ ArrivalSummary summarize_arrivals(const RunData& d, const std::vector<Arrival>& 
 /// "compare" and the ratios of the shear-rate mean and median.
 nlohmann::json analysis_json(const std::vector<RunAnalysis>& runs, const std::vector<std::string>& dirs);
 
+/// analysis.json's paired_displacement_to_compare (also each seed's entry of an ensemble's
+/// paired_particles).
+nlohmann::json paired_json(const PairedDisplacement& p);
+
 /// One run's results as analysis.json holds them.
 nlohmann::json to_json(const RunAnalysis& a);
 

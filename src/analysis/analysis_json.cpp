@@ -190,29 +190,6 @@ json phase_json(const RingPhase& p) {
           {"mean_relative_amplitude", num_or_null(p.mean_relative_amplitude)}};
 }
 
-json paired_json(const PairedDisplacement& p) {
-  json per_set = json::array();
-  for (const auto& s : p.per_set)
-    per_set.push_back({{"set", s.set},
-                       {"n", s.n},
-                       {"dx_mean", s.dx_mean},
-                       {"dy_mean", s.dy_mean},
-                       {"distance_mean", s.distance_mean},
-                       {"d_centre_distance_mean", s.d_centre_distance_mean}});
-  return {{"t", p.t},
-          {"pairing", "same id with the same first row (set, time, x, y) in both runs"},
-          {"n_paired", p.n_paired},
-          {"n_only_one_run", p.n_only_one_run},
-          {"n_different_start", p.n_different_start},
-          {"dx_mean", num_or_null(p.dx_mean)},
-          {"dx_median", num_or_null(p.dx_median)},
-          {"dy_mean", num_or_null(p.dy_mean)},
-          {"distance_mean", num_or_null(p.distance_mean)},
-          {"distance_rms", num_or_null(p.distance_rms)},
-          {"d_centre_distance_mean", num_or_null(p.d_centre_distance_mean)},
-          {"per_set", per_set}};
-}
-
 json maxima_json(const RingMaxima& rm, bool low) {
   return json{
       {"selection", low ? "3R-ring mean below the fluid median" : "3R-ring mean at or above the median"},
@@ -230,6 +207,31 @@ json maxima_json(const RingMaxima& rm, bool low) {
 }
 
 }  // namespace
+
+json paired_json(const PairedDisplacement& p) {
+  json per_set = json::array();
+  for (const auto& s : p.per_set)
+    per_set.push_back({{"set", s.set},
+                       {"n", s.n},
+                       {"dx_mean", s.dx_mean},
+                       {"dy_mean", s.dy_mean},
+                       {"distance_mean", s.distance_mean},
+                       {"d_centre_distance_mean", s.d_centre_distance_mean}});
+  return {{"t", p.t},
+          {"pairing",
+           "by (set, slot in the injection pattern): the same first row (set, time, x, y) in both runs, "
+           "whatever the ids (a skipped injection shifts later ids)"},
+          {"n_paired", p.n_paired},
+          {"n_only_one_run", p.n_only_one_run},
+          {"n_id_shifted", p.n_id_shifted},
+          {"dx_mean", num_or_null(p.dx_mean)},
+          {"dx_median", num_or_null(p.dx_median)},
+          {"dy_mean", num_or_null(p.dy_mean)},
+          {"distance_mean", num_or_null(p.distance_mean)},
+          {"distance_rms", num_or_null(p.distance_rms)},
+          {"d_centre_distance_mean", num_or_null(p.d_centre_distance_mean)},
+          {"per_set", per_set}};
+}
 
 json to_json(const RunAnalysis& a) {
   json j;

@@ -101,6 +101,38 @@ json seeds_json(const std::vector<Seed>& seeds, json& unfinished) {
   return used;
 }
 
+/// Holm's correction over each family of tests (fams[i] the family of tests[i]): the corrected p of
+/// each, NaN where untestable; family_size[i] the number of tested findings in test i's family.
+std::vector<double> holm_by_family(const std::vector<std::string>& fams,
+                                   const std::vector<stats::PairedTest>& tests,
+                                   std::vector<int>& family_size) {
+  std::map<std::string, std::vector<std::size_t>> families;
+  for (std::size_t i = 0; i < fams.size(); ++i) families[fams[i]].push_back(i);
+  std::vector<double> p_holm(tests.size(), NAN);
+  family_size.assign(tests.size(), 0);
+  for (const auto& [name, idx] : families) {
+    std::vector<double> p;
+    for (auto i : idx) p.push_back(tests[i].p);
+    const auto h = stats::holm(p);
+    int m = 0;
+    for (std::size_t j = 0; j < idx.size(); ++j) p_holm[idx[j]] = h[j], m += std::isnan(p[j]) ? 0 : 1;
+    for (auto i : idx) family_size[i] = m;
+  }
+  return p_holm;
+}
+
+json test_json(const stats::PairedTest& t, double p_holm, const std::string& family, int family_size) {
+  return {{"n", t.n},
+          {"mean_difference", num_or_null(t.mean_difference)},
+          {"sd_difference", num_or_null(t.sd_difference)},
+          {"ci95", {num_or_null(t.ci_low), num_or_null(t.ci_high)}},
+          {"t", num_or_null(t.t)},
+          {"p", num_or_null(t.p)},
+          {"p_holm", num_or_null(p_holm)},
+          {"family", family},
+          {"family_size", family_size}};
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, double>> numeric_findings(const json& analysis) {
@@ -187,30 +219,15 @@ json aggregate(const std::string& dir, const std::vector<Seed>& seeds, const std
     r.test = stats::paired_t_test(xa, xb);
     rows.push_back(std::move(r));
   }
-  std::map<std::string, std::vector<std::size_t>> families;
-  for (std::size_t i = 0; i < rows.size(); ++i) families[rows[i].family].push_back(i);
-  std::vector<double> p_holm(rows.size(), NAN);
-  std::map<std::string, int> family_size;
-  for (const auto& [name, idx] : families) {
-    std::vector<double> p;
-    for (auto i : idx) p.push_back(rows[i].test.p);
-    const auto h = stats::holm(p);
-    int m = 0;
-    for (std::size_t j = 0; j < idx.size(); ++j) p_holm[idx[j]] = h[j], m += std::isnan(p[j]) ? 0 : 1;
-    family_size[name] = m;
-  }
+  std::vector<std::string> fams;
+  std::vector<stats::PairedTest> tests;
+  for (const auto& r : rows) fams.push_back(r.family), tests.push_back(r.test);
+  std::vector<int> family_size;
+  const std::vector<double> p_holm = holm_by_family(fams, tests, family_size);
   json paired = json::object();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& t = rows[i].test;
-    paired[rows[i].path] = {{"n", t.n},
-                            {"mean_difference", num_or_null(t.mean_difference)},
-                            {"sd_difference", num_or_null(t.sd_difference)},
-                            {"ci95", {num_or_null(t.ci_low), num_or_null(t.ci_high)}},
-                            {"t", num_or_null(t.t)},
-                            {"p", num_or_null(t.p)},
-                            {"p_holm", num_or_null(p_holm[i])},
-                            {"family", rows[i].family},
-                            {"family_size", family_size[rows[i].family]}};
+    paired[rows[i].path] = test_json(t, p_holm[i], rows[i].family, family_size[i]);
   }
   out["paired"] = {
       {"difference", "this ensemble minus the compared one, seed by seed (the seeds finished in both)"},
@@ -223,6 +240,51 @@ json aggregate(const std::string& dir, const std::vector<Seed>& seeds, const std
       {"seeds_unpaired", unpaired},
       {"findings", paired}};
   return out;
+}
+
+json paired_particles(const std::vector<Seed>& per_seed) {
+  std::vector<std::string> order;
+  Values values;
+  by_path(per_seed, order, values);
+  // the signed differences are tested against a zero mean; counts, times and distances (|Δ|, ≥ 0)
+  // are summarised only
+  const auto signed_difference = [](const std::string& path) {
+    const std::string last = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+    return last == "dx_mean" || last == "dx_median" || last == "dy_mean" || last == "d_centre_distance_mean";
+  };
+  std::vector<std::string> fams;
+  std::vector<stats::PairedTest> tests;
+  std::vector<std::size_t> tested;  // indices into order
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (!signed_difference(order[i])) continue;
+    std::vector<double> d;
+    for (const auto& sv : values.at(order[i])) d.push_back(sv.second);
+    fams.push_back(family_of(order[i]));
+    tests.push_back(stats::paired_t_test(d, std::vector<double>(d.size(), 0.0)));
+    tested.push_back(i);
+  }
+  std::vector<int> family_size;
+  const std::vector<double> p_holm = holm_by_family(fams, tests, family_size);
+  json f = findings_json(order, values);
+  for (std::size_t k = 0; k < tested.size(); ++k) {
+    json& e = f[order[tested[k]]];
+    const json t = test_json(tests[k], p_holm[k], fams[k], family_size[k]);
+    for (const char* key : {"t", "p", "p_holm", "family", "family_size"}) e[key] = t[key];
+  }
+  json seeds = json::array();
+  for (const auto& s : per_seed)
+    if (s.finished) seeds.push_back(s.name);
+  return {{"pairing",
+           "per seed finished in both, the particles of the two fluids paired by (set, slot in the "
+           "injection pattern), the slot named by the particle's injection row (the same seed draws the "
+           "same pattern in both), never by id; each value is that seed's paired_displacement_to_compare "
+           "(this ensemble minus the compared one) at this ensemble's analysis time"},
+          {"test",
+           "the signed mean differences (dx, dy, |y - H/2|): one-sample t-test of a zero mean over the "
+           "seeds, two-sided, Holm over each family as under \"paired\"; counts and distances are "
+           "summarised only"},
+          {"seeds", seeds},
+          {"findings", f}};
 }
 
 }  // namespace moldfill::analysis::ensemble

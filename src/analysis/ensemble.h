@@ -43,4 +43,10 @@ struct Seed {
 nlohmann::json aggregate(const std::string& dir, const std::vector<Seed>& seeds,
                          const std::string& other_dir = {}, const std::vector<Seed>* other = nullptr);
 
+/// ensemble.json's "paired_particles": per_seed[k].findings are seed k's particle-by-particle
+/// differences between the two fluids (paired_displacement's numbers, particles paired by set and
+/// slot); over the seeds, each finding's n, mean difference, SD, 95 % interval, the one-sample
+/// t-test of a zero mean and Holm's correction per family.
+nlohmann::json paired_particles(const std::vector<Seed>& per_seed);
+
 }  // namespace moldfill::analysis::ensemble

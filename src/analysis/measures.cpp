@@ -327,6 +327,7 @@ PairedDisplacement paired_displacement(const RunData& a, const RunData& b, doubl
   PairedDisplacement pd;
   pd.t = t;
   const double h = a.info.height;
+  // each particle's first row: the time and place of its injection, its slot in the pattern
   auto first_rows = [](const RunData& d) {
     std::map<int, ParticleRow> f;
     for (const auto& p : d.particles) {
@@ -341,27 +342,35 @@ PairedDisplacement paired_displacement(const RunData& a, const RunData& b, doubl
       if (same_time(p.t, t)) r[p.id] = p;
     return r;
   };
+  // (set, slot): the same seed draws the same injection pattern in both fluids, so a slot is named
+  // by its set, time and place of injection, read back from the CSV (the same digits in both runs);
+  // never by id: a skipped injection in one run shifts every later id
+  using Slot = std::tuple<int, long long, long long, long long>;
+  const auto slot = [](const ParticleRow& f) {
+    return Slot{f.set, std::llround(f.t * 1e6), std::llround(f.x * 1e8), std::llround(f.y * 1e8)};
+  };
   const auto fa = first_rows(a), fb = first_rows(b);
   const auto ra = rows_at(a), rb = rows_at(b);
+  std::map<Slot, int> slot_b;  // slot -> id in b, for the particles b has at t
+  for (const auto& [id, q] : rb) slot_b[slot(fb.at(id))] = id;
   std::vector<double> dx, dy, dist, dc;
   std::map<int, std::vector<std::array<double, 4>>> by_set;
+  std::set<int> paired_b;
   for (const auto& [id, p] : ra) {
-    const auto q = rb.find(id);
-    if (q == rb.end()) {
+    const auto it = slot_b.find(slot(fa.at(id)));
+    if (it == slot_b.end()) {
       ++pd.n_only_one_run;
       continue;
     }
-    const auto &s = fa.at(id), &o = fb.at(id);
-    if (s.set != o.set || !same_time(s.t, o.t) || std::abs(s.x - o.x) > 1e-9 || std::abs(s.y - o.y) > 1e-9) {
-      ++pd.n_different_start;
-      continue;
-    }
-    const double ddx = p.x - q->second.x, ddy = p.y - q->second.y;
-    const double ddc = std::abs(p.y - 0.5 * h) - std::abs(q->second.y - 0.5 * h);
+    paired_b.insert(it->second);
+    pd.n_id_shifted += it->second != id;
+    const ParticleRow& q = rb.at(it->second);
+    const double ddx = p.x - q.x, ddy = p.y - q.y;
+    const double ddc = std::abs(p.y - 0.5 * h) - std::abs(q.y - 0.5 * h);
     dx.push_back(ddx), dy.push_back(ddy), dist.push_back(std::hypot(ddx, ddy)), dc.push_back(ddc);
     by_set[p.set].push_back({ddx, ddy, std::hypot(ddx, ddy), ddc});
   }
-  for (const auto& [id, q] : rb) pd.n_only_one_run += ra.count(id) == 0;
+  pd.n_only_one_run += static_cast<int>(rb.size() - paired_b.size());
   pd.n_paired = static_cast<int>(dx.size());
   pd.dx_mean = mean_of(dx);
   pd.dx_median = quantile(dx, 0.5);

@@ -20,8 +20,10 @@
 //                         particle; on the uniform ring these are orthogonal to mode 4); the maxima
 //                         of cos 4(θ − θ0) are θ0 + 90° j; its distance to the nearest diagonal is
 //                         |θ0 − 45°|. Chance levels are those of the sampling used.
-//   paired displacement   with --compare: the same particle (same id, same injection position) in
-//                         both runs at the analysis time, x and y differences.
+//   paired displacement   with --compare: the same particle in both runs at the analysis time, paired
+//                         by (set, slot in the injection pattern), the slot named by the particle's
+//                         injection time and place (the same seed draws the same pattern in both
+//                         fluids), never by id; x and y differences.
 #pragma once
 
 #include <span>
@@ -102,7 +104,8 @@ struct PairedSet {
 };
 struct PairedDisplacement {
   double t = 0;
-  int n_paired = 0, n_only_one_run = 0, n_different_start = 0;
+  int n_paired = 0, n_only_one_run = 0;
+  int n_id_shifted = 0;  ///< pairs whose ids differ (an injection skipped in one run only)
   double dx_mean = 0, dx_median = 0, dy_mean = 0, distance_mean = 0, distance_rms = 0;
   /// mean of |y − H/2| here minus in the other run (> 0: further from the centre line here)
   double d_centre_distance_mean = 0;
@@ -126,7 +129,9 @@ Measures threshold_free_measures(const rundata::RunData& d, double t);
 /// The ring phase over ring samples (each a full ring of equally spaced samples from θ = 0).
 RingPhase ring_phase(const std::vector<std::vector<double>>& rings);
 
-/// The same particles of a and b at time t (ids with the same first row in both).
+/// The same particles of a and b at time t: paired by (set, slot), a slot named by the first row's
+/// time and place (its injection; the CSV's digits, equal in two runs of the same seed), whatever
+/// their ids.
 PairedDisplacement paired_displacement(const rundata::RunData& a, const rundata::RunData& b, double t);
 
 }  // namespace moldfill::analysis

@@ -111,6 +111,40 @@ void report_unfinished(const std::string& dir, const std::vector<Seed>& seeds) {
 
 std::string num(const json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "n/a"; }
 
+/// For each seed finished in both ensembles: its particles paired with the other fluid's by (set,
+/// slot) at this seed's analysis time (analysis::paired_displacement), as the findings of a Seed
+/// (not finished, with the reason, when that cannot be done); the input of paired_particles.
+std::vector<Seed> paired_particle_seeds(const std::string& dir, const std::vector<Seed>& a,
+                                        const std::string& other, const std::vector<Seed>& b) {
+  std::vector<Seed> out;
+  for (const auto& s : a) {
+    if (!s.finished ||
+        std::none_of(b.begin(), b.end(), [&](const Seed& t) { return t.finished && t.name == s.name; }))
+      continue;
+    Seed p;
+    p.name = s.name;
+    try {
+      const fs::path ra = fs::path(dir) / s.name, rb = fs::path(other) / s.name;
+      const json aj = json::parse(io::read_file((ra / "analysis.json").string()));
+      if (!aj.contains("analysis_time") || !aj["analysis_time"].is_number())
+        throw std::runtime_error((ra / "analysis.json").string() + " has no analysis_time");
+      const double t = aj["analysis_time"].get<double>();
+      const auto pd =
+          analysis::paired_displacement(rundata::load_run(ra.string()), rundata::load_run(rb.string()), t);
+      if (pd.n_paired == 0)
+        throw std::runtime_error(
+            fmt::format("no particle of {} pairs with one of {} at t = {:g}", ra.string(), rb.string(), t));
+      p.findings = analysis::ensemble::numeric_findings(analysis::paired_json(pd));
+      p.finished = true;
+    } catch (const std::exception& e) {
+      p.reason = e.what();
+      std::fprintf(stderr, "warning: %s is left out of paired_particles: %s\n", s.name.c_str(), e.what());
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 }  // namespace
 
 int ensemble_analyze_command(const std::string& dir, const std::optional<std::string>& compare,
@@ -138,7 +172,11 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
                                 "' has finished (see the warnings)");
   json out = analysis::ensemble::aggregate(dir, a, compare.value_or(""), compare ? &b : nullptr);
   out["case_name"] = case_name(dir);
-  if (compare) out["compare"]["case_name"] = case_name(*compare);
+  if (compare) {
+    out["compare"]["case_name"] = case_name(*compare);
+    out["paired_particles"] =
+        analysis::ensemble::paired_particles(paired_particle_seeds(dir, a, *compare, b));
+  }
   const fs::path to(opt.write_to.empty() ? dir : opt.write_to);
   fs::create_directories(to);
   io::write_file_atomically((to / "ensemble.json").string(), out.dump(2) + "\n");
@@ -168,6 +206,16 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
     }
     std::printf("%s\n", line.c_str());
   }
+  if (compare)
+    for (const char* k : {"dx_mean", "dy_mean", "d_centre_distance_mean", "distance_mean"}) {
+      const json& f = out["paired_particles"]["findings"];
+      if (!f.contains(k)) continue;
+      const std::string test =
+          f[k].contains("p") ? fmt::format("; p {} (Holm {})", num(f[k]["p"]), num(f[k]["p_holm"])) : "";
+      std::printf("  particles paired by (set, slot), %s: %s [%s, %s] (n %d%s)\n", k,
+                  num(f[k]["mean"]).c_str(), num(f[k]["ci95"][0]).c_str(), num(f[k]["ci95"][1]).c_str(),
+                  f[k]["n"].get<int>(), test.c_str());
+    }
   std::printf("%s\n", (to / "ensemble.json").string().c_str());
   for (const auto& f : figs) std::printf("%s\n", f.c_str());
   return 0;

@@ -140,6 +140,47 @@ TEST(EnsembleFindings, PerParticleFindingsPairBySetAndSlotAndHolmRunsPerFamily) 
   EXPECT_EQ(f["s"]["family_size"], 2);
 }
 
+TEST(EnsembleFindings, PairedParticlesTestTheSignedMeanDifferencesOverSeedsAgainstZero) {
+  // three seeds' paired displacements (this fluid minus the other, particles paired by set and slot)
+  const auto pd = [](double dx, double dy, double dist, double dx1) {
+    return json{{"t", 8},
+                {"n_paired", 50},
+                {"n_id_shifted", 1},
+                {"dx_mean", dx},
+                {"dy_mean", dy},
+                {"distance_mean", dist},
+                {"per_set", json::array({{{"set", 1}, {"n", 50}, {"dx_mean", dx1}}})}};
+  };
+  std::vector<Seed> per_seed = {seed("seed-0001", numeric_findings(pd(0.1, -0.02, 0.3, 0.5))),
+                                seed("seed-0002", numeric_findings(pd(0.3, 0.01, 0.4, 0.7))),
+                                seed("seed-0003", numeric_findings(pd(0.2, 0.04, 0.5, 0.6)))};
+  const json e = paired_particles(per_seed);
+  EXPECT_EQ(e["seeds"], json({"seed-0001", "seed-0002", "seed-0003"}));
+  const json& f = e["findings"];
+  // dx: mean 0.2, sd 0.1, t = 0.2 / (0.1 / sqrt 3) = 2 sqrt 3; two-sided p with 2 degrees of freedom,
+  // F(t) = 1/2 + t / (2 sqrt(t^2 + 2)): p = 1 - 2 sqrt 3 / sqrt 14
+  EXPECT_NEAR(f["dx_mean"]["mean"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(f["dx_mean"]["sd"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(f["dx_mean"]["t"].get<double>(), 2 * std::sqrt(3.0), 1e-9);
+  const double p_dx = 1 - 2 * std::sqrt(3.0) / std::sqrt(14.0);
+  EXPECT_NEAR(f["dx_mean"]["p"].get<double>(), p_dx, 1e-9);
+  // dy: mean 0.01, sd 0.03, t = 1 / sqrt 3: p = 1 - (1 / sqrt 3) / sqrt(1/3 + 2) = 1 - 1 / sqrt 7
+  const double p_dy = 1 - 1 / std::sqrt(7.0);
+  EXPECT_NEAR(f["dy_mean"]["p"].get<double>(), p_dy, 1e-9);
+  // Holm over the two tested scalars: p_(1) = p_dx doubled, p_(2) = max(that, p_dy)
+  EXPECT_EQ(f["dx_mean"]["family_size"], 2);
+  EXPECT_NEAR(f["dx_mean"]["p_holm"].get<double>(), 2 * p_dx, 1e-9);
+  EXPECT_NEAR(f["dy_mean"]["p_holm"].get<double>(), std::max(2 * p_dx, p_dy), 1e-9);
+  // per set: its own family of one
+  EXPECT_EQ(f["per_set[set=1].dx_mean"]["family"], "per_set[*].dx_mean");
+  EXPECT_EQ(f["per_set[set=1].dx_mean"]["family_size"], 1);
+  // distances and counts: summarised, never tested
+  EXPECT_NEAR(f["distance_mean"]["mean"].get<double>(), 0.4, 1e-12);
+  EXPECT_FALSE(f["distance_mean"].contains("p"));
+  EXPECT_FALSE(f["n_paired"].contains("p"));
+  EXPECT_FALSE(f.contains("per_set[set=1].n") && f["per_set[set=1].n"].contains("p"));
+}
+
 // 40 x 8, sets at t = 0, 0.2, 0.4: about a second a run
 const std::string ensemble_analysis_case =
     small_filling_case("tiny-ensemble", "0.4", "0.6",
@@ -181,6 +222,13 @@ TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed
   EXPECT_EQ(e["findings"]["wall_order.n_near_wall.bottom"]["n"], 2);
   ASSERT_TRUE(e["paired"]["findings"].contains("wall_arrivals.n_events"));
   EXPECT_EQ(e["paired"]["findings"]["wall_arrivals.n_events"]["n"], 2);
+  // the particles of both fluids paired by (set, slot) per seed: every particle of each seed
+  ASSERT_TRUE(e["paired_particles"]["findings"].contains("dx_mean")) << e["paired_particles"].dump(1);
+  EXPECT_EQ(e["paired_particles"]["seeds"], json({"seed-0001", "seed-0002"}));
+  EXPECT_EQ(e["paired_particles"]["findings"]["dx_mean"]["n"], 2);
+  EXPECT_TRUE(e["paired_particles"]["findings"]["dx_mean"].contains("p"));
+  for (const char* s : {"seed-0001", "seed-0002"})
+    EXPECT_GT(e["paired_particles"]["findings"]["n_paired"]["values"][s].get<int>(), 0) << s;
   EXPECT_TRUE(e["findings"].contains("newer_in_core.slices[x0=1].rank_correlation")) << e["findings"].dump(1);
   EXPECT_TRUE(fs::exists(A / "figures" / "ensemble_findings_01.png"));
   // each seed's analysis made once: a second analyze reuses it, a newer summary.json redoes it

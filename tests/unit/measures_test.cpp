@@ -199,25 +199,26 @@ TEST(Measures, NearFrontInTheCore) {
   EXPECT_DOUBLE_EQ(nf[0].fraction_core, 0.5);
 }
 
-TEST(Measures, PairedDisplacementBetweenTwoFluids) {
+TEST(Measures, PairedDisplacementPairsBySetAndSlotNotById) {
   rundata::RunData a, b;
   a.info = b.info = channel_info();
-  // ids 0, 1 start alike; id 2 starts elsewhere in b (not the same particle); id 3 only in a
+  // slots (first rows) alike for ids 0, 1; id 2 starts elsewhere in b (another slot: both unpaired);
+  // a's id 3 and b's id 5 share a slot (an injection skipped in b shifted the id): paired
   a.particles = {{0, 0, 1, 0.5, 0.5}, {0, 1, 1, 0.5, 0.2}, {0, 2, 1, 0.7, 0.7}, {0, 3, 1, 0.8, 0.4},
                  {4, 0, 1, 5.0, 0.5}, {4, 1, 1, 4.0, 0.1}, {4, 2, 1, 3.0, 0.7}, {4, 3, 1, 3.0, 0.4}};
-  b.particles = {{0, 0, 1, 0.5, 0.5}, {0, 1, 1, 0.5, 0.2}, {0, 2, 1, 0.6, 0.7},
-                 {4, 0, 1, 4.0, 0.5}, {4, 1, 1, 4.5, 0.2}, {4, 2, 1, 3.0, 0.7}};
+  b.particles = {{0, 0, 1, 0.5, 0.5}, {0, 1, 1, 0.5, 0.2}, {0, 2, 1, 0.6, 0.7}, {0, 5, 1, 0.8, 0.4},
+                 {4, 0, 1, 4.0, 0.5}, {4, 1, 1, 4.5, 0.2}, {4, 2, 1, 3.0, 0.7}, {4, 5, 1, 2.5, 0.45}};
   const auto p = analysis::paired_displacement(a, b, 4);
-  EXPECT_EQ(p.n_paired, 2);
-  EXPECT_EQ(p.n_different_start, 1);
-  EXPECT_EQ(p.n_only_one_run, 1);
-  // dx: +1, −0.5 → mean 0.25; dy: 0, −0.1; |Δ|: 1, √0.26; |y − ½| here minus there: 0, 0.4 − 0.3
-  EXPECT_DOUBLE_EQ(p.dx_mean, 0.25);
+  EXPECT_EQ(p.n_paired, 3);
+  EXPECT_EQ(p.n_id_shifted, 1);
+  EXPECT_EQ(p.n_only_one_run, 2);
+  // dx: +1, −0.5, +0.5; dy: 0, −0.1, −0.05; |y − ½| here minus there: 0, 0.4 − 0.3, 0.1 − 0.05
+  EXPECT_NEAR(p.dx_mean, 1.0 / 3, 1e-12);
   EXPECT_NEAR(p.dy_mean, -0.05, 1e-12);
-  EXPECT_NEAR(p.distance_mean, (1 + std::sqrt(0.26)) / 2, 1e-12);
+  EXPECT_NEAR(p.distance_mean, (1 + std::sqrt(0.26) + std::sqrt(0.2525)) / 3, 1e-12);
   EXPECT_NEAR(p.d_centre_distance_mean, 0.05, 1e-12);
   ASSERT_EQ(p.per_set.size(), 1u);
-  EXPECT_EQ(p.per_set[0].n, 2);
+  EXPECT_EQ(p.per_set[0].n, 3);
 }
 
 TEST(WallContacts, DetectorReportsEachParticleWallAndLevelOnce) {
