@@ -5,7 +5,7 @@
 # bench/results/<case>-<mode>.{txt,json} and bench/results/summary.{txt,json}, prints the table.
 #   bash bench/run.sh [BUILD]
 #   BENCH_CASES="bench-450"  BENCH_THREADS=1  BENCH_SCALING=1 (also the scaling series, optimized
-#   path, 2 warm-up + BENCH_SCALING_STEPS measured steps)  BENCH_TOUCH_GB=0 (skip the memory warm-up)
+#   path, 2 warm-up + BENCH_SCALING_STEPS measured steps)
 set -euo pipefail
 BUILD=${1:-build}
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -17,20 +17,6 @@ cd "$ROOT"
 [ -f "$BUILD/build.ninja" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j "${JOBS:-2}" --target moldfill >/dev/null
 mkdir -p "$RESULTS"
-# A freshly booted VM pays for the first touch of each page of its memory (measured on the 2-core
-# VM: 3-6 s per GB the first time, 0.6-0.9 s once touched; every stage of bench-450 ran 2.5x slower
-# until then, bench/README.md "A fresh VM"): write to most of the free memory once before measuring.
-GB=${BENCH_TOUCH_GB:-$(awk '/MemAvailable/ {print int($2 / 1048576 * 0.8)}' /proc/meminfo)}
-if [ "$GB" -gt 0 ]; then
-  echo "== touching $GB GB of memory once (BENCH_TOUCH_GB=0 skips it)" >&2
-  python3 -c "
-blocks = []
-for _ in range($GB):
-    b = bytearray(1 << 30)
-    b[::4096] = b'\\x01' * (len(b) // 4096)
-    blocks.append(b)
-"
-fi
 WORK=$(mktemp -d /tmp/moldfill-bench.XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
 
