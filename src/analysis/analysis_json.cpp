@@ -224,6 +224,7 @@ json paired_json(const PairedDisplacement& p) {
           {"n_paired", p.n_paired},
           {"n_only_one_run", p.n_only_one_run},
           {"n_id_shifted", p.n_id_shifted},
+          {"n_first_row_not_at_injection", p.n_first_row_not_at_injection},
           {"dx_mean", num_or_null(p.dx_mean)},
           {"dx_median", num_or_null(p.dx_median)},
           {"dy_mean", num_or_null(p.dy_mean)},

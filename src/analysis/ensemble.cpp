@@ -271,19 +271,20 @@ json paired_particles(const std::vector<Seed>& per_seed) {
     const json t = test_json(tests[k], p_holm[k], fams[k], family_size[k]);
     for (const char* key : {"t", "p", "p_holm", "family", "family_size"}) e[key] = t[key];
   }
-  json seeds = json::array();
-  for (const auto& s : per_seed)
-    if (s.finished) seeds.push_back(s.name);
+  json unfinished;
+  const json seeds = seeds_json(per_seed, unfinished);
   return {{"pairing",
            "per seed finished in both, the particles of the two fluids paired by (set, slot in the "
            "injection pattern), the slot named by the particle's injection row (the same seed draws the "
            "same pattern in both), never by id; each value is that seed's paired_displacement_to_compare "
            "(this ensemble minus the compared one) at this ensemble's analysis time"},
           {"test",
-           "the signed mean differences (dx, dy, |y - H/2|): one-sample t-test of a zero mean over the "
+           "the signed differences (dx mean and median, dy mean, |y - H/2| mean): one-sample t-test of a "
+           "zero mean over the "
            "seeds, two-sided, Holm over each family as under \"paired\"; counts and distances are "
            "summarised only"},
           {"seeds", seeds},
+          {"seeds_left_out", unfinished},
           {"findings", f}};
 }
 

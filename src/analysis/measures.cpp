@@ -351,6 +351,12 @@ PairedDisplacement paired_displacement(const RunData& a, const RunData& b, doubl
   };
   const auto fa = first_rows(a), fb = first_rows(b);
   const auto ra = rows_at(a), rb = rows_at(b);
+  for (const auto* d : {&a, &b}) {
+    if (!d->info.injection_interval) continue;
+    for (const auto& [id, f] : d == &a ? fa : fb)
+      pd.n_first_row_not_at_injection +=
+          f.set >= 1 && !same_time(f.t, (f.set - 1) * *d->info.injection_interval);
+  }
   std::map<Slot, int> slot_b;  // slot -> id in b, for the particles b has at t
   for (const auto& [id, q] : rb) slot_b[slot(fb.at(id))] = id;
   std::vector<double> dx, dy, dist, dc;

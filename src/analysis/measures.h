@@ -106,6 +106,10 @@ struct PairedDisplacement {
   double t = 0;
   int n_paired = 0, n_only_one_run = 0;
   int n_id_shifted = 0;  ///< pairs whose ids differ (an injection skipped in one run only)
+  /// particles (of either run) whose first row is not at their set's injection time ((set − 1) ×
+  /// the injection interval): the output times miss the injections, so the first row is a place
+  /// after some motion, which differs between fluids, and such a particle may not pair
+  int n_first_row_not_at_injection = 0;
   double dx_mean = 0, dx_median = 0, dy_mean = 0, distance_mean = 0, distance_rms = 0;
   /// mean of |y − H/2| here minus in the other run (> 0: further from the centre line here)
   double d_centre_distance_mean = 0;

@@ -134,6 +134,11 @@ std::vector<Seed> paired_particle_seeds(const std::string& dir, const std::vecto
       if (pd.n_paired == 0)
         throw std::runtime_error(
             fmt::format("no particle of {} pairs with one of {} at t = {:g}", ra.string(), rb.string(), t));
+      if (pd.n_first_row_not_at_injection > 0)
+        std::fprintf(stderr,
+                     "warning: %s: %d particles' first rows are not at their injection time (the output "
+                     "times miss the injections): those slots may not pair (n_only_one_run %d)\n",
+                     s.name.c_str(), pd.n_first_row_not_at_injection, pd.n_only_one_run);
       p.findings = analysis::ensemble::numeric_findings(analysis::paired_json(pd));
       p.finished = true;
     } catch (const std::exception& e) {

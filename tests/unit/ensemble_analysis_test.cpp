@@ -227,8 +227,14 @@ TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed
   EXPECT_EQ(e["paired_particles"]["seeds"], json({"seed-0001", "seed-0002"}));
   EXPECT_EQ(e["paired_particles"]["findings"]["dx_mean"]["n"], 2);
   EXPECT_TRUE(e["paired_particles"]["findings"]["dx_mean"].contains("p"));
-  for (const char* s : {"seed-0001", "seed-0002"})
+  for (const char* s : {"seed-0001", "seed-0002"}) {
     EXPECT_GT(e["paired_particles"]["findings"]["n_paired"]["values"][s].get<int>(), 0) << s;
+    // outputs every 0.1, sets every 0.2: every first row is an injection row, every particle pairs
+    EXPECT_EQ(e["paired_particles"]["findings"]["n_only_one_run"]["values"][s].get<int>(), 0) << s;
+    EXPECT_EQ(e["paired_particles"]["findings"]["n_first_row_not_at_injection"]["values"][s].get<int>(), 0)
+        << s;
+  }
+  EXPECT_TRUE(e["paired_particles"]["seeds_left_out"].empty());
   EXPECT_TRUE(e["findings"].contains("newer_in_core.slices[x0=1].rank_correlation")) << e["findings"].dump(1);
   EXPECT_TRUE(fs::exists(A / "figures" / "ensemble_findings_01.png"));
   // each seed's analysis made once: a second analyze reuses it, a newer summary.json redoes it

@@ -202,23 +202,31 @@ TEST(Measures, NearFrontInTheCore) {
 TEST(Measures, PairedDisplacementPairsBySetAndSlotNotById) {
   rundata::RunData a, b;
   a.info = b.info = channel_info();
+  a.info.injection_interval = b.info.injection_interval = 1;
   // slots (first rows) alike for ids 0, 1; id 2 starts elsewhere in b (another slot: both unpaired);
-  // a's id 3 and b's id 5 share a slot (an injection skipped in b shifted the id): paired
-  a.particles = {{0, 0, 1, 0.5, 0.5}, {0, 1, 1, 0.5, 0.2}, {0, 2, 1, 0.7, 0.7}, {0, 3, 1, 0.8, 0.4},
-                 {4, 0, 1, 5.0, 0.5}, {4, 1, 1, 4.0, 0.1}, {4, 2, 1, 3.0, 0.7}, {4, 3, 1, 3.0, 0.4}};
-  b.particles = {{0, 0, 1, 0.5, 0.5}, {0, 1, 1, 0.5, 0.2}, {0, 2, 1, 0.6, 0.7}, {0, 5, 1, 0.8, 0.4},
-                 {4, 0, 1, 4.0, 0.5}, {4, 1, 1, 4.5, 0.2}, {4, 2, 1, 3.0, 0.7}, {4, 5, 1, 2.5, 0.45}};
+  // a's id 3 and b's id 5 share a slot (an injection skipped in b shifted the id): paired; set 2 at
+  // t = 1 reuses set 1's places (same_pattern): a's id 4 and b's id 6 pair with each other, not with
+  // id 0; a's id 7 (set 2) first appears at t = 0.5, not at its injection time 1
+  a.particles = {{0, 0, 1, 0.5, 0.5},   {0, 1, 1, 0.5, 0.2}, {0, 2, 1, 0.7, 0.7}, {0, 3, 1, 0.8, 0.4},
+                 {0.5, 7, 2, 0.9, 0.9}, {1, 4, 2, 0.5, 0.5}, {4, 0, 1, 5.0, 0.5}, {4, 1, 1, 4.0, 0.1},
+                 {4, 2, 1, 3.0, 0.7},   {4, 3, 1, 3.0, 0.4}, {4, 4, 2, 2.0, 0.5}};
+  b.particles = {{0, 0, 1, 0.5, 0.5},  {0, 1, 1, 0.5, 0.2}, {0, 2, 1, 0.6, 0.7}, {0, 5, 1, 0.8, 0.4},
+                 {1, 6, 2, 0.5, 0.5},  {4, 0, 1, 4.0, 0.5}, {4, 1, 1, 4.5, 0.2}, {4, 2, 1, 3.0, 0.7},
+                 {4, 5, 1, 2.5, 0.45}, {4, 6, 2, 1.5, 0.5}};
   const auto p = analysis::paired_displacement(a, b, 4);
-  EXPECT_EQ(p.n_paired, 3);
-  EXPECT_EQ(p.n_id_shifted, 1);
+  EXPECT_EQ(p.n_paired, 4);
+  EXPECT_EQ(p.n_id_shifted, 2);
   EXPECT_EQ(p.n_only_one_run, 2);
-  // dx: +1, −0.5, +0.5; dy: 0, −0.1, −0.05; |y − ½| here minus there: 0, 0.4 − 0.3, 0.1 − 0.05
-  EXPECT_NEAR(p.dx_mean, 1.0 / 3, 1e-12);
-  EXPECT_NEAR(p.dy_mean, -0.05, 1e-12);
-  EXPECT_NEAR(p.distance_mean, (1 + std::sqrt(0.26) + std::sqrt(0.2525)) / 3, 1e-12);
-  EXPECT_NEAR(p.d_centre_distance_mean, 0.05, 1e-12);
-  ASSERT_EQ(p.per_set.size(), 1u);
+  EXPECT_EQ(p.n_first_row_not_at_injection, 1);
+  // dx: +1, −0.5, +0.5, +0.5; dy: 0, −0.1, −0.05, 0; |y − ½| here minus there: 0, 0.1, 0.05, 0
+  EXPECT_NEAR(p.dx_mean, 0.375, 1e-12);
+  EXPECT_NEAR(p.dy_mean, -0.0375, 1e-12);
+  EXPECT_NEAR(p.distance_mean, (1 + std::sqrt(0.26) + std::sqrt(0.2525) + 0.5) / 4, 1e-12);
+  EXPECT_NEAR(p.d_centre_distance_mean, 0.0375, 1e-12);
+  ASSERT_EQ(p.per_set.size(), 2u);
   EXPECT_EQ(p.per_set[0].n, 3);
+  EXPECT_EQ(p.per_set[1].n, 1);
+  EXPECT_NEAR(p.per_set[1].dx_mean, 0.5, 1e-12);
 }
 
 TEST(WallContacts, DetectorReportsEachParticleWallAndLevelOnce) {
