@@ -361,14 +361,12 @@ PairedDisplacement paired_displacement(const RunData& a, const RunData& b, doubl
   for (const auto& [id, q] : rb) slot_b[slot(fb.at(id))] = id;
   std::vector<double> dx, dy, dist, dc;
   std::map<int, std::vector<std::array<double, 4>>> by_set;
-  std::set<int> paired_b;
   for (const auto& [id, p] : ra) {
     const auto it = slot_b.find(slot(fa.at(id)));
     if (it == slot_b.end()) {
       ++pd.n_only_one_run;
       continue;
     }
-    paired_b.insert(it->second);
     pd.n_id_shifted += it->second != id;
     const ParticleRow& q = rb.at(it->second);
     const double ddx = p.x - q.x, ddy = p.y - q.y;
@@ -376,7 +374,7 @@ PairedDisplacement paired_displacement(const RunData& a, const RunData& b, doubl
     dx.push_back(ddx), dy.push_back(ddy), dist.push_back(std::hypot(ddx, ddy)), dc.push_back(ddc);
     by_set[p.set].push_back({ddx, ddy, std::hypot(ddx, ddy), ddc});
   }
-  pd.n_only_one_run += static_cast<int>(rb.size() - paired_b.size());
+  pd.n_only_one_run += static_cast<int>(rb.size() - dx.size());  // b's particles left unpaired
   pd.n_paired = static_cast<int>(dx.size());
   pd.dx_mean = mean_of(dx);
   pd.dx_median = quantile(dx, 0.5);

@@ -125,10 +125,12 @@ std::vector<Seed> paired_particle_seeds(const std::string& dir, const std::vecto
     p.name = s.name;
     try {
       const fs::path ra = fs::path(dir) / s.name, rb = fs::path(other) / s.name;
-      const json aj = json::parse(io::read_file((ra / "analysis.json").string()));
-      if (!aj.contains("analysis_time") || !aj["analysis_time"].is_number())
+      // the seed's analysis time, from the findings load_seed read from its analysis.json
+      const auto at = std::find_if(s.findings.begin(), s.findings.end(),
+                                   [](const auto& f) { return f.first == "analysis_time"; });
+      if (at == s.findings.end())
         throw std::runtime_error((ra / "analysis.json").string() + " has no analysis_time");
-      const double t = aj["analysis_time"].get<double>();
+      const double t = at->second;
       const auto pd =
           analysis::paired_displacement(rundata::load_run(ra.string()), rundata::load_run(rb.string()), t);
       if (pd.n_paired == 0)

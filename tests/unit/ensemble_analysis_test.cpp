@@ -178,7 +178,8 @@ TEST(EnsembleFindings, PairedParticlesTestTheSignedMeanDifferencesOverSeedsAgain
   EXPECT_NEAR(f["distance_mean"]["mean"].get<double>(), 0.4, 1e-12);
   EXPECT_FALSE(f["distance_mean"].contains("p"));
   EXPECT_FALSE(f["n_paired"].contains("p"));
-  EXPECT_FALSE(f.contains("per_set[set=1].n") && f["per_set[set=1].n"].contains("p"));
+  ASSERT_TRUE(f.contains("per_set[set=1].n"));
+  EXPECT_FALSE(f["per_set[set=1].n"].contains("p"));
 }
 
 // 40 x 8, sets at t = 0, 0.2, 0.4: about a second a run

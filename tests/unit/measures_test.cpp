@@ -202,7 +202,6 @@ TEST(Measures, NearFrontInTheCore) {
 TEST(Measures, PairedDisplacementPairsBySetAndSlotNotById) {
   rundata::RunData a, b;
   a.info = b.info = channel_info();
-  a.info.injection_interval = b.info.injection_interval = 1;
   // slots (first rows) alike for ids 0, 1; id 2 starts elsewhere in b (another slot: both unpaired);
   // a's id 3 and b's id 5 share a slot (an injection skipped in b shifted the id): paired; set 2 at
   // t = 1 reuses set 1's places (same_pattern): a's id 4 and b's id 6 pair with each other, not with
