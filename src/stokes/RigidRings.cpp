@@ -88,15 +88,23 @@ Eigen::MatrixXd near_null_space(const Eigen::SparseMatrix<double>& G, double bel
   return X * ritz.eigenvectors().leftCols(nd);
 }
 
-/// The cluster rule (see drop_redundant_points): the rows of the cluster's active points and the
-/// divergence rows of the elements they lie in, over the free velocity dofs of those elements,
-/// each row normalised; drops points while the smallest singular value is below tol. Returns the
-/// number of points dropped.
-int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
-                        const std::vector<int>& cluster_points, const std::vector<int>& elements,
-                        const DivTable& div_table, double tol) {
-  using Row = std::vector<std::pair<int, double>>;  // (column, value), normalised
-  std::unordered_map<int, int> col;                 // free global velocity dof -> column
+using Row = std::vector<std::pair<int, double>>;  // (column, value), normalised
+
+/// The rows of the cluster rule for some points and elements: each point's two rows and the
+/// elements' divergence rows, over the free velocity dofs of those elements, each row normalised.
+/// The rows of a subset of a cluster's points and elements are the cluster's own rows (a point's
+/// element, and every element's nodes, are among the columns either way).
+struct ClusterRows {
+  std::vector<Row> div_rows;
+  std::vector<std::array<Row, 2>> point_rows;  // x and y component, per point in the given order
+  Eigen::Index n_cols = 0;
+};
+
+ClusterRows cluster_rows(const mesh::Grid& grid, std::span<const char> fixed, const RigidRings& rr,
+                         const std::vector<int>& cluster_points, const std::vector<int>& elements,
+                         const DivTable& div_table) {
+  ClusterRows out;
+  std::unordered_map<int, int> col;  // free global velocity dof -> column
   for (int e : elements)
     for (int n : grid.element_q2_nodes(e))
       for (int c = 0; c < 2; ++c)
@@ -108,7 +116,6 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
       for (auto& [j, v] : r) v /= std::sqrt(n2);
     return r;
   };
-  std::vector<Row> div_rows;  // fixed for the cluster
   for (int e : elements) {
     const auto nodes = grid.element_q2_nodes(e);
     const DivRows& div = div_table[grid.row_kind(grid.element_j(e))];
@@ -118,10 +125,10 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
         for (int c = 0; c < 2; ++c)
           if (auto it = col.find(2 * nodes[a] + c); it != col.end())
             row.emplace_back(it->second, div[r][2 * a + c]);
-      div_rows.push_back(normalised(std::move(row)));
+      out.div_rows.push_back(normalised(std::move(row)));
     }
   }
-  std::vector<std::array<Row, 2>> point_rows(cluster_points.size());  // x and y component
+  out.point_rows.resize(cluster_points.size());
   for (std::size_t r = 0; r < cluster_points.size(); ++r) {
     const auto& pt = rr.points[cluster_points[r]];
     const auto loc = grid.locate(pt.x, pt.y);
@@ -131,9 +138,38 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
       Row row;
       for (int a = 0; a < 9; ++a)
         if (auto it = col.find(2 * nodes[a] + c); it != col.end()) row.emplace_back(it->second, N[a]);
-      point_rows[r][c] = normalised(std::move(row));
+      out.point_rows[r][c] = normalised(std::move(row));
     }
   }
+  out.n_cols = static_cast<Eigen::Index>(col.size());
+  return out;
+}
+
+/// G = A Aᵀ for A the rows of the points `rows` (indices into point_rows: rows 2r, 2r + 1) followed
+/// by every divergence row. Sparse: rows of points and elements far apart do not meet.
+Eigen::SparseMatrix<double> cluster_gram(const ClusterRows& cr, const std::vector<Eigen::Index>& rows) {
+  const Eigen::Index np = static_cast<Eigen::Index>(rows.size());
+  const Eigen::Index m = 2 * np + static_cast<Eigen::Index>(cr.div_rows.size());
+  std::vector<Eigen::Triplet<double>> t;
+  auto put = [&](Eigen::Index i, const Row& row) {
+    for (const auto& [j, v] : row) t.emplace_back(i, j, v);
+  };
+  for (Eigen::Index r = 0; r < np; ++r) {
+    put(2 * r, cr.point_rows[rows[r]][0]);
+    put(2 * r + 1, cr.point_rows[rows[r]][1]);
+  }
+  for (std::size_t d = 0; d < cr.div_rows.size(); ++d) put(2 * np + static_cast<Eigen::Index>(d), cr.div_rows[d]);
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A(m, cr.n_cols);
+  A.setFromTriplets(t.begin(), t.end());
+  return A * A.transpose();
+}
+
+/// The cluster rule (see drop_redundant_points) on these points and elements: drops points while the
+/// smallest singular value of their rows is below tol. Returns the number of points dropped.
+int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
+                        const std::vector<int>& cluster_points, const std::vector<int>& elements,
+                        const DivTable& div_table, double tol) {
+  const ClusterRows cr = cluster_rows(grid, fixed, rr, cluster_points, elements, div_table);
   std::vector<char> keep(cluster_points.size(), 1);
   int dropped = 0;
   for (;;) {
@@ -142,24 +178,12 @@ int drop_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, Rig
       if (keep[r]) rows.push_back(static_cast<Eigen::Index>(r));
     if (rows.empty()) break;
     const Eigen::Index np = static_cast<Eigen::Index>(rows.size());
-    const Eigen::Index m = 2 * np + static_cast<Eigen::Index>(div_rows.size());
-    std::vector<Eigen::Triplet<double>> t;
-    auto put = [&](Eigen::Index i, const Row& row) {
-      for (const auto& [j, v] : row) t.emplace_back(i, j, v);
-    };
-    for (Eigen::Index r = 0; r < np; ++r) {
-      put(2 * r, point_rows[rows[r]][0]);
-      put(2 * r + 1, point_rows[rows[r]][1]);
-    }
-    for (std::size_t d = 0; d < div_rows.size(); ++d) put(2 * np + static_cast<Eigen::Index>(d), div_rows[d]);
-    Eigen::SparseMatrix<double, Eigen::RowMajor> A(m, static_cast<Eigen::Index>(col.size()));
-    A.setFromTriplets(t.begin(), t.end());
-    // G = A Aᵀ (sparse: rows of points and elements far apart do not meet): its smallest
-    // eigenvalue is σ_min². A sparse Cholesky of G − tol² I succeeds exactly when σ_min > tol, at
-    // a small part of the cost of the eigenvalues, which are computed (dense) only to choose the
-    // point to drop.
-    Eigen::SparseMatrix<double> Gs = A * A.transpose();
-    if (m <= A.cols()) {
+    // G = A Aᵀ: its smallest eigenvalue is σ_min². A sparse Cholesky of G − tol² I succeeds exactly
+    // when σ_min > tol, at a small part of the cost of the eigenvalues, which are computed (dense)
+    // only to choose the point to drop.
+    const Eigen::SparseMatrix<double> Gs = cluster_gram(cr, rows);
+    const Eigen::Index m = Gs.rows();
+    if (m <= cr.n_cols) {
       if (m <= 150) {  // small (a ring or two): dense, without the sparse ordering's overhead
         Eigen::MatrixXd Gd(Gs);
         Gd.diagonal().array() -= tol * tol;
@@ -263,6 +287,87 @@ std::vector<int> elements_of(const mesh::Grid& grid, const RigidRings& rr, const
   return el;
 }
 
+/// Clusters with more rows than this (≈ 60 rings of 16 points) take the windowed rule below.
+constexpr Eigen::Index large_cluster_rows = 2000;
+
+/// The cluster rule on a large cluster, by windows. One sparse LDLᵀ of G − tol² I of the whole
+/// cluster tests it (no negative pivot: σ_min ≥ tol, the same test as drop_cluster_points'
+/// Cholesky); its negative pivots count the near-dependences and sit at rows next to each of them
+/// (a near-null vector is local: it lives on the points and elements of two or three crowded rings).
+/// Around each such row the rule runs on the rings whose centre lies within 3 R + 2 h_x: a window's
+/// rows are some of the cluster's rows, so by interlacing whatever it finds dependent is nearly
+/// dependent in the whole cluster too. Repeated until the whole cluster passes; when a sweep of the
+/// windows drops nothing while the cluster still fails (a dependence wider than a window), the
+/// rule runs on the whole cluster as for small ones. The whole-cluster eigen-work with 900 rings
+/// (area fraction 20 %, clusters of 300+ rings) cost ≈ 0.6 s a step; the windows' choice of points
+/// can differ from the whole cluster's, and tied points in different windows need not go together.
+int drop_large_cluster_points(const mesh::Grid& grid, std::span<const char> fixed, RigidRings& rr,
+                              const std::vector<int>& cluster_points, const std::vector<int>& elements,
+                              const DivTable& div_table, double tol) {
+  int dropped = 0;
+  std::vector<int> rings;  // of the cluster, with a centre each
+  std::vector<std::array<double, 2>> centre;
+  double reach = 2 * grid.hx();
+  for (int k : cluster_points) {
+    const auto& p = rr.points[k];
+    if (!rings.empty() && rings.back() == p.particle) continue;
+    if (std::find(rings.begin(), rings.end(), p.particle) != rings.end()) continue;
+    rings.push_back(p.particle);
+    centre.push_back({p.x - p.rx, p.y - p.ry});
+    reach = std::max(reach, 3 * rr.rings[p.particle].shape.radius + 2 * grid.hx());
+  }
+  const double period = grid.periodic_x() ? grid.length() : 0.0;
+  for (;;) {
+    std::vector<int> act;
+    for (int k : cluster_points)
+      if (rr.points[k].active) act.push_back(k);
+    if (act.empty()) return dropped;
+    const ClusterRows cr = cluster_rows(grid, fixed, rr, act, elements, div_table);
+    std::vector<Eigen::Index> all(act.size());
+    for (std::size_t r = 0; r < act.size(); ++r) all[r] = static_cast<Eigen::Index>(r);
+    const Eigen::SparseMatrix<double> G = cluster_gram(cr, all);
+    const Eigen::Index m = G.rows(), np = static_cast<Eigen::Index>(act.size());
+    auto whole = [&] { return dropped + drop_cluster_points(grid, fixed, rr, act, elements, div_table, tol); };
+    if (m > cr.n_cols) return whole();  // more rows than columns: dependent whatever the points
+    Eigen::SparseMatrix<double> I(m, m);
+    I.setIdentity();
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(G - tol * tol * I);
+    if (ldlt.info() != Eigen::Success) return whole();
+    // the rows (original numbering) of the negative pivots, as places
+    std::vector<std::array<double, 2>> hints;
+    const auto& perm = ldlt.permutationPinv().indices();
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (ldlt.vectorD()(i) > 0) continue;
+      const Eigen::Index row = perm(i);
+      if (row < 2 * np) {
+        const auto& p = rr.points[act[row / 2]];
+        hints.push_back({p.x, p.y});
+      } else {
+        hints.push_back(grid.element_center(elements[static_cast<std::size_t>((row - 2 * np) / 3)]));
+      }
+    }
+    if (hints.empty()) return dropped;
+    std::sort(hints.begin(), hints.end());
+    std::vector<std::vector<int>> windows;  // ring sets, each once
+    for (const auto& h : hints) {
+      std::vector<int> w;
+      for (std::size_t r = 0; r < rings.size(); ++r)
+        if (particles::separation(h, centre[r], period).distance <= reach) w.push_back(rings[r]);
+      std::sort(w.begin(), w.end());
+      if (!w.empty() && std::find(windows.begin(), windows.end(), w) == windows.end()) windows.push_back(w);
+    }
+    int in_sweep = 0;
+    for (const auto& w : windows) {
+      std::vector<int> pts;
+      for (int k : act)
+        if (rr.points[k].active && std::binary_search(w.begin(), w.end(), rr.points[k].particle)) pts.push_back(k);
+      if (!pts.empty()) in_sweep += drop_cluster_points(grid, fixed, rr, pts, elements_of(grid, rr, pts), div_table, tol);
+    }
+    if (in_sweep == 0) return whole();
+    dropped += in_sweep;
+  }
+}
+
 /// The fewest points the cluster rule (with tolerance tol) keeps of a ring of this shape with these
 /// point offsets lying alone in the grid's interior, over a 12 × 12 lattice of centres in one
 /// element of the middle column and row j; -1 when such a ring does not fit in the grid. With
@@ -339,10 +444,64 @@ bool isolated_ring_always_passes(const mesh::Grid& grid, const RigidRings& rr, c
   return safe;
 }
 
+enum class ClusterRule { automatic, whole };
+
+/// The cluster rule of drop_redundant_points on the active points of rr (adds to rr.dropped_points):
+/// automatic takes the windowed rule for large clusters, whole the whole-cluster rule for every one.
+void apply_cluster_rule(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr, ClusterRule rule) {
+  // the cluster rule: rings whose elements (elements_of) share a Q2 node form a cluster; points in
+  // different elements share the nodes of common edges, so per-element independence is not enough
+  const int nr = static_cast<int>(rr.rings.size());
+  std::vector<int> parent(nr);
+  for (int i = 0; i < nr; ++i) parent[i] = i;
+  std::vector<std::vector<int>> ring_points(nr);
+  for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
+    if (rr.points[k].active) ring_points[rr.points[k].particle].push_back(k);
+  std::vector<std::vector<int>> ring_elements(nr);
+  std::unordered_map<int, int> node_ring;  // Q2 node -> a ring whose elements hold it
+  for (int i = 0; i < nr; ++i) {
+    if (ring_points[i].empty()) continue;
+    ring_elements[i] = elements_of(grid, rr, ring_points[i]);
+    for (int e : ring_elements[i])
+      for (int n : grid.element_q2_nodes(e)) {
+        const auto [it, fresh] = node_ring.emplace(n, i);
+        if (!fresh) {
+          const int a = find_root(parent, it->second), b = find_root(parent, i);
+          if (a != b) parent[b] = a;
+        }
+      }
+  }
+  std::unordered_map<int, std::vector<int>> cluster_points;
+  std::vector<int> cluster_size(nr, 0);
+  for (int i = 0; i < nr; ++i)
+    if (!ring_points[i].empty()) ++cluster_size[find_root(parent, i)];
+  for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
+    if (rr.points[k].active) cluster_points[find_root(parent, rr.points[k].particle)].push_back(k);
+  const auto div = element_div_table(grid);
+  for (auto& entry : cluster_points) {
+    const auto elements =
+        cluster_size[entry.first] == 1 ? ring_elements[entry.first] : elements_of(grid, rr, entry.second);
+    if (cluster_size[entry.first] == 1) {  // an isolated ring away from fixed dofs: known to pass
+      const Ring& ring = rr.rings[entry.first];
+      bool touches_fixed = ring.n_points != static_cast<int>(entry.second.size());
+      for (int e : elements)
+        for (int n : grid.element_q2_nodes(e))
+          touches_fixed = touches_fixed || bc.fixed[2 * n] || bc.fixed[2 * n + 1];
+      if (!touches_fixed && isolated_ring_always_passes(grid, rr, ring, div)) continue;
+    }
+    const bool large = rule == ClusterRule::automatic &&
+                       2 * entry.second.size() + 3 * elements.size() > static_cast<std::size_t>(large_cluster_rows);
+    rr.windowed_clusters += large;
+    rr.dropped_points +=
+        large ? drop_large_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance)
+              : drop_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance);
+  }
+}
+
 }  // namespace
 
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr) {
-  rr.points_outside = rr.dropped_points = 0;
+  rr.points_outside = rr.dropped_points = rr.windowed_clusters = 0;
   std::unordered_map<int, std::vector<int>> by_element;
   for (int k = 0; k < static_cast<int>(rr.points.size()); ++k) {
     auto& pt = rr.points[k];
@@ -412,49 +571,14 @@ void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc
     }
   }
 
-  // the cluster rule: rings whose elements (elements_of) share a Q2 node form a cluster; points in
-  // different elements share the nodes of common edges, so per-element independence is not enough
-  const int nr = static_cast<int>(rr.rings.size());
-  std::vector<int> parent(nr);
-  for (int i = 0; i < nr; ++i) parent[i] = i;
-  std::vector<std::vector<int>> ring_points(nr);
-  for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
-    if (rr.points[k].active) ring_points[rr.points[k].particle].push_back(k);
-  std::vector<std::vector<int>> ring_elements(nr);
-  std::unordered_map<int, int> node_ring;  // Q2 node -> a ring whose elements hold it
-  for (int i = 0; i < nr; ++i) {
-    if (ring_points[i].empty()) continue;
-    ring_elements[i] = elements_of(grid, rr, ring_points[i]);
-    for (int e : ring_elements[i])
-      for (int n : grid.element_q2_nodes(e)) {
-        const auto [it, fresh] = node_ring.emplace(n, i);
-        if (!fresh) {
-          const int a = find_root(parent, it->second), b = find_root(parent, i);
-          if (a != b) parent[b] = a;
-        }
-      }
-  }
-  std::unordered_map<int, std::vector<int>> cluster_points;
-  std::vector<int> cluster_size(nr, 0);
-  for (int i = 0; i < nr; ++i)
-    if (!ring_points[i].empty()) ++cluster_size[find_root(parent, i)];
-  for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
-    if (rr.points[k].active) cluster_points[find_root(parent, rr.points[k].particle)].push_back(k);
-  const auto div = element_div_table(grid);
-  for (auto& entry : cluster_points) {
-    const auto elements =
-        cluster_size[entry.first] == 1 ? ring_elements[entry.first] : elements_of(grid, rr, entry.second);
-    if (cluster_size[entry.first] == 1) {  // an isolated ring away from fixed dofs: known to pass
-      const Ring& ring = rr.rings[entry.first];
-      bool touches_fixed = ring.n_points != static_cast<int>(entry.second.size());
-      for (int e : elements)
-        for (int n : grid.element_q2_nodes(e))
-          touches_fixed = touches_fixed || bc.fixed[2 * n] || bc.fixed[2 * n + 1];
-      if (!touches_fixed && isolated_ring_always_passes(grid, rr, ring, div)) continue;
-    }
-    rr.dropped_points +=
-        drop_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance);
-  }
+  apply_cluster_rule(grid, bc, rr, ClusterRule::automatic);
+}
+
+int cluster_rule_would_drop(const mesh::Grid& grid, const VelocityConstraints& bc, const RigidRings& rr) {
+  RigidRings copy = rr;
+  copy.dropped_points = 0;
+  apply_cluster_rule(grid, bc, copy, ClusterRule::whole);
+  return copy.dropped_points;
 }
 
 std::vector<std::array<double, 2>> ring_offsets(const mesh::Grid& grid, const particles::Circle& shape, int m,

@@ -46,6 +46,7 @@ struct RigidRings {
   std::vector<RingPoint> points;
   int points_outside = 0;  // skipped: outside the domain
   int dropped_points = 0;  // dropped by the rank rule
+  int windowed_clusters = 0;  // clusters the rank rule took by windows (drop_redundant_points)
   /// The lubricated gaps of this solve (Lubrication.h; empty unless particles.lubrication is on):
   /// their resistance enters the rings' rows, and the reported loads include it.
   std::vector<LubricationLink> lubrication;
@@ -67,9 +68,17 @@ inline constexpr double cluster_rank_tolerance = 1e-2;
 /// of those elements and each row normalised, must have a smallest singular value of at least
 /// cluster_rank_tolerance; while not, drop the point(s) with the largest weight in the singular
 /// vector. (Per-element independence is not enough: 32 points on a ring of radius h pass the
-/// element test and leave the system singular; see docs/decisions.md.)
+/// element test and leave the system singular; see docs/decisions.md.) A cluster of more than 2 000
+/// such rows (≈ 60 rings of 16 points, dense suspensions) takes the rule by windows: its whole rows
+/// are tested at once, and the points are chosen in windows of a few rings around each
+/// near-dependence the test finds, until the whole passes (docs/decisions.md "The cluster rule by
+/// windows").
 /// Marks points outside the domain inactive (counted in points_outside).
 void drop_redundant_points(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr);
+
+/// How many more points the cluster rule on whole clusters (never by windows) would drop from the
+/// active points of rr, rr unchanged: 0 after drop_redundant_points when every cluster passes.
+int cluster_rule_would_drop(const mesh::Grid& grid, const VelocityConstraints& bc, const RigidRings& rr);
 
 /// The offsets from the centre (at height y_centre) of a ring's m collocation points
 /// (particles.collocation_retraction, docs/method.md): point k at the angle 2πk/m, drawn in from the

@@ -1,13 +1,16 @@
 // Rigid rings (src/stokes/RigidRings.*) on their own: the rank rule (a well-resolved ring is kept
 // whole, a duplicated point is dropped, points outside the domain are inactive), the rows a ring
 // adds to the Stokes system (the fluid moves with a prescribed ring at its points) and the loads
-// (drag against a towed ring, torque against a turning one, none on a free ring).
+// (drag against a towed ring, torque against a turning one, none on a free ring); the cluster rule
+// by windows on a dense suspension.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "../common/ring_util.h"
 #include "../common/test_util.h"
+#include "particles/placement.h"
 #include "stokes/RigidRings.h"
 #include "stokes/StokesSystem.h"
 
@@ -143,4 +146,30 @@ TEST(RigidRings, PointsKeptAloneByTheClusterRule) {
   const mesh::Grid grid(20, 10, 2.0, 1.0);
   EXPECT_EQ(stokes::points_kept_alone(grid, particles::Circle{0.2}, 8), 8);
   EXPECT_EQ(stokes::points_kept_alone(grid, particles::Circle{2.0}, 8), -1);  // does not fit in a height of 1
+}
+
+// A dense suspension (400 rings of 16 points, R = h, area fraction 20 %, the density of the
+// 900-particle benchmark) forms clusters of more than 2 000 rows, which take the cluster rule by
+// windows. What the windows leave must pass the rule on the whole cluster (it finds nothing more to
+// drop), and the windows must choose about as many points as the whole-cluster rule does on the
+// same rings.
+TEST(RigidRings, ClusterRuleByWindowsLeavesEveryClusterPassingWithAboutTheWholeRulesDrops) {
+  const mesh::Grid grid(160, 40, 4.0, 1.0);
+  stokes::Boundaries b;
+  b.bottom = b.top = b.left = b.right = test::side(BcType::no_slip);
+  const auto bc = stokes::make_constraints(grid, b, stokes::DryWalls::traction_free, {});
+  const particles::Circle shape{0.025};
+  std::mt19937_64 gen(7);
+  const double margin = 0.025 + 0.005;
+  const auto centres = particles::place_random(400, {{margin, 4.0 - margin}, {margin, 1.0 - margin}}, shape,
+                                               0.005, 0.0, gen, "test");
+  stokes::RigidRings rr;
+  for (const auto& c : centres) add_ring(rr, c[0], c[1], shape.radius, 16, true);
+  const int whole = stokes::cluster_rule_would_drop(grid, bc, rr);  // every point active, no element rule
+  stokes::drop_redundant_points(grid, bc, rr);                       // element rule, then windows
+  ASSERT_GT(rr.windowed_clusters, 0);
+  ASSERT_GT(whole, 10);
+  EXPECT_EQ(rr.points_outside, 0);
+  EXPECT_EQ(stokes::cluster_rule_would_drop(grid, bc, rr), 0);
+  EXPECT_NEAR(rr.dropped_points, whole, 0.15 * whole);
 }
