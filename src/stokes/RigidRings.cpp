@@ -158,7 +158,8 @@ Eigen::SparseMatrix<double> cluster_gram(const ClusterRows& cr, const std::vecto
     put(2 * r, cr.point_rows[rows[r]][0]);
     put(2 * r + 1, cr.point_rows[rows[r]][1]);
   }
-  for (std::size_t d = 0; d < cr.div_rows.size(); ++d) put(2 * np + static_cast<Eigen::Index>(d), cr.div_rows[d]);
+  for (std::size_t d = 0; d < cr.div_rows.size(); ++d)
+    put(2 * np + static_cast<Eigen::Index>(d), cr.div_rows[d]);
   Eigen::SparseMatrix<double, Eigen::RowMajor> A(m, cr.n_cols);
   A.setFromTriplets(t.begin(), t.end());
   return A * A.transpose();
@@ -327,7 +328,9 @@ int drop_large_cluster_points(const mesh::Grid& grid, std::span<const char> fixe
     for (std::size_t r = 0; r < act.size(); ++r) all[r] = static_cast<Eigen::Index>(r);
     const Eigen::SparseMatrix<double> G = cluster_gram(cr, all);
     const Eigen::Index m = G.rows(), np = static_cast<Eigen::Index>(act.size());
-    auto whole = [&] { return dropped + drop_cluster_points(grid, fixed, rr, act, elements, div_table, tol); };
+    auto whole = [&] {
+      return dropped + drop_cluster_points(grid, fixed, rr, act, elements, div_table, tol);
+    };
     if (m > cr.n_cols) return whole();  // more rows than columns: dependent whatever the points
     Eigen::SparseMatrix<double> I(m, m);
     I.setIdentity();
@@ -360,8 +363,10 @@ int drop_large_cluster_points(const mesh::Grid& grid, std::span<const char> fixe
     for (const auto& w : windows) {
       std::vector<int> pts;
       for (int k : act)
-        if (rr.points[k].active && std::binary_search(w.begin(), w.end(), rr.points[k].particle)) pts.push_back(k);
-      if (!pts.empty()) in_sweep += drop_cluster_points(grid, fixed, rr, pts, elements_of(grid, rr, pts), div_table, tol);
+        if (rr.points[k].active && std::binary_search(w.begin(), w.end(), rr.points[k].particle))
+          pts.push_back(k);
+      if (!pts.empty())
+        in_sweep += drop_cluster_points(grid, fixed, rr, pts, elements_of(grid, rr, pts), div_table, tol);
     }
     if (in_sweep == 0) return whole();
     dropped += in_sweep;
@@ -448,7 +453,8 @@ enum class ClusterRule { automatic, whole };
 
 /// The cluster rule of drop_redundant_points on the active points of rr (adds to rr.dropped_points):
 /// automatic takes the windowed rule for large clusters, whole the whole-cluster rule for every one.
-void apply_cluster_rule(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr, ClusterRule rule) {
+void apply_cluster_rule(const mesh::Grid& grid, const VelocityConstraints& bc, RigidRings& rr,
+                        ClusterRule rule) {
   // the cluster rule: rings whose elements (elements_of) share a Q2 node form a cluster; points in
   // different elements share the nodes of common edges, so per-element independence is not enough
   const int nr = static_cast<int>(rr.rings.size());
@@ -489,11 +495,12 @@ void apply_cluster_rule(const mesh::Grid& grid, const VelocityConstraints& bc, R
           touches_fixed = touches_fixed || bc.fixed[2 * n] || bc.fixed[2 * n + 1];
       if (!touches_fixed && isolated_ring_always_passes(grid, rr, ring, div)) continue;
     }
-    const bool large = rule == ClusterRule::automatic &&
-                       2 * entry.second.size() + 3 * elements.size() > static_cast<std::size_t>(large_cluster_rows);
+    const bool large = rule == ClusterRule::automatic && 2 * entry.second.size() + 3 * elements.size() >
+                                                             static_cast<std::size_t>(large_cluster_rows);
     rr.windowed_clusters += large;
     rr.dropped_points +=
-        large ? drop_large_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance)
+        large ? drop_large_cluster_points(grid, bc.fixed, rr, entry.second, elements, div,
+                                          cluster_rank_tolerance)
               : drop_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance);
   }
 }

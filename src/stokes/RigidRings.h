@@ -44,8 +44,8 @@ struct Ring {
 struct RigidRings {
   std::vector<Ring> rings;
   std::vector<RingPoint> points;
-  int points_outside = 0;  // skipped: outside the domain
-  int dropped_points = 0;  // dropped by the rank rule
+  int points_outside = 0;     // skipped: outside the domain
+  int dropped_points = 0;     // dropped by the rank rule
   int windowed_clusters = 0;  // clusters the rank rule took by windows (drop_redundant_points)
   /// The lubricated gaps of this solve (Lubrication.h; empty unless particles.lubrication is on):
   /// their resistance enters the rings' rows, and the reported loads include it.

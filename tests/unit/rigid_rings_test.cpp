@@ -166,7 +166,7 @@ TEST(RigidRings, ClusterRuleByWindowsLeavesEveryClusterPassingWithAboutTheWholeR
   stokes::RigidRings rr;
   for (const auto& c : centres) add_ring(rr, c[0], c[1], shape.radius, 16, true);
   const int whole = stokes::cluster_rule_would_drop(grid, bc, rr);  // every point active, no element rule
-  stokes::drop_redundant_points(grid, bc, rr);                       // element rule, then windows
+  stokes::drop_redundant_points(grid, bc, rr);                      // element rule, then windows
   ASSERT_GT(rr.windowed_clusters, 0);
   ASSERT_GT(whole, 10);
   EXPECT_EQ(rr.points_outside, 0);
