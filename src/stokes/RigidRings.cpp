@@ -4,13 +4,16 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <span>
+#include <thread>
 #include <unordered_map>
 
 #include "fe/Elements.h"
+#include "linalg/DirectSolver.h"
 
 namespace moldfill::stokes {
 
@@ -484,8 +487,14 @@ void apply_cluster_rule(const mesh::Grid& grid, const VelocityConstraints& bc, R
   for (int k = 0; k < static_cast<int>(rr.points.size()); ++k)
     if (rr.points[k].active) cluster_points[find_root(parent, rr.points[k].particle)].push_back(k);
   const auto div = element_div_table(grid);
+  struct Work {
+    const std::vector<int>* points;
+    std::vector<int> elements;
+    std::size_t rows;
+  };
+  std::vector<Work> work;  // the clusters the rule has to look at
   for (auto& entry : cluster_points) {
-    const auto elements =
+    auto elements =
         cluster_size[entry.first] == 1 ? ring_elements[entry.first] : elements_of(grid, rr, entry.second);
     if (cluster_size[entry.first] == 1) {  // an isolated ring away from fixed dofs: known to pass
       const Ring& ring = rr.rings[entry.first];
@@ -495,14 +504,35 @@ void apply_cluster_rule(const mesh::Grid& grid, const VelocityConstraints& bc, R
           touches_fixed = touches_fixed || bc.fixed[2 * n] || bc.fixed[2 * n + 1];
       if (!touches_fixed && isolated_ring_always_passes(grid, rr, ring, div)) continue;
     }
-    const bool large = rule == ClusterRule::automatic && 2 * entry.second.size() + 3 * elements.size() >
-                                                             static_cast<std::size_t>(large_cluster_rows);
-    rr.windowed_clusters += large;
-    rr.dropped_points +=
-        large ? drop_large_cluster_points(grid, bc.fixed, rr, entry.second, elements, div,
-                                          cluster_rank_tolerance)
-              : drop_cluster_points(grid, bc.fixed, rr, entry.second, elements, div, cluster_rank_tolerance);
+    const std::size_t rows = 2 * entry.second.size() + 3 * elements.size();
+    work.push_back({&entry.second, std::move(elements), rows});
   }
+  // Clusters share no point and no element: each is decided on its own, the same whatever the order.
+  // Two threads when we may use two cores (the solver's worker waits meanwhile), the largest
+  // clusters first, each thread taking the next one left.
+  std::sort(work.begin(), work.end(), [](const Work& a, const Work& b) { return a.rows > b.rows; });
+  std::atomic<std::size_t> next{0};
+  auto run = [&](int& dropped, int& windowed) {
+    for (std::size_t w = next++; w < work.size(); w = next++) {
+      const bool large =
+          rule == ClusterRule::automatic && work[w].rows > static_cast<std::size_t>(large_cluster_rows);
+      windowed += large;
+      dropped += large ? drop_large_cluster_points(grid, bc.fixed, rr, *work[w].points, work[w].elements, div,
+                                                   cluster_rank_tolerance)
+                       : drop_cluster_points(grid, bc.fixed, rr, *work[w].points, work[w].elements, div,
+                                             cluster_rank_tolerance);
+    }
+  };
+  int dropped[2] = {0, 0}, windowed[2] = {0, 0};
+  if (linalg::thread_count() >= 2 && work.size() >= 2) {
+    std::thread other([&] { run(dropped[1], windowed[1]); });
+    run(dropped[0], windowed[0]);
+    other.join();
+  } else {
+    run(dropped[0], windowed[0]);
+  }
+  rr.dropped_points += dropped[0] + dropped[1];
+  rr.windowed_clusters += windowed[0] + windowed[1];
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // whole, a duplicated point is dropped, points outside the domain are inactive), the rows a ring
 // adds to the Stokes system (the fluid moves with a prescribed ring at its points) and the loads
 // (drag against a towed ring, torque against a turning one, none on a free ring); the cluster rule
-// by windows on a dense suspension.
+// by windows on a dense suspension, on one thread and on two.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include "../common/ring_util.h"
 #include "../common/test_util.h"
+#include "linalg/DirectSolver.h"
 #include "particles/placement.h"
 #include "stokes/RigidRings.h"
 #include "stokes/StokesSystem.h"
@@ -153,7 +154,7 @@ TEST(RigidRings, PointsKeptAloneByTheClusterRule) {
 // windows. What the windows leave must pass the rule on the whole cluster (it finds nothing more to
 // drop), and the windows must choose about as many points as the whole-cluster rule does on the
 // same rings.
-TEST(RigidRings, ClusterRuleByWindowsLeavesEveryClusterPassingWithAboutTheWholeRulesDrops) {
+TEST(RigidRings, ClusterRuleByWindowsLeavesEveryClusterPassingWithAboutTheWholeRulesDropsOnOneThreadOrTwo) {
   const mesh::Grid grid(160, 40, 4.0, 1.0);
   stokes::Boundaries b;
   b.bottom = b.top = b.left = b.right = test::side(BcType::no_slip);
@@ -165,6 +166,7 @@ TEST(RigidRings, ClusterRuleByWindowsLeavesEveryClusterPassingWithAboutTheWholeR
                                                0.005, 0.0, gen, "test");
   stokes::RigidRings rr;
   for (const auto& c : centres) add_ring(rr, c[0], c[1], shape.radius, 16, true);
+  stokes::RigidRings two_threads = rr;
   const int whole = stokes::cluster_rule_would_drop(grid, bc, rr);  // every point active, no element rule
   stokes::drop_redundant_points(grid, bc, rr);                      // element rule, then windows
   ASSERT_GT(rr.windowed_clusters, 0);
@@ -172,4 +174,14 @@ TEST(RigidRings, ClusterRuleByWindowsLeavesEveryClusterPassingWithAboutTheWholeR
   EXPECT_EQ(rr.points_outside, 0);
   EXPECT_EQ(stokes::cluster_rule_would_drop(grid, bc, rr), 0);
   EXPECT_NEAR(rr.dropped_points, whole, 0.15 * whole);
+  // the clusters shared between two threads: the same points kept, whatever thread decided them
+  {
+    const linalg::ScopedParallelism parallelism({2, -1});
+    stokes::drop_redundant_points(grid, bc, two_threads);
+  }
+  EXPECT_EQ(two_threads.dropped_points, rr.dropped_points);
+  int differ = 0;
+  for (std::size_t k = 0; k < rr.points.size(); ++k)
+    differ += rr.points[k].active != two_threads.points[k].active;
+  EXPECT_EQ(differ, 0);
 }
