@@ -50,13 +50,13 @@ def table(results):
         d = json.load(open(p))
         runs[d["name"]] = d
     head = f"{'run':34} {'median':>8} {'max':>8} {'MB':>6} {'picard':>6} " + " ".join(
-        f"{s[:8]:>8}" for s in STAGES[:5] + ["thermal"]) + "  load"
+        f"{s[:8]:>8}" for s in STAGES[:5] + ["particles", "thermal"]) + "  load"
     lines = [head]
     for n, d in runs.items():
         m = d["median_stages"]
         lines.append(f"{n:34} {d['median_s_per_step']:8.3f} {d['max_s_per_step']:8.3f} {d['peak_rss_mb']:6.0f} "
                      f"{d['picard_iterations_median']:6g} " +
-                     " ".join(f"{m.get(s, 0.0):8.3f}" for s in STAGES[:5] + ["thermal"]) +
+                     " ".join(f"{m.get(s, 0.0):8.3f}" for s in STAGES[:5] + ["particles", "thermal"]) +
                      f"  {d['load_average']}")
     lines.append("")
     for n, d in runs.items():
@@ -71,6 +71,16 @@ def table(results):
     if "bench-450-optimized" in runs and "bench-450-carreau-optimized" in runs:
         r = runs["bench-450-carreau-optimized"]["median_s_per_step"] / runs["bench-450-optimized"]["median_s_per_step"]
         lines.append(f"carreau / newtonian (optimized) = {r:.2f}")
+        e = runs["bench-450-carreau-optimized"]["median_s_per_step"] - runs["bench-450-optimized"]["median_s_per_step"]
+        lines.append(f"carreau extra over newtonian (optimized) = {e:.3f} s (target <= 0.15)")
+    if "bench-450-optimized" in runs and "bench-450-walls-optimized" in runs:
+        w, u = runs["bench-450-walls-optimized"], runs["bench-450-optimized"]
+        lines.append(f"walls / uniform mesh (bench-450, optimized) = {w['median_s_per_step'] / u['median_s_per_step']:.2f}, "
+                     f"memory {w['peak_rss_mb']:.0f} / {u['peak_rss_mb']:.0f} MB = {w['peak_rss_mb'] / u['peak_rss_mb']:.2f}")
+    for mesh in ("400x40", "walls-400x82"):
+        a, b = runs.get(f"scale-{mesh}-R0.025-900"), runs.get(f"scale-{mesh}-R0.025-450")
+        if a and b:
+            lines.append(f"900 / 450 particles ({mesh}) = {a['median_s_per_step'] / b['median_s_per_step']:.2f} (target <= 2)")
     print("\n".join(lines))
     json.dump(runs, open(os.path.join(results, "summary.json"), "w"), indent=2)
 

@@ -52,9 +52,25 @@ if [ "${BENCH_SCALING:-0}" = 1 ]; then
     --set particles.random.count=1800 --set particles.random.min_gap=0.0025
   for n in 0 225 900; do
     if [ $n = 0 ]; then
-      run scale-400x40-0 bench-450 $T --set particles.random=
+      run scale-400x40-0 bench-450 $T --set particles.random=null
     else
       run scale-400x40-R0.025-$n bench-450 $T --set particles.random.count=$n
+    fi
+  done
+  # the same two series on the paper cases' graded rows (bench-450-walls: wall rows R/5, 8 points,
+  # lubrication), the mesh series with R, the wall rows and the rows scaled together
+  run scale-walls-200x41-R0.05-112 bench-450-walls $T --set mesh.nx=200 --set mesh.ny=41 \
+    --set mesh.wall_cell=0.01 --set particles.radius=0.05 --set particles.random.count=112 \
+    --set particles.random.min_gap=0.01
+  run scale-walls-400x82-R0.025-450 bench-450-walls $T
+  run scale-walls-800x164-R0.0125-1800 bench-450-walls $T --set mesh.nx=800 --set mesh.ny=164 \
+    --set mesh.wall_cell=0.0025 --set particles.radius=0.0125 --set particles.random.count=1800 \
+    --set particles.random.min_gap=0.0025
+  for n in 0 225 900; do
+    if [ $n = 0 ]; then
+      run scale-walls-400x82-0 bench-450-walls $T --set particles.random=null
+    else
+      run scale-walls-400x82-R0.025-$n bench-450-walls $T --set particles.random.count=$n
     fi
   done
 fi
