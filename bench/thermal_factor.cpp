@@ -7,6 +7,7 @@
 //   build/thermal_factor [nx ny rounds]      LEVELS=1|2|3: supernode settings tried (default 3)
 #include <cholmod.h>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
@@ -245,6 +246,31 @@ int main(int argc, char** argv) {
       std::printf(
           "block-Jacobi CG to %.0e: %d iterations, %.4f s, max |x - x_direct| %.2e, sum of residual %.2e\n",
           tol, it, median(ts), (x - xd).cwiseAbs().maxCoeff(), (bv - M * x).sum());
+    }
+    // conjugate gradients preconditioned by an incomplete Cholesky factorization (Eigen's
+    // IncompleteCholesky: threshold-free IC with fill by the column counts, AMD ordering), timed
+    // with the incomplete factorization, which would be done every step
+    for (double tol : {1e-10, 1e-12, 1e-14}) {
+      std::vector<double> ts, tf;
+      int it = 0;
+      Eigen::VectorXd x;
+      for (int r = 0; r < rounds; ++r) {
+        const double t0 = now();
+        Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                                 Eigen::IncompleteCholesky<double>>
+            cg;
+        cg.setTolerance(tol);
+        cg.setMaxIterations(1000);
+        cg.compute(M);
+        tf.push_back(now() - t0);
+        x = cg.solve(bv);
+        it = static_cast<int>(cg.iterations());
+        ts.push_back(now() - t0);
+      }
+      std::printf(
+          "IC-preconditioned CG to %.0e: %d iterations, %.4f s (of it the incomplete factorization %.4f s), "
+          "max |x - x_direct| %.2e, sum of residual %.2e\n",
+          tol, it, median(ts), median(tf), (x - xd).cwiseAbs().maxCoeff(), (bv - M * x).sum());
     }
     std::printf("direct: sum of residual %.2e, sum of b %.3e\n", (bv - M * xd).sum(), bv.sum());
     cholmod_free_dense(&X, &vs[0].cm), cholmod_free_dense(&B, &vs[0].cm);

@@ -159,6 +159,14 @@ class SummaryFiller final : public sim::Observer {
                            {"viscous_heating", E.heating},
                            {"capacity_change", E.capacity},
                            {"identity_error", error}};
+      if (const auto* op = sim_.energy_operator())
+        d.extra["energy_solver"] = {
+            {"cg_solves", op->cg_solves()},
+            {"cg_iterations_mean",
+             op->cg_solves() > 0 ? static_cast<double>(op->cg_iterations()) / op->cg_solves() : 0.0},
+            {"cg_budget", op->cg_budget()},
+            {"direct_solves", op->direct_solves()},
+            {"factorizations", op->factorizations()}};
       double lo = 0, hi = 0;
       if (!st.theta.empty()) {
         const auto [a, b] = std::minmax_element(st.theta.begin(), st.theta.end());

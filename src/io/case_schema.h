@@ -70,7 +70,8 @@ inline constexpr Spelling<sim::LinearSolverKind> kLinearSolvers[] = {
     {"auto", sim::LinearSolverKind::automatic},
     {"mumps", sim::LinearSolverKind::mumps},
     {"umfpack", sim::LinearSolverKind::umfpack}};
-inline constexpr Spelling<bool> kReuse[] = {{"auto", true}, {"none", false}};       // solver.reuse
+inline constexpr Spelling<bool> kReuse[] = {{"auto", true}, {"none", false}};           // solver.reuse
+inline constexpr Spelling<bool> kEnergySolver[] = {{"auto", true}, {"direct", false}};  // solver.energy
 inline constexpr Spelling<bool> kOnOverlap[] = {{"skip", false}, {"error", true}};  // injection.on_overlap
 inline constexpr Spelling<sim::Motion> kMotions[] = {{"free", sim::Motion::free},
                                                      {"prescribed", sim::Motion::prescribed}};

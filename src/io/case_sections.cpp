@@ -124,6 +124,10 @@ const Key<Case> kSolverKeys[] = {
      .read = [](Context&, Case& c, const YAML::Node& n,
                 const std::string& p) { c.solver.phi_limiter = to_bool(n, p); },
      .write = [](const Case& c) { return yes_no(c.solver.phi_limiter); }},
+    {.name = "energy",
+     .read = [](Context&, Case& c, const YAML::Node& n,
+                const std::string& p) { c.solver.energy_cg = to_choice(n, p, kEnergySolver); },
+     .write = [](const Case& c) { return spelling(kEnergySolver, c.solver.energy_cg); }},
 };
 
 // ---- fluid: one table per law, named by the law's name() --------------------------------------

@@ -96,6 +96,9 @@ struct SolverSpec {
   int picard_max_iter = 50;
   bool reuse = true;        // reuse: auto (true) | none (false)
   bool phi_limiter = true;  // bounded φ (docs/limiter.md); false: the unlimited scheme of before
+  // energy: auto (true: the transient θ system by conjugate gradients, the factorization where they
+  // would cost more) | direct (false: the factorization every step, the program of before)
+  bool energy_cg = true;
 };
 
 struct LineProbe {

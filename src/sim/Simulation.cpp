@@ -464,6 +464,7 @@ void Simulation::setup_thermal() {
   const auto& th = *case_.thermal;
   state_.theta = thermal::initial_theta(grid_, state_.phi, th);
   energy_ = std::make_unique<thermal::EnergyOperator>(grid_);
+  energy_->set_iterative(case_.solver.energy_cg);
   // θ of the fluid entering through a boundary: the melt at the inlet, a side's temperature, else
   // air.initial (docs/method.md §7)
   if (case_.filling) {

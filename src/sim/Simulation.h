@@ -41,6 +41,8 @@ class Simulation {
   int n_steps() const { return n_steps_; }
   /// ∫ c* θ of the state now (0 without thermal), for the energy identity (docs/method.md §7).
   double energy_now() const;
+  /// The energy equation's implicit solver so far (null without thermal): its CG and direct solves.
+  const thermal::EnergyOperator* energy_operator() const { return energy_.get(); }
   /// Inlet flow rate Q = U h (0 without filling).
   double flow_rate() const;
 

@@ -1,6 +1,7 @@
 #include "thermal/EnergyOperator.h"
 
 #include <Eigen/CholmodSupport>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,6 +33,9 @@ struct EnergyOperator::Factor {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
 
   int analyses = 0, factorizations = 0;
+  bool current = false;  // the factorization is of the matrix assembled last
+  int cg_solves = 0, direct_solves = 0, direct_left = 0, cg_budget = 0;
+  long cg_iterations = 0;
 };
 
 EnergyOperator::~EnergyOperator() = default;
@@ -92,6 +96,7 @@ EnergyOperator::EnergyOperator(const mesh::Grid& grid) : grid_(grid), factor_(st
 void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt,
                               bool factorize) {
   if (!(peclet > 0)) throw std::invalid_argument("energy: the Peclet number must be positive");
+  factor_->current = false;
   const auto& T = tables();
   const double hx = grid_.hx(), ip = 1 / peclet, idt = std::isfinite(dt) ? 1 / dt : 0.0;
   peclet_ = peclet;
@@ -242,7 +247,7 @@ void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, d
   if (factorize) this->factorize();
 }
 
-void EnergyOperator::factorize() {
+void EnergyOperator::analyze() {
   if (factor_->analyses == 0) {
     // METIS nested dissection (measured on the paper's mesh: 0.30 s a factorization against AMD's
     // 0.41-0.50 s, docs/decisions.md)
@@ -252,9 +257,19 @@ void EnergyOperator::factorize() {
     cm.postorder = 1;
     factor_->llt.analyzePattern(A_);
     ++factor_->analyses;
+    // CG's budget: as many iterations as cost the factorization's flops and one solve (an
+    // iteration: the product with A, the blocks' inverses, two dots and three updates)
+    const double n = n_dofs(), fl = cm.fl + 4 * cm.lnz;
+    factor_->cg_budget =
+        static_cast<int>(std::clamp(fl / (2.0 * static_cast<double>(A_.nonZeros()) + 18 * n), 10.0, 2000.0));
   }
+}
+
+void EnergyOperator::factorize() {
+  analyze();
   factor_->llt.factorize(A_);
   ++factor_->factorizations;
+  factor_->current = true;
   if (factor_->llt.info() != Eigen::Success)
     throw std::runtime_error(
         "energy: the factorization of the diffusion system failed (not positive definite)");
@@ -263,11 +278,72 @@ void EnergyOperator::factorize() {
 int EnergyOperator::analyses() const { return factor_->analyses; }
 int EnergyOperator::factorizations() const { return factor_->factorizations; }
 
-void EnergyOperator::solve(std::span<double> b) const {
+void EnergyOperator::solve(std::span<double> b) {
+  if (!factor_->current) factorize();
   Eigen::Map<Eigen::VectorXd> x(b.data(), static_cast<Eigen::Index>(b.size()));
   const Eigen::VectorXd r = factor_->llt.solve(x);
   x = r;
+  ++factor_->direct_solves;
 }
+
+void EnergyOperator::solve(std::span<double> b, std::span<const double> guess) {
+  if (!iterative_) {
+    solve(b);
+    return;
+  }
+  if (factor_->direct_left > 0) {
+    --factor_->direct_left;
+    solve(b);
+    return;
+  }
+  analyze();  // (once) for the iteration budget
+  const int n = n_dofs();
+  const Eigen::Map<const Eigen::VectorXd> rhs(b.data(), n);
+  // the element blocks' inverses
+  std::vector<Eigen::Matrix4d> inv(static_cast<std::size_t>(grid_.n_elements()));
+  const double* val = A_.valuePtr();
+  for (int e = 0; e < grid_.n_elements(); ++e) {
+    Eigen::Matrix4d B;
+    for (int kl = 0; kl < 16; ++kl) B(kl / 4, kl % 4) = val[diag_offset_[e][kl]];
+    inv[e] = B.inverse();
+  }
+  auto precondition = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+    for (int e = 0; e < grid_.n_elements(); ++e) z.segment<4>(4 * e) = inv[e] * r.segment<4>(4 * e);
+  };
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(guess.data(), n);
+  Eigen::VectorXd r = rhs - A_ * x, z(n), p(n), Ap(n);
+  precondition(r, z);
+  p = z;
+  double rz = r.dot(z);
+  const double stop = cg_tolerance * rhs.norm();
+  int it = 0;
+  while (r.norm() > stop && it < factor_->cg_budget) {
+    ++it;
+    Ap.noalias() = A_ * p;
+    const double a = rz / p.dot(Ap);
+    x += a * p, r -= a * Ap;
+    precondition(r, z);
+    const double rz2 = r.dot(z);
+    p = z + (rz2 / rz) * p, rz = rz2;
+  }
+  factor_->cg_iterations += it;
+  if (r.norm() > stop) {  // not converged: the factorization, for this solve and the next ones
+    factor_->direct_left = direct_after_failure;
+    solve(b);
+    return;
+  }
+  // the heat balance: the residual's sum (the w = 1 row) to zero by a constant, 1ᵀA1 the sum of A
+  r = rhs - A_ * x;
+  const double sum_A = Eigen::Map<const Eigen::VectorXd>(A_.valuePtr(), A_.nonZeros()).sum();
+  x.array() += r.sum() / sum_A;
+  std::copy(x.data(), x.data() + n, b.begin());
+  ++factor_->cg_solves;
+}
+
+int EnergyOperator::cg_solves() const { return factor_->cg_solves; }
+long EnergyOperator::cg_iterations() const { return factor_->cg_iterations; }
+int EnergyOperator::direct_solves() const { return factor_->direct_solves; }
+int EnergyOperator::cg_budget() const { return factor_->cg_budget; }
 
 void EnergyOperator::mass_times(std::span<const double> theta, std::span<double> out) const {
   for (int e = 0; e < grid_.n_elements(); ++e)

@@ -46,14 +46,16 @@ class EnergyOperator {
   EnergyOperator(const EnergyOperator&) = delete;
   EnergyOperator& operator=(const EnergyOperator&) = delete;
 
-  /// Assembles and factorizes M_c/Δt + a/Pe (dt = ∞: a/Pe alone), the Dirichlet data g/Pe, and keeps
-  /// what boundary_inflow() needs.
+  /// Assembles and (with factorize) factorizes M_c/Δt + a/Pe (dt = ∞: a/Pe alone), the Dirichlet
+  /// data g/Pe, and keeps what boundary_inflow() needs.
   void assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt,
                 bool factorize = true);
   /// Factorizes the assembled matrix (what assemble does with factorize = true). The pattern is the
   /// grid's (element blocks and face neighbours), fixed at construction: CHOLMOD's symbolic analysis
   /// (METIS ordering, supernodes) is done at the first call only, later calls refactorize the values.
   void factorize();
+  /// The symbolic analysis (once; factorize() does it too).
+  void analyze();
   /// How many symbolic analyses and numeric factorizations this operator has done (1 and the number of
   /// factorize() calls, by the above).
   int analyses() const;
@@ -62,8 +64,29 @@ class EnergyOperator {
   const Eigen::SparseMatrix<double>& matrix() const { return A_; }
   /// g/Pe of the last assemble.
   const std::vector<double>& dirichlet_rhs() const { return g_; }
-  /// Solves the assembled system: b (the right-hand side) is overwritten by θ.
-  void solve(std::span<double> b) const;
+  /// Solves the assembled system by the factorization (made here if assemble did not): b (the
+  /// right-hand side) is overwritten by θ.
+  void solve(std::span<double> b);
+  /// The same by conjugate gradients preconditioned by the inverses of the element blocks (block
+  /// Jacobi), started from guess, to ‖b − Aθ‖ ≤ cg_tolerance ‖b‖; then θ += c, the constant c that
+  /// makes the residual sum to zero, so that the heat balance (the w = 1 row, boundary_inflow())
+  /// holds to round-off as with the factorization. When CG has not converged in cg_budget()
+  /// iterations (diffusion-dominated systems: large k*Δt/(c* Pe h²)), the factorization solves this
+  /// system and the next direct_after_failure ones. Deterministic: the same choices on a rerun or a
+  /// restart. Measured on bench-450's system (docs/decisions.md "Heat"): 63 iterations, 0.058 s
+  /// against 0.18 s for the numeric factorization; θ within 1.5e-11 of it.
+  void solve(std::span<double> b, std::span<const double> guess);
+  /// With false (solver.energy: direct), solve(b, guess) is solve(b).
+  void set_iterative(bool on) { iterative_ = on; }
+  static constexpr double cg_tolerance = 1e-14;
+  static constexpr int direct_after_failure = 20;
+  /// The most CG iterations a solve may take: as many as cost the factorization's flops and one
+  /// triangular solve (from the symbolic analysis, which solve(b, guess) does once), in [10, 2000].
+  int cg_budget() const;
+  /// Solves done by CG (solve with a guess) and CG iterations over them, and solves by the factorization.
+  int cg_solves() const;
+  long cg_iterations() const;
+  int direct_solves() const;
   /// out = M_c θ with the materials of the last assemble.
   void mass_times(std::span<const double> theta, std::span<double> out) const;
   /// ∫ c* θ with the materials of the last assemble.
@@ -99,6 +122,7 @@ class EnergyOperator {
   std::vector<BoundaryTerm> boundary_;
   std::vector<double> g_;
   double peclet_ = 1;
+  bool iterative_ = true;
   Eigen::SparseMatrix<double> A_;
   // the melt's blocks per row (c* = k* = 1 at every point; see assemble), for 1/Pe = cache_ip_:
   // element [M, K] per row j, interior edges' [mm, mp, pm, pp] per row j of p

@@ -90,7 +90,7 @@ EnergyStep advance_energy(concentration::DgAdvection& op, const concentration::I
   const double I_star = integral(g, theta);
   r.budget.advected = I_star - I_old;
   // 2. implicit diffusion and heating with the materials of tⁿ⁺¹
-  diffusion.assemble(mat_new, wall, spec.peclet, dt);
+  diffusion.assemble(mat_new, wall, spec.peclet, dt, /*factorize=*/false);  // CG first (solve below)
   const double E_star = diffusion.capacity_integral(theta);
   std::vector<double> b(theta.size());
   diffusion.mass_times(theta, b);
@@ -104,7 +104,7 @@ EnergyStep advance_energy(concentration::DgAdvection& op, const concentration::I
     for (std::size_t k = 0; k < b.size(); ++k) b[k] += src[k], total += src[k];
     r.budget.heating = dt * total;
   }
-  diffusion.solve(b);
+  diffusion.solve(b, theta);  // from θ*
   std::copy(b.begin(), b.end(), theta.begin());
   const auto in = diffusion.boundary_inflow(theta);
   for (int s = 0; s < 4; ++s) r.budget.diffused_side[s] = dt * in[s], r.budget.diffused += dt * in[s];

@@ -2,7 +2,9 @@
 // so CHOLMOD's symbolic analysis is done once and every later step refactorizes the values alone.
 // Over steps whose materials and wall conditions change (a moving front, moving disks of other
 // c*, k*, walls wetted as the front passes), the reused analysis gives the θ of a fresh operator
-// (analysed anew every step) bit for bit: the same ordering, the same arithmetic.
+// (analysed anew every step) bit for bit: the same ordering, the same arithmetic. The transient
+// solve by conjugate gradients: within 1e-10 of the factorization's θ, the heat balance (the
+// residual's sum) to round-off, and the factorization when CG runs out of its iteration budget.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -104,6 +106,73 @@ TEST(EnergyOperatorGraded, SteadyLinearConductionAcrossGradedRowsIsKeptToRoundOf
   double worst = 0;
   for (std::size_t k = 0; k < b.size(); ++k) worst = std::max(worst, std::abs(b[k] - theta[k]));
   EXPECT_LT(worst, 1e-12) << "max |θ¹ − θ⁰| after one step from the steady linear profile";
+}
+
+// A melt slab with a front, a disk of other c*, k* and cold walls: one backward-Euler step by CG
+// (from θ*) against the factorization's, for a mass-dominated system (Pe = 1000: CG converges) and a
+// diffusion-dominated one (Pe = 0.01, Δt = 1: it does not within its budget, the factorization
+// solves it and the next direct_after_failure systems).
+TEST(EnergyOperatorCg, ConjugateGradientsMatchTheFactorizationAndKeepTheHeatBalance) {
+  const mesh::Grid g(60, 12, 5.0, 1.0);
+  struct Case {
+    double peclet, dt;
+    bool converges;
+  };
+  for (const Case& c : {Case{1000.0, 0.0025, true}, Case{0.01, 1.0, false}}) {
+    const double peclet = c.peclet, dt = c.dt;
+    const bool converges = c.converges;
+    thermal::ThermalSpec spec;
+    spec.peclet = peclet;
+    spec.particle_capacity = 0.5, spec.particle_conductivity = 3;
+    std::vector<double> phi(4 * g.n_elements()), theta(4 * g.n_elements());
+    for (int e = 0; e < g.n_elements(); ++e)
+      for (int k = 0; k < 4; ++k) {
+        const bool melt = g.element_center(e)[0] < 3.3;
+        phi[4 * e + k] = melt ? 1.0 : 0.0;
+        theta[4 * e + k] = melt ? 1.0 : 0.1;
+      }
+    particles::ParticleSet P;
+    P.add(0, 1, 1.5, 0.45, 0.2, 8);
+    const thermal::Materials mat(g, spec, phi, &P);
+    const thermal::WallCondition wall = [](Side side, double x) -> WallPoint {
+      if (side == Side::left) return {WallPoint::dirichlet, 1.0};
+      if (side == Side::right || x > 3.3) return {};
+      return {WallPoint::dirichlet, 0.0};
+    };
+    thermal::EnergyOperator direct(g), cg(g);
+    auto rhs = [&](thermal::EnergyOperator& op) {
+      op.assemble(mat, wall, spec.peclet, dt, false);
+      std::vector<double> b(theta.size());
+      op.mass_times(theta, b);
+      for (std::size_t k = 0; k < b.size(); ++k) b[k] = b[k] / dt + op.dirichlet_rhs()[k];
+      return b;
+    };
+    std::vector<double> x_direct = rhs(direct), x_cg = rhs(cg);
+    const std::vector<double> b = x_cg;
+    direct.solve(x_direct);
+    cg.solve(x_cg, theta);
+    EXPECT_GT(cg.cg_budget(), 10);
+    EXPECT_EQ(cg.cg_solves(), converges ? 1 : 0) << "Pe " << peclet;
+    EXPECT_EQ(cg.direct_solves(), converges ? 0 : 1) << "Pe " << peclet;
+    double diff = 0, sum_r = 0, sum_b = 0;
+    const Eigen::Map<const Eigen::VectorXd> xv(x_cg.data(), static_cast<Eigen::Index>(x_cg.size()));
+    const Eigen::VectorXd Ax = cg.matrix() * xv;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      diff = std::max(diff, std::abs(x_cg[k] - x_direct[k]));
+      sum_r += b[k] - Ax[static_cast<Eigen::Index>(k)], sum_b += std::abs(b[k]);
+    }
+    if (converges) {
+      EXPECT_LT(diff, 1e-10) << "max |θ_cg − θ_direct|";
+    } else {
+      EXPECT_EQ(diff, 0.0) << "the fallback is the factorization";
+      // the next systems go to the factorization without trying CG
+      std::vector<double> again = rhs(cg);
+      cg.solve(again, theta);
+      EXPECT_EQ(cg.direct_solves(), 2);
+      EXPECT_EQ(cg.cg_solves(), 0);
+    }
+    EXPECT_LT(std::abs(sum_r), 1e-14 * sum_b) << "the heat balance (the residual's sum), Pe " << peclet;
+  }
 }
 
 }  // namespace
