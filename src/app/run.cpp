@@ -235,6 +235,13 @@ void check_same_case(const std::string& checkpoint, const std::string& saved_yam
                                 ". Only time.end and output.* may change on a restart");
 }
 
+/// Whether the checkpoint's resolved case comes from a version before solver.energy (its solver
+/// section has no energy key): its θ steps were solved by the factorization, i.e. solver.energy: direct.
+bool predates_energy_solver(const std::string& saved_yaml) {
+  const YAML::Node solver = YAML::Load(saved_yaml)["solver"];
+  return solver.IsDefined() && !solver["energy"].IsDefined();
+}
+
 /// Whether the checkpoint's resolved case comes from a version before
 /// particles.collocation_retraction (its particles section neither sets nor comments the key): its
 /// rings had their points at R, α = 0.
@@ -340,6 +347,20 @@ int run_case(sim::Case c, const RunOptions& options) {
           std::fprintf(stderr,
                        "note: checkpoint '%s' is from a version without %s: the run continues with the "
                        "collocation points at R, as it began (%s: 0)\n",
+                       path.c_str(), key.c_str(), key.c_str());
+      }
+    }
+    if (predates_energy_solver(ck.case_yaml)) {
+      // its θ was solved by the factorization: compare as such, and continue so unless set now
+      const std::string key = "solver.energy";
+      ck.case_yaml = io::dump_case(io::parse_case(ck.case_yaml, "checkpoint", {key + "=direct"}));
+      if (!c.given_keys.count(key)) {
+        c.solver.energy_cg = false;
+        resolved = io::dump_case(c);
+        if (!options.quiet && c.thermal)
+          std::fprintf(stderr,
+                       "note: checkpoint '%s' is from a version without %s: the run continues with the "
+                       "factorization for θ, as it began (%s: direct)\n",
                        path.c_str(), key.c_str(), key.c_str());
       }
     }

@@ -18,6 +18,7 @@
 // 1.1× on this system once the workspace is on huge pages; this split gains more because the two
 // halves of the tree are independent and the interface is tiny (≈ 200 dofs).
 #include <dmumps_c.h>
+#include <fmt/format.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -259,10 +260,22 @@ class DomainSplitSolver final : public DirectSolver {
     symmetrize(s1, ng_);
     Eigen::Map<Eigen::MatrixXd> S0(schur0_.data(), ng_, ng_), S1(s1, ng_, ng_);
     interface_.compute(S0 + S1);
-    const double rcond = interface_.rcond();
+    interface_scale_.resize(0);
+    double rcond = interface_.rcond();
+    if (!(rcond > 1e-15)) {
+      // Badly scaled rather than singular, where viscosities differ by many orders (a frozen skin
+      // at ×1e4 next to the air at 1e-3: the interface rows' sizes span ~1e9 and the unscaled rcond
+      // estimate falls below 1e-15): equilibrate, D S D with D = 1/sqrt(the largest |S_ij| of row
+      // i), and decide on that. Only then, so that every system that passed before is solved as
+      // before, bit for bit.
+      const Eigen::MatrixXd S = S0 + S1;
+      interface_scale_ = S.cwiseAbs().rowwise().maxCoeff().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+      interface_.compute(interface_scale_.asDiagonal() * S * interface_scale_.asDiagonal());
+      rcond = interface_.rcond();
+    }
     if (!(rcond > 1e-15))
       throw std::runtime_error("MUMPS factorization failed: the interface system is singular (rcond " +
-                               std::to_string(rcond) + ")");
+                               fmt::format("{:.3g}", rcond) + ", equilibrated)");
     stats_.delayed_pivots = dom0_.id().infog[12] + h->delayed;
     stats_.factor_flops = dom0_.id().rinfog[2] + h->flops;
     stats_.factor_memory_mb = dom0_.id().infog[21] + h->memory_mb;
@@ -300,7 +313,11 @@ class DomainSplitSolver final : public DirectSolver {
     check(r0, dom0_.id().infog[1], "solve (subdomain 1)");
     check(h->infog1, h->infog2, "solve (subdomain 2)");
     Eigen::Map<Eigen::VectorXd> g0(red0_.data(), ng_), g1(red1, ng_);
-    const Eigen::VectorXd xg = interface_.solve(g0 + g1);
+    const Eigen::VectorXd xg =
+        interface_scale_.size() == 0
+            ? Eigen::VectorXd(interface_.solve(g0 + g1))
+            : Eigen::VectorXd(interface_scale_.asDiagonal() *
+                              interface_.solve(interface_scale_.asDiagonal() * (g0 + g1)));
     g0 = xg, g1 = xg;
     load();
     worker_->send(kExpand);
@@ -414,6 +431,7 @@ class DomainSplitSolver final : public DirectSolver {
   std::vector<int> irn0_, jcn0_;
   std::vector<double> a0_, rhs0_, red0_, schur0_;
   Eigen::PartialPivLU<Eigen::MatrixXd> interface_;
+  Eigen::VectorXd interface_scale_;  // empty, or D of the equilibrated interface system (factorize)
   std::unique_ptr<detail::WorkerProcess> worker_;  // after dom0_: ends before it
 };
 

@@ -4,13 +4,15 @@
 // right dofs join the interface: the inlet half is enclosed by Dirichlet walls and the separator
 // (a constant-pressure null space of its own), a particle smaller than an element lies inside an
 // element next to the separator (all its multipliers in the interface), one straddles the
-// separator, one has a point on the separator line and one a point 1e-3 h from it.
+// separator, one has a point on the separator line and one a point 1e-3 h from it; and an interface
+// between viscosities eleven orders apart, which the solver must equilibrate.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "../common/test_util.h"
+#include "io/case_file.h"
 #include "linalg/DirectSolver.h"
 #include "sim/Simulation.h"
 
@@ -136,4 +138,35 @@ TEST(DomainSplit, LubricatedPairAcrossTheSeparator) {
   const double d = rel_diff(p[1][1], p[0][1]);
   std::printf("lubricated pair: split against one process %.2e (relative to the largest)\n", d);
   EXPECT_LT(d, 1e-10);
+}
+
+// Viscosities many orders apart across the interface (a filling whose melt of η = 1e7 meets air of
+// η = 1e-4 at the separator; paper-thermal's frozen skin, ×1e4 and shifted, next to the air at 1e-3
+// stopped its run at step 1774 so): the interface system's unscaled condition estimate is 1.5e-18,
+// below the singularity guard of 1e-15 (the test fails without the equilibration). Equilibrated,
+// two processes solve what one does.
+TEST(DomainSplit, InterfaceAcrossViscositiesElevenOrdersApartIsEquilibratedNotSingular) {
+  auto two_fluids = [] {
+    return io::parse_case(R"(name: split-filling
+domain: {length: 4, height: 1, periodic_x: false}
+mesh: {nx: 40, ny: 10}
+fluid: {model: newtonian, viscosity: 1.0e7}
+air: {viscosity: 1.0e-4}
+filling: {inlet_velocity: 1, buffer_length: 1, initial_fill_length: 2, dry_walls: traction_free}
+particles:
+  list: [{x: 1.0, y: 0.5, radius: 0.1}, {x: 2.0, y: 0.82, radius: 0.08}]
+time: {dt: 0.01, end: 0.01}
+output: {fields: false, figures: false}
+)",
+                          "test");
+  };
+  std::vector<double> v[2];
+  for (int processes : {1, 2}) {
+    const linalg::ScopedParallelism parallelism({processes, 100});
+    sim::Simulation s(two_fluids());
+    ASSERT_NO_THROW(s.run({})) << processes << " process(es)";
+    v[processes - 1] = s.state().flow.velocity;
+  }
+  ASSERT_EQ(v[0].size(), v[1].size());
+  EXPECT_LT(rel_diff(v[1], v[0]), 1e-8);
 }
