@@ -299,6 +299,25 @@ TEST_F(RestartTest, ACheckpointFromBeforeTheRetractionKeyContinuesWithItsRings) 
       << read_text(log);
 }
 
+// A checkpoint of a version before solver.energy names no such key in its case: it continues (as
+// solver.energy: direct, the factorization its θ steps used) instead of being refused as another
+// case.
+TEST_F(RestartTest, ACheckpointFromBeforeTheEnergySolverKeyContinues) {
+  const fs::path dir = root_ / "energy_old", log = root_ / "energy_old.log";
+  fs::remove_all(dir);
+  fs::copy(reference_, dir, fs::copy_options::recursive);
+  const fs::path ck = dir / "checkpoints" / "checkpoint_000020.h5";
+  io::CheckpointData d = io::read_checkpoint(ck.string());
+  const std::string line = ", energy: auto";  // solver: {..., phi_limiter: true, energy: auto}
+  const auto at = d.case_yaml.find(line);
+  ASSERT_NE(at, std::string::npos) << d.case_yaml;
+  d.case_yaml.erase(at, line.size());
+  io::write_checkpoint(ck.string(), d.state, d.case_yaml, d.threads);
+  ASSERT_EQ(run_moldfill_logged({"run", case_file_.string(), "--restart", ck.string(), "--quiet"}, log), 0)
+      << read_text(log);
+  expect_same_run_files(reference_, dir);
+}
+
 TEST_F(RestartTest, ContinuesAFinishedRunFromItsLastStep) {
   // A run ends at t = 0.35, neither a checkpoint time (0.2, 0.4) nor an output time (every 0.1):
   // its last step is checkpointed, so a longer run continues from t = 0.35, not from 0.2, and
