@@ -1,9 +1,9 @@
 // Benchmark: the energy equation's implicit system (SIPG diffusion, M_c/Δt + a/Pe,
 // src/thermal/EnergyOperator) on the bench-450 mesh with the thermal row's keys (melt up to x = 9):
 // its assembly (the melt's blocks copied, against a mold of air where every block is computed),
-// block-Jacobi conjugate gradients to several tolerances against the direct solution, and CHOLMOD's
-// numeric factorization for several orderings and supernode settings, the variants interleaved round
-// by round (the machine is shared: read the ratios). Not part of ctest.
+// the operator's block-Jacobi conjugate gradients to several tolerances against the direct solution, and
+// CHOLMOD's numeric factorization for several orderings and supernode settings, the variants interleaved
+// round by round (the machine is shared: read the ratios). Not part of ctest.
 //   build/thermal_factor [nx ny rounds]      LEVELS=1|2|3: supernode settings tried (default 3)
 #include <cholmod.h>
 
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     std::vector<double> t;
     for (int r = 0; r < rounds; ++r) {
       const double t0 = now();
-      o.assemble(m, wall, spec.peclet, 0.0025, false);
+      o.assemble(m, wall, spec.peclet, 0.0025);
       t.push_back(now() - t0);
     }
     return median(t);
@@ -209,38 +209,19 @@ int main(int argc, char** argv) {
     op.mass_times(th, rhs);
     for (int k = 0; k < n; ++k) rhs[k] = rhs[k] / 0.0025 + op.dirichlet_rhs()[k];
     const Eigen::Map<const Eigen::VectorXd> bv(rhs.data(), n);
-    std::vector<Eigen::Matrix4d> inv(n / 4);
-    for (int e = 0; e < n / 4; ++e) inv[e] = Eigen::Matrix4d(M.block(4 * e, 4 * e, 4, 4)).inverse();
-    auto prec = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-      for (int e = 0; e < n / 4; ++e) z.segment<4>(4 * e) = inv[e] * r.segment<4>(4 * e);
-    };
     // the direct solution for the error
     cholmod_dense* B = cholmod_zeros(n, 1, CHOLMOD_REAL, &vs[0].cm);
     std::copy(rhs.begin(), rhs.end(), static_cast<double*>(B->x));
     cholmod_dense* X = cholmod_solve(CHOLMOD_A, vs[0].L, B, &vs[0].cm);
     const Eigen::Map<const Eigen::VectorXd> xd(static_cast<double*>(X->x), n);
-    for (double tol : {1e-10, 1e-12, 1e-14, 1e-15}) {
+    for (double tol : {1e-10, 1e-12, 1e-14, 1e-15}) {  // the program's CG, from zero
       std::vector<double> ts;
       int it = 0;
       Eigen::VectorXd x;
       for (int r = 0; r < rounds; ++r) {
         const double t0 = now();
         x = Eigen::VectorXd::Zero(n);
-        Eigen::VectorXd res = bv, z(n), p(n), Ap(n);
-        prec(res, z);
-        p = z;
-        double rz = res.dot(z);
-        const double bn = bv.norm();
-        it = 0;
-        while (res.norm() > tol * bn && it < 1000) {
-          ++it;
-          Ap.noalias() = M * p;
-          const double a = rz / p.dot(Ap);
-          x += a * p, res -= a * Ap;
-          prec(res, z);
-          const double rz2 = res.dot(z);
-          p = z + (rz2 / rz) * p, rz = rz2;
-        }
+        it = op.conjugate_gradients({x.data(), static_cast<std::size_t>(n)}, rhs, tol, 1000);
         ts.push_back(now() - t0);
       }
       std::printf(

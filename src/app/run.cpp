@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -336,34 +337,30 @@ int run_case(sim::Case c, const RunOptions& options) {
     if (named_dir.empty() || !std::filesystem::equivalent(named_dir, run_directory_of(path)))
       lock = std::make_unique<io::OutputDirLock>(run_directory_of(path).string());
     io::CheckpointData ck = io::read_checkpoint(path);
-    if (predates_retraction(ck.case_yaml)) {
-      // its rings had α = 0: compare as such, and continue with them unless the key is set now
-      const std::string key = "particles.collocation_retraction";
-      ck.case_yaml = io::dump_case(io::parse_case(ck.case_yaml, "checkpoint", {key + "=0"}));
-      if (!c.given_keys.count(key)) {
-        c.particles.collocation_retraction = 0.0;
-        resolved = io::dump_case(c);
-        if (!options.quiet)
-          std::fprintf(stderr,
-                       "note: checkpoint '%s' is from a version without %s: the run continues with the "
-                       "collocation points at R, as it began (%s: 0)\n",
-                       path.c_str(), key.c_str(), key.c_str());
-      }
-    }
-    if (predates_energy_solver(ck.case_yaml)) {
-      // its θ was solved by the factorization: compare as such, and continue so unless set now
-      const std::string key = "solver.energy";
-      ck.case_yaml = io::dump_case(io::parse_case(ck.case_yaml, "checkpoint", {key + "=direct"}));
-      if (!c.given_keys.count(key)) {
-        c.solver.energy_cg = false;
-        resolved = io::dump_case(c);
-        if (!options.quiet && c.thermal)
-          std::fprintf(stderr,
-                       "note: checkpoint '%s' is from a version without %s: the run continues with the "
-                       "factorization for θ, as it began (%s: direct)\n",
-                       path.c_str(), key.c_str(), key.c_str());
-      }
-    }
+    // A checkpoint from a version before a key: compared as if it had the value that version
+    // used, and continued with it unless the key is set now (set_old puts it into c).
+    auto continue_as_before = [&](const std::string& key, const std::string& old_value,
+                                  const std::function<void(sim::Case&)>& set_old, const char* what,
+                                  bool say) {
+      ck.case_yaml = io::dump_case(io::parse_case(ck.case_yaml, "checkpoint", {key + "=" + old_value}));
+      if (c.given_keys.count(key)) return;
+      set_old(c);
+      resolved = io::dump_case(c);
+      if (!options.quiet && say)
+        std::fprintf(stderr,
+                     "note: checkpoint '%s' is from a version without %s: the run continues with %s, as it "
+                     "began (%s: %s)\n",
+                     path.c_str(), key.c_str(), what, key.c_str(), old_value.c_str());
+    };
+    if (predates_retraction(ck.case_yaml))  // its rings had α = 0
+      continue_as_before(
+          "particles.collocation_retraction", "0",
+          [](sim::Case& k) { k.particles.collocation_retraction = 0.0; }, "the collocation points at R",
+          true);
+    if (predates_energy_solver(ck.case_yaml))  // its θ was solved by the factorization
+      continue_as_before(
+          "solver.energy", "direct", [](sim::Case& k) { k.solver.energy_cg = false; },
+          "the factorization for θ", c.thermal.has_value());
     check_same_case(path, ck.case_yaml, c, resolved);
     const double t = ck.state.t;
     if (c.time.end < t * (1 - 1e-9))

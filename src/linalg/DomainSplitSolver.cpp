@@ -259,7 +259,8 @@ class DomainSplitSolver final : public DirectSolver {
     symmetrize(schur0_.data(), ng_);
     symmetrize(s1, ng_);
     Eigen::Map<Eigen::MatrixXd> S0(schur0_.data(), ng_, ng_), S1(s1, ng_, ng_);
-    interface_.compute(S0 + S1);
+    const Eigen::MatrixXd S = S0 + S1;
+    interface_.compute(S);
     interface_scale_.resize(0);
     double rcond = interface_.rcond();
     if (!(rcond > 1e-15)) {
@@ -268,7 +269,6 @@ class DomainSplitSolver final : public DirectSolver {
       // estimate falls below 1e-15): equilibrate, D S D with D = 1/sqrt(the largest |S_ij| of row
       // i), and decide on that. Only then, so that every system that passed before is solved as
       // before, bit for bit.
-      const Eigen::MatrixXd S = S0 + S1;
       interface_scale_ = S.cwiseAbs().rowwise().maxCoeff().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
       interface_.compute(interface_scale_.asDiagonal() * S * interface_scale_.asDiagonal());
       rcond = interface_.rcond();

@@ -93,8 +93,7 @@ EnergyOperator::EnergyOperator(const mesh::Grid& grid) : grid_(grid), factor_(st
   g_.assign(4 * n_el, 0.0);
 }
 
-void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt,
-                              bool factorize) {
+void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt) {
   if (!(peclet > 0)) throw std::invalid_argument("energy: the Peclet number must be positive");
   factor_->current = false;
   const auto& T = tables();
@@ -244,7 +243,6 @@ void EnergyOperator::assemble(const Materials& mat, const WallCondition& wall, d
     for (int kl = 0; kl < 16; ++kl) val[diag_offset_[e_in][kl]] += Ab[kl];
     boundary_.push_back(B);
   }
-  if (factorize) this->factorize();
 }
 
 void EnergyOperator::analyze() {
@@ -286,19 +284,11 @@ void EnergyOperator::solve(std::span<double> b) {
   ++factor_->direct_solves;
 }
 
-void EnergyOperator::solve(std::span<double> b, std::span<const double> guess) {
-  if (!iterative_) {
-    solve(b);
-    return;
-  }
-  if (factor_->direct_left > 0) {
-    --factor_->direct_left;
-    solve(b);
-    return;
-  }
-  analyze();  // (once) for the iteration budget
+int EnergyOperator::conjugate_gradients(std::span<double> x_io, std::span<const double> b, double tol,
+                                        int max_iterations) const {
   const int n = n_dofs();
   const Eigen::Map<const Eigen::VectorXd> rhs(b.data(), n);
+  Eigen::Map<Eigen::VectorXd> x(x_io.data(), n);
   // the element blocks' inverses
   std::vector<Eigen::Matrix4d> inv(static_cast<std::size_t>(grid_.n_elements()));
   const double* val = A_.valuePtr();
@@ -310,14 +300,14 @@ void EnergyOperator::solve(std::span<double> b, std::span<const double> guess) {
   auto precondition = [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
     for (int e = 0; e < grid_.n_elements(); ++e) z.segment<4>(4 * e) = inv[e] * r.segment<4>(4 * e);
   };
-  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(guess.data(), n);
   Eigen::VectorXd r = rhs - A_ * x, z(n), p(n), Ap(n);
   precondition(r, z);
   p = z;
   double rz = r.dot(z);
-  const double stop = cg_tolerance * rhs.norm();
+  const double stop = tol * rhs.norm();
   int it = 0;
-  while (r.norm() > stop && it < factor_->cg_budget) {
+  while (r.norm() > stop) {
+    if (it == max_iterations) return -it;
     ++it;
     Ap.noalias() = A_ * p;
     const double a = rz / p.dot(Ap);
@@ -326,17 +316,35 @@ void EnergyOperator::solve(std::span<double> b, std::span<const double> guess) {
     const double rz2 = r.dot(z);
     p = z + (rz2 / rz) * p, rz = rz2;
   }
-  factor_->cg_iterations += it;
-  if (r.norm() > stop) {  // not converged: the factorization, for this solve and the next ones
+  return it;
+}
+
+void EnergyOperator::solve(std::span<double> b, std::span<const double> guess) {
+  if (!iterative_) {
+    solve(b);
+    return;
+  }
+  if (factor_->direct_left > 0) {
+    --factor_->direct_left;
+    solve(b);
+    return;
+  }
+  analyze();  // (once) for the iteration budget
+  std::vector<double> x(guess.begin(), guess.end());
+  const int it = conjugate_gradients(x, b, cg_tolerance, factor_->cg_budget);
+  factor_->cg_iterations += std::abs(it);
+  if (it < 0) {  // not converged: the factorization, for this solve and the next ones
     factor_->direct_left = direct_after_failure;
     solve(b);
     return;
   }
   // the heat balance: the residual's sum (the w = 1 row) to zero by a constant, 1ᵀA1 the sum of A
-  r = rhs - A_ * x;
+  const Eigen::Map<const Eigen::VectorXd> rhs(b.data(), n_dofs());
+  Eigen::Map<Eigen::VectorXd> xv(x.data(), n_dofs());
   const double sum_A = Eigen::Map<const Eigen::VectorXd>(A_.valuePtr(), A_.nonZeros()).sum();
-  x.array() += r.sum() / sum_A;
-  std::copy(x.data(), x.data() + n, b.begin());
+  const Eigen::VectorXd r = rhs - A_ * xv;
+  xv.array() += r.sum() / sum_A;
+  std::copy(x.begin(), x.end(), b.begin());
   ++factor_->cg_solves;
 }
 

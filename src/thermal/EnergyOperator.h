@@ -46,13 +46,13 @@ class EnergyOperator {
   EnergyOperator(const EnergyOperator&) = delete;
   EnergyOperator& operator=(const EnergyOperator&) = delete;
 
-  /// Assembles and (with factorize) factorizes M_c/Δt + a/Pe (dt = ∞: a/Pe alone), the Dirichlet
-  /// data g/Pe, and keeps what boundary_inflow() needs.
-  void assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt,
-                bool factorize = true);
-  /// Factorizes the assembled matrix (what assemble does with factorize = true). The pattern is the
-  /// grid's (element blocks and face neighbours), fixed at construction: CHOLMOD's symbolic analysis
-  /// (METIS ordering, supernodes) is done at the first call only, later calls refactorize the values.
+  /// Assembles M_c/Δt + a/Pe (dt = ∞: a/Pe alone) and the Dirichlet data g/Pe, and keeps what
+  /// boundary_inflow() needs. The factorization is made when a solve needs it.
+  void assemble(const Materials& mat, const WallCondition& wall, double peclet, double dt);
+  /// Factorizes the assembled matrix (solve(b) does when the last assemble has not been). The
+  /// pattern is the grid's (element blocks and face neighbours), fixed at construction: CHOLMOD's
+  /// symbolic analysis (METIS ordering, supernodes) is done at the first call only, later calls
+  /// refactorize the values.
   void factorize();
   /// The symbolic analysis (once; factorize() does it too).
   void analyze();
@@ -76,6 +76,10 @@ class EnergyOperator {
   /// restart. Measured on bench-450's system (docs/decisions.md "Heat"): 63 iterations, 0.058 s
   /// against 0.18 s for the numeric factorization; θ within 1.5e-11 of it.
   void solve(std::span<double> b, std::span<const double> guess);
+  /// The block-Jacobi conjugate gradients of solve(b, guess) alone: x (the start on entry) until
+  /// ‖b − Ax‖ ≤ tol ‖b‖ or max_iterations; returns the iterations, negative when not converged.
+  int conjugate_gradients(std::span<double> x, std::span<const double> b, double tol,
+                          int max_iterations) const;
   /// With false (solver.energy: direct), solve(b, guess) is solve(b).
   void set_iterative(bool on) { iterative_ = on; }
   static constexpr double cg_tolerance = 1e-14;

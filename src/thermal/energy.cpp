@@ -90,7 +90,7 @@ EnergyStep advance_energy(concentration::DgAdvection& op, const concentration::I
   const double I_star = integral(g, theta);
   r.budget.advected = I_star - I_old;
   // 2. implicit diffusion and heating with the materials of tⁿ⁺¹
-  diffusion.assemble(mat_new, wall, spec.peclet, dt, /*factorize=*/false);  // CG first (solve below)
+  diffusion.assemble(mat_new, wall, spec.peclet, dt);
   const double E_star = diffusion.capacity_integral(theta);
   std::vector<double> b(theta.size());
   diffusion.mass_times(theta, b);
@@ -123,7 +123,7 @@ EnergyBudget solve_steady_energy(concentration::DgAdvection& op, const concentra
                                  std::span<double> theta) {
   const auto& g = diffusion.grid();
   const int n = diffusion.n_dofs(), nx = g.nx(), ny = g.ny();
-  diffusion.assemble(mat, wall, spec.peclet, std::numeric_limits<double>::infinity(), false);
+  diffusion.assemble(mat, wall, spec.peclet, std::numeric_limits<double>::infinity());
   // L(f) = B f + g0 by probing: colour (i mod cx, j mod 3) touches each element's closed
   // neighbourhood (itself and its 4 edge neighbours) at most once
   std::vector<double> zero(n, 0.0), g0(n), f(n), L(n);

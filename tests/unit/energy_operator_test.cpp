@@ -141,7 +141,7 @@ TEST(EnergyOperatorCg, ConjugateGradientsMatchTheFactorizationAndKeepTheHeatBala
     };
     thermal::EnergyOperator direct(g), cg(g);
     auto rhs = [&](thermal::EnergyOperator& op) {
-      op.assemble(mat, wall, spec.peclet, dt, false);
+      op.assemble(mat, wall, spec.peclet, dt);
       std::vector<double> b(theta.size());
       op.mass_times(theta, b);
       for (std::size_t k = 0; k < b.size(); ++k) b[k] = b[k] / dt + op.dirichlet_rhs()[k];
@@ -171,7 +171,8 @@ TEST(EnergyOperatorCg, ConjugateGradientsMatchTheFactorizationAndKeepTheHeatBala
       EXPECT_EQ(cg.direct_solves(), 2);
       EXPECT_EQ(cg.cg_solves(), 0);
     }
-    EXPECT_LT(std::abs(sum_r), 1e-14 * sum_b) << "the heat balance (the residual's sum), Pe " << peclet;
+    // the constant shift: measured 3.3e-17 with it, 2.4e-16 without (the factorization's 7.2e-17)
+    EXPECT_LT(std::abs(sum_r), 1e-16 * sum_b) << "the heat balance (the residual's sum), Pe " << peclet;
   }
 }
 
