@@ -30,6 +30,7 @@ find_package(nlohmann_json REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # Checkpoints (io/checkpoint.cpp): serial HDF5, Debian libhdf5-dev (pkg-config name hdf5).
 pkg_check_modules(HDF5C REQUIRED IMPORTED_TARGET hdf5)
+find_package(ZLIB REQUIRED)  # particles.csv.gz of committed runs (rundata/RunData.cpp)
 find_package(GTest REQUIRED)
 
 # Sequential MUMPS (Debian libmumps-seq-dev). Its include directory carries the MPI stub mpi.h
@@ -61,7 +62,7 @@ target_include_directories(moldfill_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated
 target_include_directories(moldfill_lib SYSTEM PRIVATE ${MUMPS_SEQ_INCLUDE} ${SUITESPARSE_INCLUDE})
 target_link_libraries(moldfill_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt CLI11::CLI11
                       nlohmann_json::nlohmann_json PkgConfig::CAIRO
-                      PRIVATE ${DMUMPS_SEQ} ${MUMPS_COMMON_SEQ} ${MPISEQ} ${UMFPACK} ${CHOLMOD} ${BLAS_LIB} PkgConfig::HDF5C)
+                      PRIVATE ${DMUMPS_SEQ} ${MUMPS_COMMON_SEQ} ${MPISEQ} ${UMFPACK} ${CHOLMOD} ${BLAS_LIB} PkgConfig::HDF5C ZLIB::ZLIB)
 
 # Built-in cases: cases/*.yaml embedded into the library as byte arrays (read by io/case_file.cpp).
 # Adding or removing a case is caught by the glob, editing one by CMAKE_CONFIGURE_DEPENDS.
@@ -93,7 +94,7 @@ enable_testing()
 include(GoogleTest)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/unit/*.cpp tests/verification/*.cpp)
 add_executable(moldfill_tests ${TEST_SOURCES})
-target_link_libraries(moldfill_tests PRIVATE moldfill_lib GTest::gtest_main PkgConfig::HDF5C)  # HDF5: checkpoint_test edits a file
+target_link_libraries(moldfill_tests PRIVATE moldfill_lib GTest::gtest_main PkgConfig::HDF5C ZLIB::ZLIB)  # HDF5: checkpoint_test edits a file
 target_compile_definitions(moldfill_tests PRIVATE MOLDFILL_BINARY="$<TARGET_FILE:moldfill>"
                            MOLDFILL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(moldfill_tests moldfill)

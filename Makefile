@@ -1,6 +1,6 @@
 # moldfill — the two set-up commands are `make run` and `make test` (see README.md).
 DEB_PACKAGES := cmake ninja-build g++ pkg-config git libmumps-seq-dev libopenblas-dev libeigen3-dev \
-  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libcairo2-dev libhdf5-dev \
+  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libcairo2-dev libhdf5-dev zlib1g-dev \
   libsuitesparse-dev libgtest-dev libbenchmark-dev clang libclang-rt-14-dev clang-format libboost-math-dev
 # Installed without their recommended packages: snakemake recommends cloud storage clients,
 # cwltool, imagemagick and more (~1 450 packages in all against ~210 without; with them the

@@ -1,6 +1,7 @@
 #include "rundata/RunData.h"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -135,12 +136,37 @@ std::string parse_row(const std::string& text, std::size_t n, std::vector<double
   return "";
 }
 
-/// Reads a table; its last line when cut short (no line end, or not a row of numbers: what a run
-/// killed while writing it, or a cut copy, leaves) is dropped and noted. A line before the last
-/// that is not a row is an error naming it.
-Table read_table(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open '" + path + "'");
+/// The whole of a gzip file, decompressed (zlib's gzread; a committed run keeps particles.csv as
+/// particles.csv.gz, docs/runs/ensembles/README.md).
+std::string gunzip_file(const std::string& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error("cannot open '" + path + "'");
+  std::string text;
+  char buf[1 << 16];
+  int n = 0;
+  while ((n = gzread(f, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+  int err = Z_OK;
+  const std::string why = n < 0 ? gzerror(f, &err) : "";
+  gzclose(f);
+  if (n < 0) throw std::invalid_argument("'" + path + "' is not a readable gzip file (" + why + ")");
+  return text;
+}
+
+/// Reads a table (path, or path.gz when only that exists); its last line when cut short (no line
+/// end, or not a row of numbers: what a run killed while writing it, or a cut copy, leaves) is
+/// dropped and noted. A line before the last that is not a row is an error naming it.
+Table read_table(const std::string& plain) {
+  const bool gz = !fs::exists(plain) && fs::exists(plain + ".gz");
+  const std::string path = gz ? plain + ".gz" : plain;
+  std::ifstream file;
+  std::istringstream text;
+  if (gz) {
+    text.str(gunzip_file(path));
+  } else {
+    file.open(path, std::ios::binary);
+    if (!file) throw std::runtime_error("cannot open '" + path + "'");
+  }
+  std::istream& in = gz ? static_cast<std::istream&>(text) : file;
   Table t;
   t.path = path;
   std::string line;
@@ -331,7 +357,8 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
   const fs::path dir(outdir);
   if (!fs::is_directory(dir)) throw std::invalid_argument("'" + outdir + "' is not a directory");
   const bool has_summary = fs::exists(dir / "summary.json");
-  if (!has_summary && !fs::exists(dir / "front.csv") && !fs::exists(dir / "particles.csv"))
+  auto present = [](const fs::path& p) { return fs::exists(p) || fs::exists(p.string() + ".gz"); };
+  if (!has_summary && !fs::exists(dir / "front.csv") && !present(dir / "particles.csv"))
     throw std::invalid_argument("'" + outdir +
                                 "' holds no run (no summary.json, front.csv or particles.csv); give the "
                                 "output directory of `moldfill run`");
@@ -356,7 +383,7 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
     }
   }
   auto table = [&](const fs::path& p) {
-    return fs::exists(p) ? read_table(p.string()) : absent_table(p.string());
+    return present(p) ? read_table(p.string()) : absent_table(p.string());
   };
   Table particles = table(dir / "particles.csv"), front = table(dir / "front.csv"),
         contours = table(dir / "figures" / "front_contours.csv"), log = table(dir / "log.csv"),

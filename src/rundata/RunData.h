@@ -1,6 +1,7 @@
 // A finished (or running) run read back from its output directory as typed data, for `moldfill
 // figures` and `moldfill analyze` and the figures drawn at the end of a run:
-//   particles.csv                  positions and sets at every output time
+//   particles.csv                  positions and sets at every output time (or particles.csv.gz:
+//                                  a committed run's compressed copy, read the same)
 //   front.csv                      the front diagnostics
 //   figures/front_contours.csv     the φ = 0.5 contour segments at every output time (io/front_contour.h)
 //   figures/last_state.bin         the nodal fields and particles of the last output (io/last_state.h)

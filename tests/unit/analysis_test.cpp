@@ -3,7 +3,9 @@
 // command itself on the same run written as files.
 #include "analysis/analysis.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -254,6 +256,42 @@ TEST(Analysis, CommandWritesJsonCsvAndFigures) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--at 3.5"), std::string::npos) << e.what();
   }
+}
+
+// A committed run keeps particles.csv gzipped: read back the same rows, and a damaged copy named.
+TEST(Analysis, ACompressedParticlesTableReadsAsThePlainOne) {
+  TempDir tmp;
+  const rundata::RunData d = synthetic_run();
+  std::string text = "t,id,set,x,y,u,v,omega,theta,fx,fy,torque\n";
+  for (const auto& r : d.particles)
+    text += fmt::format("{},{},{},{:.17g},{:.17g},0,0,0,0,0,0,0\n", r.t, r.id, r.set, r.x, r.y);
+  const std::string gz = (tmp.path() / "particles.csv.gz").string();
+  {
+    gzFile f = gzopen(gz.c_str(), "wb9");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(gzwrite(f, text.data(), static_cast<unsigned>(text.size())), static_cast<int>(text.size()));
+    ASSERT_EQ(gzclose(f), Z_OK);
+  }
+  ASSERT_LT(fs::file_size(gz), text.size());  // compressed, not stored
+  const rundata::RunData back = rundata::load_run(tmp.path().string(), rundata::RunInfo{});
+  ASSERT_EQ(back.particles.size(), d.particles.size());
+  for (std::size_t k = 0; k < d.particles.size(); ++k) {
+    EXPECT_EQ(back.particles[k].id, d.particles[k].id);
+    EXPECT_EQ(back.particles[k].set, d.particles[k].set);
+    EXPECT_EQ(back.particles[k].t, d.particles[k].t);
+    EXPECT_EQ(back.particles[k].x, d.particles[k].x);
+    EXPECT_EQ(back.particles[k].y, d.particles[k].y);
+  }
+  // the plain table wins when both exist; a damaged gzip file is an error naming it
+  { std::ofstream(gz, std::ios::binary | std::ios::trunc) << "\x1f\x8b\x08 this is not deflate data"; }
+  try {
+    rundata::load_run(tmp.path().string(), rundata::RunInfo{});
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("particles.csv.gz"), std::string::npos) << e.what();
+  }
+  std::ofstream(tmp.path() / "particles.csv") << text;
+  EXPECT_EQ(rundata::load_run(tmp.path().string(), rundata::RunInfo{}).particles.size(), d.particles.size());
 }
 
 TEST(Analysis, FreeParticleInSimpleShearHasItsMaximaAtTheDiagonals) {
