@@ -73,6 +73,12 @@ void by_path(const std::vector<Seed>& seeds, std::vector<std::string>& order, Va
   }
 }
 
+/// seeds_for_power at the observed mean / SD (null when that is no test: n < 2, SD 0 or NaN).
+json seeds_needed(int n, double mean, double sd, double alpha) {
+  if (n < 2 || !(sd > 0) || !std::isfinite(mean)) return nullptr;
+  return stats::seeds_for_power(mean / sd, alpha);
+}
+
 json findings_json(const std::vector<std::string>& order, const Values& values) {
   json f = json::object();
   for (const auto& p : order) {
@@ -84,6 +90,7 @@ json findings_json(const std::vector<std::string>& order, const Values& values) 
             {"mean", num_or_null(s.mean)},
             {"sd", num_or_null(s.sd)},
             {"ci95", {num_or_null(s.ci_low), num_or_null(s.ci_high)}},
+            {"seeds_for_power_80_vs_zero", seeds_needed(s.n, s.mean, s.sd, 0.05)},
             {"values", per_seed}};
   }
   return f;
@@ -130,7 +137,10 @@ json test_json(const stats::PairedTest& t, double p_holm, const std::string& fam
           {"p", num_or_null(t.p)},
           {"p_holm", num_or_null(p_holm)},
           {"family", family},
-          {"family_size", family_size}};
+          {"family_size", family_size},
+          {"seeds_for_power_80", seeds_needed(t.n, t.mean_difference, t.sd_difference, 0.05)},
+          {"seeds_for_power_80_holm",
+           seeds_needed(t.n, t.mean_difference, t.sd_difference, 0.05 / std::max(1, family_size))}};
 }
 
 }  // namespace
@@ -169,6 +179,11 @@ json aggregate(const std::string& dir, const std::vector<Seed>& seeds, const std
   out["seeds"] = seeds_json(seeds, unfinished);
   out["seeds_not_finished"] = unfinished;
   out["interval"] = "95 % Student t: mean -+ t(0.975, n - 1) sd / sqrt(n), sd with divisor n - 1";
+  out["seeds_for_power"] =
+      "seeds_for_power_80*: the smallest number of seeds at which the two-sided t-test (one-sample "
+      "of a zero mean; paired: of the differences) has power 0.8 if the true mean and SD are the "
+      "observed ones (noncentral t); at level 0.05, *_holm at 0.05 / family_size (Holm's first "
+      "step); 0: a zero mean, -1: more than 100000, null: no SD to judge by";
   std::vector<std::string> order;
   Values values;
   by_path(seeds, order, values);
@@ -269,7 +284,9 @@ json paired_particles(const std::vector<Seed>& per_seed) {
   for (std::size_t k = 0; k < tested.size(); ++k) {
     json& e = f[order[tested[k]]];
     const json t = test_json(tests[k], p_holm[k], fams[k], family_size[k]);
-    for (const char* key : {"t", "p", "p_holm", "family", "family_size"}) e[key] = t[key];
+    for (const char* key :
+         {"t", "p", "p_holm", "family", "family_size", "seeds_for_power_80", "seeds_for_power_80_holm"})
+      e[key] = t[key];
   }
   json unfinished;
   const json seeds = seeds_json(per_seed, unfinished);

@@ -1,6 +1,7 @@
 #include "analysis/statistics.h"
 
 #include <algorithm>
+#include <boost/math/distributions/non_central_t.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <limits>
@@ -57,6 +58,28 @@ PairedTest paired_t_test(const std::vector<double>& a, const std::vector<double>
   r.testable = s.sd > 0 && std::isfinite(r.t);
   if (r.testable) r.p = 2 * student_t_cdf(-std::abs(r.t), s.n - 1);
   return r;
+}
+
+double t_test_power(double effect, int n, double alpha) {
+  if (n < 2 || std::isnan(effect)) return kNaN;
+  const double nu = n - 1;
+  const double tc = student_t_quantile(1 - alpha / 2, nu);
+  if (effect == 0) return alpha;
+  const boost::math::non_central_t_distribution<double> t(nu, std::abs(effect) * std::sqrt(double(n)));
+  return boost::math::cdf(boost::math::complement(t, tc)) + boost::math::cdf(t, -tc);
+}
+
+int seeds_for_power(double effect, double alpha, double power, int n_max) {
+  if (effect == 0 || !std::isfinite(effect)) return 0;
+  auto enough = [&](int n) { return t_test_power(effect, n, alpha) >= power; };
+  if (!enough(n_max)) return -1;
+  int lo = 1, hi = 2;  // power grows with n: the smallest n with enough() lies in (lo, hi]
+  while (!enough(hi)) lo = hi, hi = std::min(2 * hi, n_max);
+  while (hi - lo > 1) {
+    const int mid = lo + (hi - lo) / 2;
+    (enough(mid) ? hi : lo) = mid;
+  }
+  return hi;
 }
 
 std::vector<double> holm(const std::vector<double>& p) {

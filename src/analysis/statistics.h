@@ -1,7 +1,8 @@
 // Statistics over the seeds of an ensemble (docs/method.md "Ensembles"): the sample mean, standard
 // deviation and Student-t confidence interval of a finding, the paired t-test of two ensembles and
-// Holm's step-down correction of a family of p-values. The Student t distribution is Boost.Math's
-// (boost/math/distributions/students_t.hpp, Debian libboost-math-dev).
+// Holm's step-down correction of a family of p-values, and the seeds a t-test would need for a given
+// power. The Student t and noncentral t distributions are Boost.Math's
+// (boost/math/distributions/students_t.hpp and non_central_t.hpp, Debian libboost-math-dev).
 #pragma once
 
 #include <vector>
@@ -33,6 +34,17 @@ struct PairedTest {
 /// the test is not testable: p NaN (t ±inf or NaN).
 /// @throws std::invalid_argument when a and b differ in size.
 PairedTest paired_t_test(const std::vector<double>& a, const std::vector<double>& b, double level = 0.95);
+
+/// The power of the two-sided one-sample t-test of a zero mean (the paired t-test: of the
+/// differences) at level alpha with n observations, against a true mean of `effect` standard
+/// deviations: P(|T| > t_{1 − α/2, n − 1}) for T noncentral t with n − 1 degrees of freedom and
+/// noncentrality effect √n (Boost.Math's non_central_t). alpha itself at effect 0; NaN for n < 2.
+double t_test_power(double effect, int n, double alpha);
+
+/// The smallest n ≥ 2 at which t_test_power(effect, n, alpha) reaches `power` (the number of seeds
+/// that would decide a finding whose true mean and SD were the observed ones); 0 when effect is 0,
+/// NaN or infinite (nothing to detect, or already certain), −1 when it is more than n_max.
+int seeds_for_power(double effect, double alpha, double power = 0.8, int n_max = 100000);
 
 /// Holm's step-down adjusted p-values of a family (same order as p; NaN entries are not counted in
 /// the family and stay NaN): sorted ascending p_(1) ≤ ... ≤ p_(m), adjusted p_(i) =

@@ -89,6 +89,13 @@ TEST(EnsembleFindings, AggregateListsUnfinishedSeedsAndPairsTheSeedsFinishedInBo
   EXPECT_EQ(px["family"], "scalars");
   EXPECT_EQ(px["family_size"], 1);
   EXPECT_NEAR(px["p_holm"].get<double>(), p, 1e-12);
+  // the seeds that would decide them, at the observed effect (mean / SD): x 2 / 1, the paired
+  // x 0.5 / 0.3; y's differences have no SD to judge by
+  EXPECT_EQ(x["seeds_for_power_80_vs_zero"], analysis::stats::seeds_for_power(2.0, 0.05));
+  EXPECT_EQ(px["seeds_for_power_80"], analysis::stats::seeds_for_power(0.5 / 0.3, 0.05));
+  EXPECT_EQ(px["seeds_for_power_80_holm"], px["seeds_for_power_80"]);  // a family of one
+  EXPECT_GE(px["seeds_for_power_80"].get<int>(), 4);
+  EXPECT_TRUE(e["paired"]["findings"]["y"]["seeds_for_power_80"].is_null());
 }
 
 TEST(EnsembleFindings, PerParticleFindingsPairBySetAndSlotAndHolmRunsPerFamily) {

@@ -1,10 +1,12 @@
 // The ensemble statistics (analysis/statistics.h) against hand-computed and tabulated values: the
-// Student t quantile and CDF, mean / SD / t-interval of a small sample, the paired t-test, Holm.
+// Student t quantile and CDF, mean / SD / t-interval of a small sample, the paired t-test, Holm, and
+// the power of the t-test (tabulated sample sizes and a Monte Carlo estimate).
 #include "analysis/statistics.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace moldfill {
@@ -96,6 +98,41 @@ TEST(Statistics, HolmOnKnownSets) {
   EXPECT_EQ(c[0], 1.0);
   EXPECT_EQ(c[1], 1.0);
   EXPECT_TRUE(holm({}).empty());
+}
+
+TEST(Statistics, TTestPowerAndTheSeedsItNeeds) {
+  // At no effect the test rejects at its level; n < 2 is no test.
+  EXPECT_NEAR(t_test_power(0, 10, 0.05), 0.05, 1e-15);
+  EXPECT_TRUE(std::isnan(t_test_power(1, 1, 0.05)));
+  // The one-sample (paired) t-test, two-sided, alpha 0.05, power 0.8: the sample sizes of the
+  // usual tables (Cohen 1988, Table 2.4.1; G*Power's "t tests - means: difference from constant"):
+  // d = 0.2 -> 199, 0.5 -> 34, 0.8 -> 15, 1.0 -> 10 (actual power 0.8031 at d = 1, n = 10).
+  EXPECT_EQ(seeds_for_power(0.2, 0.05), 199);
+  EXPECT_EQ(seeds_for_power(0.5, 0.05), 34);
+  EXPECT_EQ(seeds_for_power(-0.8, 0.05), 15);  // the sign of the effect does not matter
+  EXPECT_EQ(seeds_for_power(1.0, 0.05), 10);
+  EXPECT_NEAR(t_test_power(1.0, 10, 0.05), 0.8031, 5e-4);
+  EXPECT_LT(t_test_power(1.0, 9, 0.05), 0.8);
+  // a stricter level (a Holm family of 10) needs more seeds; nothing to detect, or too much
+  EXPECT_GT(seeds_for_power(1.0, 0.005), 10);
+  EXPECT_EQ(seeds_for_power(0, 0.05), 0);
+  EXPECT_EQ(seeds_for_power(NAN, 0.05), 0);
+  EXPECT_EQ(seeds_for_power(1e-4, 0.05, 0.8, 1000), -1);
+  // A Monte Carlo estimate of the power at d = 0.7, n = 8 (40 000 samples, standard error 0.0025)
+  // agrees with the noncentral t's within four standard errors.
+  std::mt19937_64 rng(20261223);
+  std::normal_distribution<double> z(0.7, 1.0);
+  const int n = 8, samples = 40000;
+  const double tc = student_t_quantile(0.975, n - 1);
+  int rejected = 0;
+  for (int k = 0; k < samples; ++k) {
+    std::vector<double> x(n);
+    for (double& v : x) v = z(rng);
+    const Summary s = summarize(x);
+    rejected += std::abs(s.mean / (s.sd / std::sqrt(double(n)))) > tc;
+  }
+  const double mc = double(rejected) / samples, p = t_test_power(0.7, n, 0.05);
+  EXPECT_NEAR(mc, p, 4 * std::sqrt(p * (1 - p) / samples)) << "noncentral t " << p;
 }
 
 }  // namespace
