@@ -14,10 +14,9 @@ The p-values are two-sided and Holm-corrected over the tests of the table (one f
 statements). Verdict: "agree" when the corrected p < 0.05 with the paper's sign, "disagree" when it
 is < 0.05 with the other sign, "undetermined" otherwise. "seeds to decide": the smallest number of
 seeds at which the same test, at level 0.05 / m (m the tests of the table: the level Holm's
-smallest p must meet), has power 0.8 if the true mean and SD were the observed ones (the Student-t
-sample-size formula iterated to its fixed point: n = (t_{1-a/2,n-1} + t_{0.8,n-1})^2 (s / d)^2,
-rounded up; within one seed of the noncentral-t answer that ensemble.json's seeds_for_power_80*
-give). Prints markdown rows; the table's header is in docs/paper-comparison.md.
+smallest p must meet), has power 0.8 if the true mean and SD were the observed ones (a prospective
+power calculation with the noncentral t, integrated numerically here; ensemble.json's
+seeds_for_power_80* are the same calculation by Boost.Math). Prints markdown rows.
 """
 import json
 import math
@@ -97,21 +96,47 @@ def t_test(x, level=0.0):
     return n, m, sd, (m - half, m + half), 2 * t_cdf(-abs(t), n - 1)
 
 
-def seeds_to_decide(effect, alpha, power=0.8):
-    """The iterated Student-t sample-size formula (module docstring); None when effect is 0/NaN."""
+def _phi(z):
+    return 0.5 * math.erfc(-z / math.sqrt(2))
+
+
+def t_test_power(effect, n, alpha):
+    """Power of the two-sided one-sample t-test at level alpha with n observations against a true
+    mean of `effect` SDs: P(|Z + lam| > tc S), lam = effect sqrt(n), S = sqrt(chi2_nu / nu),
+    nu = n - 1, integrated over S's density by Simpson's rule (the noncentral t, as Boost's)."""
+    nu = n - 1
+    tc = t_quantile(1 - alpha / 2, nu)
+    lam = abs(effect) * math.sqrt(n)
+    w = 12 / math.sqrt(2 * nu)
+    lo, hi, k = max(0.0, 1 - w), 1 + w + (8 if nu < 4 else 0), 4000
+    c = math.log(2) + (nu / 2) * math.log(nu / 2) - math.lgamma(nu / 2)
+
+    def f(s):
+        if s <= 0:
+            return 0.0
+        dens = math.exp(c + (nu - 1) * math.log(s) - nu * s * s / 2)
+        return dens * (1 - _phi(tc * s - lam) + _phi(-tc * s - lam))
+
+    h = (hi - lo) / k
+    tot = f(lo) + f(hi) + sum((4 if i % 2 else 2) * f(lo + i * h) for i in range(1, k))
+    return tot * h / 3
+
+
+def seeds_to_decide(effect, alpha, power=0.8, n_max=100000):
+    """The smallest n >= 2 at which t_test_power reaches `power` (doubling, then bisection: the
+    power grows with n); None when effect is 0/NaN or n would pass n_max."""
     if not effect or math.isnan(effect):
         return None
-    n = 2.0
-    for _ in range(100):
-        nu = max(1.0, math.ceil(n) - 1)
-        nxt = ((t_quantile(1 - alpha / 2, nu) + t_quantile(power, nu)) / abs(effect)) ** 2
-        if nxt > 1e6:
+    enough = lambda n: t_test_power(effect, n, alpha) >= power
+    lo, hi = 1, 2
+    while not enough(hi):
+        if hi >= n_max:
             return None
-        if abs(nxt - n) < 1e-9 or math.ceil(nxt) == math.ceil(n):
-            n = nxt
-            break
-        n = nxt
-    return max(2, math.ceil(n))
+        lo, hi = hi, min(2 * hi, n_max)
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (lo, mid) if enough(mid) else (mid, hi)
+    return hi
 
 
 def holm(p):
@@ -220,7 +245,12 @@ def main(argv):
     if len(argv) < 2:
         sys.exit(__doc__)
     newt, carr = seeds(argv[0]), seeds(argv[1])
-    neat = argv[argv.index("--neat") + 1:argv.index("--neat") + 3] if "--neat" in argv else None
+    neat = None
+    if "--neat" in argv:
+        k = argv.index("--neat")
+        neat = argv[k + 1:k + 3]
+        if len(neat) != 2 or k < 2:
+            sys.exit("--neat takes two analysis.json files (Newtonian, Carreau-Yasuda), after the two ensembles")
     rows = list(ROWS)
     if neat:  # statement 8: the shear-rate mean with particles against the neat fluid's (one run)
         for fluid, path in zip(("N", "C-Y"), neat):
@@ -246,7 +276,9 @@ def main(argv):
     print("| # | measure (test) | N | C-Y | C-Y − N | p (Holm) | verdict | seeds to decide |")
     print("|---|---|---|---|---|---|---|---|")
     for (st, what, kind, sign, level, pair, (n, mu, sd, ci, p), x), p_h in zip(tests, ph):
-        if math.isnan(p_h):
+        if n >= 2 and sd == 0:
+            verdict = f"no test: the same value in all {n} seeds"
+        elif math.isnan(p_h):
             verdict = "undetermined (no test)"
         elif p_h < 0.05:
             verdict = "**agree**" if (mu - level) * sign > 0 else "**disagree**"

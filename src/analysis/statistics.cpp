@@ -65,16 +65,29 @@ double t_test_power(double effect, int n, double alpha) {
   const double nu = n - 1;
   const double tc = student_t_quantile(1 - alpha / 2, nu);
   if (effect == 0) return alpha;
-  const boost::math::non_central_t_distribution<double> t(nu, std::abs(effect) * std::sqrt(double(n)));
-  return boost::math::cdf(boost::math::complement(t, tc)) + boost::math::cdf(t, -tc);
+  const double lambda = std::abs(effect) * std::sqrt(double(n));
+  try {
+    const boost::math::non_central_t_distribution<double> t(nu, lambda);
+    return boost::math::cdf(boost::math::complement(t, tc)) + boost::math::cdf(t, -tc);
+  } catch (const std::exception&) {
+    // Boost's series cannot take a noncentrality past ~65 536 (it truncates lambda^2 / 2 to an
+    // int). There P(T <= tc) = P(Z + lambda <= tc S), S = sqrt(chi2_nu / nu), is below
+    // P(S >= lambda / (2 tc)) + P(Z <= -lambda / 2): negligible when lambda > 80 tc.
+    if (lambda > 80 * tc) return 1.0;
+    return kNaN;
+  }
 }
 
 int seeds_for_power(double effect, double alpha, double power, int n_max) {
   if (effect == 0 || !std::isfinite(effect)) return 0;
   auto enough = [&](int n) { return t_test_power(effect, n, alpha) >= power; };
-  if (!enough(n_max)) return -1;
-  int lo = 1, hi = 2;  // power grows with n: the smallest n with enough() lies in (lo, hi]
-  while (!enough(hi)) lo = hi, hi = std::min(2 * hi, n_max);
+  // power grows with n: double n from 2 until it is enough (so that a large effect is never
+  // evaluated at a large n), then bisect; the smallest n with enough() lies in (lo, hi]
+  int lo = 1, hi = 2;
+  while (!enough(hi)) {
+    if (hi >= n_max) return -1;
+    lo = hi, hi = std::min(2 * hi, n_max);
+  }
   while (hi - lo > 1) {
     const int mid = lo + (hi - lo) / 2;
     (enough(mid) ? hi : lo) = mid;

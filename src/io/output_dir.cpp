@@ -131,6 +131,7 @@ bool is_output_name(const std::string& rel_in) {
                                               "probes.csv",
                                               "front.csv",
                                               "particles.csv",
+                                              "particles.csv.gz",  // packed copies (runs/ensembles/keep.sh)
                                               "fields.pvd",
                                               "particles.pvd",
                                               "analysis.json",
@@ -140,6 +141,7 @@ bool is_output_name(const std::string& rel_in) {
                                               manifest_file_name,
                                               lock_file_name,
                                               "figures/front_contours.csv",
+                                              "figures/front_contours.csv.gz",
                                               "figures/last_state.bin",
                                               "figures/particles_by_set.png",
                                               "figures/trajectories_set1.png",

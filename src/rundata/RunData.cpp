@@ -147,8 +147,12 @@ std::string gunzip_file(const std::string& path) {
   while ((n = gzread(f, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
   int err = Z_OK;
   const std::string why = n < 0 ? gzerror(f, &err) : "";
-  gzclose(f);
+  // a stream cut short reads as its beginning: only gzclose tells (Z_BUF_ERROR)
+  const int closed = gzclose(f);
   if (n < 0) throw std::invalid_argument("'" + path + "' is not a readable gzip file (" + why + ")");
+  if (closed != Z_OK)
+    throw std::invalid_argument("'" + path + "' is cut short or damaged (gzip stream incomplete, zlib code " +
+                                std::to_string(closed) + "): use the run's own files");
   return text;
 }
 
@@ -385,6 +389,11 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
   auto table = [&](const fs::path& p) {
     return present(p) ? read_table(p.string()) : absent_table(p.string());
   };
+  for (const char* name :
+       {"particles.csv", "front.csv", "log.csv", "frozen.csv", "figures/front_contours.csv"})
+    if (fs::exists(dir / name) && fs::exists((dir / name).string() + ".gz"))
+      d.warnings.push_back(fmt::format("'{}' and '{}.gz' both exist: '{}' is read", (dir / name).string(),
+                                       (dir / name).string(), name));
   Table particles = table(dir / "particles.csv"), front = table(dir / "front.csv"),
         contours = table(dir / "figures" / "front_contours.csv"), log = table(dir / "log.csv"),
         frozen = table(dir / "frozen.csv");

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "../common/test_util.h"
 #include "app/analyze.h"
@@ -282,7 +283,19 @@ TEST(Analysis, ACompressedParticlesTableReadsAsThePlainOne) {
     EXPECT_EQ(back.particles[k].x, d.particles[k].x);
     EXPECT_EQ(back.particles[k].y, d.particles[k].y);
   }
-  // the plain table wins when both exist; a damaged gzip file is an error naming it
+  // a copy cut short is an error (zlib reads it as its beginning otherwise), naming the file
+  {
+    std::ifstream in(gz, std::ios::binary);
+    const std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(gz, std::ios::binary | std::ios::trunc) << whole.substr(0, whole.size() / 2);
+  }
+  try {
+    rundata::load_run(tmp.path().string(), rundata::RunInfo{});
+    FAIL() << "expected an error for a cut gzip file";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cut short"), std::string::npos) << e.what();
+  }
+  // the plain table wins when both exist (with a warning); a damaged gzip file is an error naming it
   { std::ofstream(gz, std::ios::binary | std::ios::trunc) << "\x1f\x8b\x08 this is not deflate data"; }
   try {
     rundata::load_run(tmp.path().string(), rundata::RunInfo{});
@@ -291,7 +304,10 @@ TEST(Analysis, ACompressedParticlesTableReadsAsThePlainOne) {
     EXPECT_NE(std::string(e.what()).find("particles.csv.gz"), std::string::npos) << e.what();
   }
   std::ofstream(tmp.path() / "particles.csv") << text;
-  EXPECT_EQ(rundata::load_run(tmp.path().string(), rundata::RunInfo{}).particles.size(), d.particles.size());
+  const rundata::RunData both = rundata::load_run(tmp.path().string(), rundata::RunInfo{});
+  EXPECT_EQ(both.particles.size(), d.particles.size());
+  ASSERT_EQ(both.warnings.size(), 1u);
+  EXPECT_NE(both.warnings[0].find("both exist"), std::string::npos) << both.warnings[0];
 }
 
 TEST(Analysis, FreeParticleInSimpleShearHasItsMaximaAtTheDiagonals) {

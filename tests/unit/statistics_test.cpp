@@ -118,6 +118,17 @@ TEST(Statistics, TTestPowerAndTheSeedsItNeeds) {
   EXPECT_EQ(seeds_for_power(0, 0.05), 0);
   EXPECT_EQ(seeds_for_power(NAN, 0.05), 0);
   EXPECT_EQ(seeds_for_power(1e-4, 0.05, 0.8, 1000), -1);
+  EXPECT_EQ(seeds_for_power(1e-4, 0.05, 0.8, 1000 + 7), -1);  // n_max not a power of 2
+  // a finding nearly the same in every seed (mean / SD in the thousands): decided by the fewest
+  // seeds, and no error from the noncentral t's series (noncentrality past 65 536 at n = 100 000)
+  EXPECT_EQ(seeds_for_power(3000, 0.05), 2);
+  EXPECT_EQ(t_test_power(3000, 100000, 0.05), 1.0);
+  // large effects at a strict level (a family of 22), against a numerical integration of the
+  // noncentral t over the chi distribution (docs/runs/ensemble_statements.py, Simpson's rule)
+  EXPECT_EQ(seeds_for_power(2.0, 0.05 / 22), 9);
+  EXPECT_EQ(seeds_for_power(-3.0, 0.05 / 22), 6);
+  EXPECT_EQ(seeds_for_power(5.0, 0.05 / 22), 5);
+  EXPECT_EQ(seeds_for_power(10.0, 0.05 / 22), 4);
   // A Monte Carlo estimate of the power at d = 0.7, n = 8 (40 000 samples, standard error 0.0025)
   // agrees with the noncentral t's within four standard errors.
   std::mt19937_64 rng(20261223);
