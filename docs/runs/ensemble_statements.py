@@ -2,7 +2,11 @@
 """The ensemble column of docs/paper-comparison.md: each of the paper's statements over seeds.
 
     python3 docs/runs/ensemble_statements.py docs/runs/ensembles/paper-newtonian \
-        docs/runs/ensembles/paper-carreau [--neat NEAT_N/analysis.json NEAT_C/analysis.json]
+        docs/runs/ensembles/paper-carreau [--neat N.json C.json]
+
+--neat: for statement 8, the neat fluids' shear rate on the same mesh; each file is the
+analysis.json of `moldfill analyze SEED_DIR --compare NEAT_DIR -o ANY_DIR` (its "compare" part
+holds the neat run's shear_rate; a neat run alone has no particles to analyse).
 
 Reads every finished seed's analysis.json (`moldfill analyze --ensemble DIR` writes them; a seed
 counts when it has one) and pairs the two fluids by seed name (seed k of both: the same injection
@@ -254,7 +258,8 @@ def main(argv):
     rows = list(ROWS)
     if neat:  # statement 8: the shear-rate mean with particles against the neat fluid's (one run)
         for fluid, path in zip(("N", "C-Y"), neat):
-            level = json.loads(Path(path).read_text())["shear_rate"]["mean"]
+            j = json.loads(Path(path).read_text())
+            level = j.get("compare", j)["shear_rate"]["mean"]  # the neat run's, as a --compare run
             rows.append(("8", f"γ̇ mean over the fluid at t = 8 (against the neat run's {level:.3g})",
                          fluid, lambda j: j["shear_rate"]["mean"], level, +1))
     tests = []
