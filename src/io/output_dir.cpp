@@ -131,7 +131,7 @@ bool is_output_name(const std::string& rel_in) {
                                               "probes.csv",
                                               "front.csv",
                                               "particles.csv",
-                                              "particles.csv.gz",  // packed copies (runs/ensembles/keep.sh)
+                                              "particles.csv.gz",  // docs/runs/ensembles/keep.sh
                                               "fields.pvd",
                                               "particles.pvd",
                                               "analysis.json",

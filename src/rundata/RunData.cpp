@@ -156,12 +156,11 @@ std::string gunzip_file(const std::string& path) {
   return text;
 }
 
-/// Reads a table (path, or path.gz when only that exists); its last line when cut short (no line
-/// end, or not a row of numbers: what a run killed while writing it, or a cut copy, leaves) is
-/// dropped and noted. A line before the last that is not a row is an error naming it.
-Table read_table(const std::string& plain) {
-  const bool gz = !fs::exists(plain) && fs::exists(plain + ".gz");
-  const std::string path = gz ? plain + ".gz" : plain;
+/// Reads a table (a gzip copy when path ends in .gz); its last line when cut short (no line end,
+/// or not a row of numbers: what a run killed while writing it, or a cut copy, leaves) is dropped
+/// and noted. A line before the last that is not a row is an error naming it.
+Table read_table(const std::string& path) {
+  const bool gz = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
   std::ifstream file;
   std::istringstream text;
   if (gz) {
@@ -361,8 +360,8 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
   const fs::path dir(outdir);
   if (!fs::is_directory(dir)) throw std::invalid_argument("'" + outdir + "' is not a directory");
   const bool has_summary = fs::exists(dir / "summary.json");
-  auto present = [](const fs::path& p) { return fs::exists(p) || fs::exists(p.string() + ".gz"); };
-  if (!has_summary && !fs::exists(dir / "front.csv") && !present(dir / "particles.csv"))
+  if (!has_summary && !fs::exists(dir / "front.csv") && !fs::exists(dir / "particles.csv") &&
+      !fs::exists(dir / "particles.csv.gz"))
     throw std::invalid_argument("'" + outdir +
                                 "' holds no run (no summary.json, front.csv or particles.csv); give the "
                                 "output directory of `moldfill run`");
@@ -386,14 +385,14 @@ RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
       d.info.label = d.info.name;
     }
   }
+  // a table's file: TABLE.csv, or its packed copy TABLE.csv.gz where only that exists
   auto table = [&](const fs::path& p) {
-    return present(p) ? read_table(p.string()) : absent_table(p.string());
+    const std::string plain = p.string(), packed = plain + ".gz";
+    const bool has_plain = fs::exists(plain), has_packed = fs::exists(packed);
+    if (has_plain && has_packed)
+      d.warnings.push_back(fmt::format("'{}' and '{}' both exist: '{}' is read", plain, packed, plain));
+    return has_plain ? read_table(plain) : has_packed ? read_table(packed) : absent_table(plain);
   };
-  for (const char* name :
-       {"particles.csv", "front.csv", "log.csv", "frozen.csv", "figures/front_contours.csv"})
-    if (fs::exists(dir / name) && fs::exists((dir / name).string() + ".gz"))
-      d.warnings.push_back(fmt::format("'{}' and '{}.gz' both exist: '{}' is read", (dir / name).string(),
-                                       (dir / name).string(), name));
   Table particles = table(dir / "particles.csv"), front = table(dir / "front.csv"),
         contours = table(dir / "figures" / "front_contours.csv"), log = table(dir / "log.csv"),
         frozen = table(dir / "frozen.csv");
