@@ -73,9 +73,10 @@ void by_path(const std::vector<Seed>& seeds, std::vector<std::string>& order, Va
   }
 }
 
-/// seeds_for_power at the observed mean / SD (null when that is no test: n < 2, SD 0 or NaN).
-json seeds_needed(int n, double mean, double sd, double alpha) {
-  if (n < 2 || !(sd > 0) || !std::isfinite(mean)) return nullptr;
+/// seeds_for_power at the observed mean / SD (null when that is no test: fewer than 2 values, or
+/// all the same up to rounding, stats::kRoundingSpread).
+json seeds_needed(bool testable, double mean, double sd, double alpha) {
+  if (!testable || !std::isfinite(mean) || !(sd > 0)) return nullptr;
   return stats::seeds_for_power(mean / sd, alpha);
 }
 
@@ -86,11 +87,14 @@ json findings_json(const std::vector<std::string>& order, const Values& values) 
     json per_seed = json::object();
     for (const auto& [seed, v] : values.at(p)) x.push_back(v), per_seed[seed] = v;
     const stats::Summary s = stats::summarize(x);
+    double scale = 0;
+    for (double v : x) scale = std::max(scale, std::abs(v));
+    const bool varies = s.n >= 2 && s.sd > stats::kRoundingSpread * scale;
     f[p] = {{"n", s.n},
             {"mean", num_or_null(s.mean)},
             {"sd", num_or_null(s.sd)},
             {"ci95", {num_or_null(s.ci_low), num_or_null(s.ci_high)}},
-            {"seeds_for_power_80_vs_zero", seeds_needed(s.n, s.mean, s.sd, 0.05)},
+            {"seeds_for_power_80_vs_zero", seeds_needed(varies, s.mean, s.sd, 0.05)},
             {"values", per_seed}};
   }
   return f;
@@ -138,9 +142,9 @@ json test_json(const stats::PairedTest& t, double p_holm, const std::string& fam
           {"p_holm", num_or_null(p_holm)},
           {"family", family},
           {"family_size", family_size},
-          {"seeds_for_power_80", seeds_needed(t.n, t.mean_difference, t.sd_difference, 0.05)},
+          {"seeds_for_power_80", seeds_needed(t.testable, t.mean_difference, t.sd_difference, 0.05)},
           {"seeds_for_power_80_holm",
-           seeds_needed(t.n, t.mean_difference, t.sd_difference, 0.05 / std::max(1, family_size))}};
+           seeds_needed(t.testable, t.mean_difference, t.sd_difference, 0.05 / std::max(1, family_size))}};
 }
 
 }  // namespace

@@ -55,7 +55,9 @@ PairedTest paired_t_test(const std::vector<double>& a, const std::vector<double>
   if (s.n < 2) return r;
   const double se = s.sd / std::sqrt(double(s.n));
   r.t = s.mean / se;  // ±inf or NaN for sd = 0
-  r.testable = s.sd > 0 && std::isfinite(r.t);
+  double scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) scale = std::max({scale, std::abs(a[i]), std::abs(b[i])});
+  r.testable = s.sd > kRoundingSpread * scale && std::isfinite(r.t);
   if (r.testable) r.p = 2 * student_t_cdf(-std::abs(r.t), s.n - 1);
   return r;
 }

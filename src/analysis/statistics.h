@@ -30,8 +30,13 @@ struct PairedTest {
   double p = 0;                    ///< two-sided: 2 (1 − F_{n−1}(|t|)); NaN when untestable
   bool testable = false;           ///< n >= 2 and the differences not all equal
 };
-/// The paired t-test of a − b (a[i] and b[i] the same seed). When every difference is equal (sd 0)
-/// the test is not testable: p NaN (t ±inf or NaN).
+/// An SD at or below this fraction of the sample's magnitude (max |x_i|) is rounding, not spread:
+/// ten seeds of the same value 0.1 have an SD of 1.5e-17 from the rounding of their mean, which a
+/// t-test would take for a certain effect (t ~ 1e16).
+inline constexpr double kRoundingSpread = 1e-12;
+
+/// The paired t-test of a − b (a[i] and b[i] the same seed). When every difference is equal (sd at
+/// most kRoundingSpread × max |a_i|, |b_i|) the test is not testable: p NaN.
 /// @throws std::invalid_argument when a and b differ in size.
 PairedTest paired_t_test(const std::vector<double>& a, const std::vector<double>& b, double level = 0.95);
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -27,25 +28,6 @@ bool write_if_changed(const fs::path& p, const std::string& text) {
   if (fs::is_regular_file(p, ec) && io::read_file(p.string()) == text) return false;
   io::write_file_atomically(p.string(), text);
   return true;
-}
-
-/// The first (up to three) keys whose values differ between two YAML texts; empty if none.
-std::string differing_keys(const std::string& a, const std::string& b) {
-  const auto fa = io::flat_keys(a), fb = io::flat_keys(b);
-  std::map<std::string, std::string> keys;
-  for (const auto& [k, v] : fa) keys[k];
-  for (const auto& [k, v] : fb) keys[k];
-  std::string r;
-  int n = 0;
-  for (const auto& [k, unused] : keys) {
-    const auto ia = fa.find(k), ib = fb.find(k);
-    const std::string va = ia == fa.end() ? "absent" : ia->second;
-    const std::string vb = ib == fb.end() ? "absent" : ib->second;
-    if (va == vb) continue;
-    if (n++ < 3) r += fmt::format("{}{} is {} in the ensemble, {} now", r.empty() ? "" : "; ", k, va, vb);
-  }
-  if (n > 3) r += fmt::format(" (and {} more)", n - 3);
-  return r;
 }
 
 std::string this_program() {
@@ -104,6 +86,29 @@ rule seed:
 }
 
 }  // namespace
+
+std::string differing_keys(const std::string& a, const std::string& b, const std::vector<std::string>& ignore,
+                           const std::string& in_a, const std::string& in_b) {
+  const auto fa = io::flat_keys(a), fb = io::flat_keys(b);
+  std::map<std::string, std::string> keys;
+  for (const auto& [k, v] : fa) keys[k];
+  for (const auto& [k, v] : fb) keys[k];
+  std::string r;
+  int n = 0;
+  for (const auto& [k, unused] : keys) {
+    if (std::any_of(ignore.begin(), ignore.end(), [&](const std::string& p) {
+          return k.rfind(p, 0) == 0 && (k.size() == p.size() || k[p.size()] == '.' || k[p.size()] == '[');
+        }))
+      continue;
+    const auto ia = fa.find(k), ib = fb.find(k);
+    const std::string va = ia == fa.end() ? "absent" : ia->second;
+    const std::string vb = ib == fb.end() ? "absent" : ib->second;
+    if (va == vb) continue;
+    if (n++ < 3) r += fmt::format("{}{} is {} {}, {} {}", r.empty() ? "" : "; ", k, va, in_a, vb, in_b);
+  }
+  if (n > 3) r += fmt::format(" (and {} more)", n - 3);
+  return r;
+}
 
 std::uint64_t splitmix64_mix(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;

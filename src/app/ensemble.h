@@ -30,6 +30,13 @@ std::uint32_t member_seed(SeedStream s, std::uint64_t k);
 /// "seed-0001" for k = 1 (at least four digits).
 std::string member_name(long k);
 
+/// The first (up to three) keys whose values differ between two YAML texts (io::flat_keys), those
+/// under the `ignore` prefixes aside: "KEY is A <in_a>, B <in_b>; ..." with "absent" for a missing
+/// key; empty when none differ.
+std::string differing_keys(const std::string& a, const std::string& b,
+                           const std::vector<std::string>& ignore = {},
+                           const std::string& in_a = "in the ensemble", const std::string& in_b = "now");
+
 struct EnsembleOptions {
   std::string case_arg;           ///< a YAML file or a built-in case name
   std::vector<std::string> sets;  ///< --set key=value, applied before the seeds

@@ -10,10 +10,14 @@
 #include <stdexcept>
 
 #include "analysis/ensemble.h"
+#include "analysis/statements.h"
 #include "app/analyze.h"
+#include "app/ensemble.h"
 #include "figures/ensemble_figures.h"
+#include "io/case_file.h"
 #include "io/output_dir.h"
 #include "io/vtk.h"
+#include "rundata/RunData.h"
 
 namespace moldfill::app {
 
@@ -152,10 +156,155 @@ std::vector<Seed> paired_particle_seeds(const std::string& dir, const std::vecto
   return out;
 }
 
+std::string fluid_model(const fs::path& file) {
+  try {
+    const YAML::Node n = YAML::LoadFile(file.string());
+    return n["fluid"] && n["fluid"]["model"] ? n["fluid"]["model"].Scalar() : "";
+  } catch (const YAML::Exception&) {
+    return "";
+  }
+}
+
+/// A --neat directory: a finished run's, of the Newtonian or the Carreau–Yasuda fluid (checked
+/// before any seed is analysed).
+struct NeatRun {
+  std::string dir, model;
+};
+
+std::vector<NeatRun> check_neat_runs(const std::vector<std::string>& dirs) {
+  std::vector<NeatRun> out;
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    for (const char* f : {"case.yaml", "summary.json"})
+      if (!fs::exists(fs::path(d) / f, ec))
+        throw std::invalid_argument("analyze --neat: '" + d +
+                                    "' is not a finished run's output directory (no " + f + ")");
+    const std::string m = fluid_model(fs::path(d) / "case.yaml");
+    if (m != "newtonian" && m != "carreau-yasuda")
+      throw std::invalid_argument("analyze --neat: '" + d + "' is a run of fluid model '" + m +
+                                  "'; statement 8 takes a neat run of newtonian or carreau-yasuda");
+    for (const auto& o : out)
+      if (o.model == m)
+        throw std::invalid_argument("analyze --neat: two neat runs of " + m + " given ('" + o.dir + "', '" +
+                                    d + "'); give one per fluid");
+    out.push_back({d, m});
+  }
+  return out;
+}
+
+std::vector<analysis::statements::SeedAnalysis> seed_analyses(const std::string& dir,
+                                                              const std::vector<Seed>& seeds) {
+  std::vector<analysis::statements::SeedAnalysis> out;
+  for (const auto& s : seeds)
+    if (s.finished)
+      out.push_back(
+          {s.name, json::parse(io::read_file((fs::path(dir) / s.name / "analysis.json").string()))});
+  return out;
+}
+
+/// Statement 8's level from a neat run: its γ̇ mean over the fluid at its last state, which must be
+/// a run without particles of the ensemble's case (every key but name, particles and output, both
+/// resolved by this program) at the seeds' analysis time.
+double neat_level(const std::string& neat, const std::string& ens_dir, double seeds_time) {
+  const std::string diff = differing_keys(
+      io::dump_case(
+          io::parse_case(io::read_file((fs::path(ens_dir) / "ensemble.yaml").string()), "ensemble.yaml")),
+      io::dump_case(io::parse_case(io::read_file((fs::path(neat) / "case.yaml").string()), "case.yaml")),
+      {"name", "particles", "output"}, "in the ensemble", "in the neat run");
+  if (!diff.empty())
+    throw std::invalid_argument(
+        "analyze --neat: '" + neat + "' is a run of another case than the ensemble '" + ens_dir + "' (" +
+        diff + "): statement 8 compares the shear rate with and without particles on one case");
+  const rundata::RunData d = rundata::load_run(neat);
+  rundata::print_warnings(d);
+  if (!d.particles.empty())
+    throw std::invalid_argument("analyze --neat: '" + neat + "' has particles: a neat run has none");
+  const analysis::RunAnalysis a = analysis::analyze(d, analysis::Options{});
+  if (!a.shear)
+    throw std::invalid_argument("analyze --neat: '" + neat + "' has no last state (figures/last_state.bin)");
+  if (std::abs(a.shear->stats.t - seeds_time) > 1e-9)
+    throw std::invalid_argument(
+        fmt::format("analyze --neat: the last state of '{}' is at t = {:g}, the seeds' at "
+                    "t = {:g}: statement 8 compares them at one time",
+                    neat, a.shear->stats.t, seeds_time));
+  return a.shear->stats.mean;
+}
+
+/// The time of the seeds' shear-rate findings (their last state): one for all the seeds that have
+/// one (seeds without a last state are named and left out of statement 8); empty when none has.
+std::optional<double> seeds_shear_time(const std::vector<analysis::statements::SeedAnalysis>& seeds,
+                                       const std::string& dir) {
+  const json::json_pointer tp("/shear_rate/t");
+  std::optional<double> t;
+  std::string first;
+  for (const auto& s : seeds) {
+    if (!s.analysis.contains(tp) || !s.analysis.at(tp).is_number()) {
+      std::fprintf(stderr,
+                   "warning: %s/%s has no shear-rate findings (no last state): left out of statement 8\n",
+                   dir.c_str(), s.name.c_str());
+      continue;
+    }
+    const double ts = s.analysis.at(tp).get<double>();
+    if (t && std::abs(ts - *t) > 1e-9)
+      throw std::invalid_argument(fmt::format(
+          "analyze --neat: the seeds' last states are at different times ({} at t = {:g}, {} at t = {:g})",
+          first, *t, s.name, ts));
+    if (!t) t = ts, first = s.name;
+  }
+  return t;
+}
+
+/// The paper's statements over the two ensembles when one is Newtonian and the other Carreau–Yasuda
+/// (null otherwise, with the reason printed).
+json statements(const std::string& dir, const std::vector<Seed>& a, const std::string& other,
+                const std::vector<Seed>& b, const std::vector<NeatRun>& neat) {
+  const std::string ma = fluid_model(fs::path(dir) / "ensemble.yaml"),
+                    mb = fluid_model(fs::path(other) / "ensemble.yaml");
+  const bool a_newtonian = ma == "newtonian" && mb == "carreau-yasuda";
+  if (!a_newtonian && !(mb == "newtonian" && ma == "carreau-yasuda")) {
+    std::printf(
+        "(no statements table: the paper's statements compare a newtonian and a carreau-yasuda "
+        "ensemble; these are %s and %s)\n",
+        ma.c_str(), mb.c_str());
+    return nullptr;
+  }
+  const std::string& n_dir = a_newtonian ? dir : other;
+  const std::string& c_dir = a_newtonian ? other : dir;
+  const auto n = seed_analyses(n_dir, a_newtonian ? a : b), c = seed_analyses(c_dir, a_newtonian ? b : a);
+  analysis::statements::NeatLevels levels;
+  for (const auto& r : neat) {
+    const bool newtonian = r.model == "newtonian";
+    auto& seeds = newtonian ? n : c;
+    const std::string& ens = newtonian ? n_dir : c_dir;
+    const std::optional<double> t = seeds_shear_time(seeds, ens);
+    if (!t) {
+      std::fprintf(stderr, "warning: no seed of %s has shear-rate findings: statement 8 of %s is left out\n",
+                   ens.c_str(), r.model.c_str());
+      continue;
+    }
+    (newtonian ? levels.newtonian : levels.carreau_yasuda) = neat_level(r.dir, ens, *t);
+  }
+  return analysis::statements::statements_table(n, c, levels);
+}
+
 }  // namespace
 
 int ensemble_analyze_command(const std::string& dir, const std::optional<std::string>& compare,
-                             const analysis::Options& opt) {
+                             const analysis::Options& opt, const std::vector<std::string>& neat) {
+  if (!neat.empty() && !compare)
+    throw std::invalid_argument(
+        "analyze --neat: the neat runs are statement 8's levels in the table of the paper's statements, "
+        "which needs both ensembles: add --compare OTHER_DIR");
+  const std::vector<NeatRun> neat_runs = check_neat_runs(neat);
+  if (!neat.empty()) {
+    const std::string ma = fluid_model(fs::path(dir) / "ensemble.yaml"),
+                      mb = fluid_model(fs::path(*compare) / "ensemble.yaml");
+    if (!(ma == "newtonian" && mb == "carreau-yasuda") && !(mb == "newtonian" && ma == "carreau-yasuda"))
+      throw std::invalid_argument(fmt::format(
+          "analyze --neat: the paper's statements compare a newtonian and a carreau-yasuda ensemble; '{}' is "
+          "'{}' and '{}' is '{}'",
+          dir, ma, *compare, mb));
+  }
   const std::vector<Seed> a = load_seeds(dir, opt);
   std::vector<Seed> b;
   if (compare) {
@@ -165,8 +314,7 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
         if (s.name == t.name && case_seeds(dir, s.name) != case_seeds(*compare, t.name))
           throw std::invalid_argument(
               fmt::format("analyze --ensemble: {} has other seeds in '{}' ({}) than in '{}' ({}): a paired "
-                          "comparison needs "
-                          "the same seeds (both ensembles made by moldfill ensemble)",
+                          "comparison needs the same seeds (both ensembles made by moldfill ensemble)",
                           s.name, dir, case_seeds(dir, s.name), *compare, case_seeds(*compare, t.name)));
   }
   report_unfinished(dir, a);
@@ -183,6 +331,7 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
     out["compare"]["case_name"] = case_name(*compare);
     out["paired_particles"] =
         analysis::ensemble::paired_particles(paired_particle_seeds(dir, a, *compare, b));
+    out["statements"] = statements(dir, a, *compare, b, neat_runs);
   }
   const fs::path to(opt.write_to.empty() ? dir : opt.write_to);
   fs::create_directories(to);
@@ -223,6 +372,12 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
                   num(f[k]["mean"]).c_str(), num(f[k]["ci95"][0]).c_str(), num(f[k]["ci95"][1]).c_str(),
                   f[k]["n"].get<int>(), test.c_str());
     }
+  if (out.contains("statements") && !out["statements"].is_null()) {
+    const std::string md = analysis::statements::statements_markdown(out["statements"]);
+    io::write_file_atomically((to / "statements.md").string(), md);
+    std::printf("the paper's statements over the seeds:\n%s", md.c_str());
+    std::printf("%s\n", (to / "statements.md").string().c_str());
+  }
   std::printf("%s\n", (to / "ensemble.json").string().c_str());
   for (const auto& f : figs) std::printf("%s\n", f.c_str());
   return 0;

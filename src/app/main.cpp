@@ -7,7 +7,7 @@
 //   moldfill analyze OUTDIR [--compare OTHER_OUTDIR]
 //   moldfill figures OUTDIR [--compare OTHER_OUTDIR]
 //   moldfill ensemble CASE --seeds N [--first-seed S] -o DIR [--set key.path=value ...]
-//   moldfill analyze --ensemble DIR [--compare OTHER_DIR]
+//   moldfill analyze --ensemble DIR [--compare OTHER_DIR [--neat NEAT_OUTDIR ...]]
 //
 // The command line is fixed (README, docs/method.md §5). Errors are caught once: "error: <message>", exit 1.
 #include <CLI/CLI.hpp>
@@ -89,6 +89,11 @@ int run_main(int argc, char** argv) {
   analyze->add_option("--ensemble", ensemble_dir,
                       "an ensemble's directory (moldfill ensemble): every finding over its seeds; with "
                       "--compare, paired with the other ensemble's seeds");
+  std::vector<std::string> neat_dirs;
+  analyze->add_option(
+      "--neat", neat_dirs,
+      "with --ensemble and --compare: a neat run (no particles) of either fluid on the ensembles' "
+      "case, statement 8's level (repeatable: one per fluid)");
   moldfill::analysis::Options aopt;
   double at = 0;
   auto* at_opt = analyze->add_option("--at", at, "analysis time (an output time; default: the last one)");
@@ -156,8 +161,12 @@ int run_main(int argc, char** argv) {
   if (*analyze && !ensemble_dir.empty()) {
     if (*at_opt) aopt.at = at;
     return moldfill::app::ensemble_analyze_command(
-        ensemble_dir, compare.empty() ? std::nullopt : std::optional<std::string>(compare), aopt);
+        ensemble_dir, compare.empty() ? std::nullopt : std::optional<std::string>(compare), aopt, neat_dirs);
   }
+  if (*analyze && !neat_dirs.empty())
+    throw std::invalid_argument(
+        "analyze: --neat belongs to --ensemble DIR --compare OTHER_DIR (statement 8 over "
+        "the seeds); for one run, give the neat run as --compare");
   // analyze and figures read a run that is not running (the lock), and what they write into a
   // directory is listed in its manifest
   const moldfill::io::OutputDirLock reading(outdir, /*shared=*/true);

@@ -80,6 +80,24 @@ TEST(Statistics, PairedTTest) {
   EXPECT_THROW(paired_t_test({1, 2}, {1}), std::invalid_argument);
 }
 
+TEST(Statistics, ASampleOfOneValueUpToRoundingIsNoTest) {
+  // ten seeds of 0.1: the mean's rounding leaves an SD of ~1e-17, which is not spread
+  const std::vector<double> tenths(10, 0.1), zeros(10, 0.0);
+  const Summary s = summarize(tenths);
+  ASSERT_GT(s.sd, 0);
+  ASSERT_LT(s.sd, 1e-15);
+  const PairedTest t = paired_t_test(tenths, zeros);
+  EXPECT_FALSE(t.testable);
+  EXPECT_TRUE(std::isnan(t.p));
+  // a spread of 1e-9 on values of 0.1 is one
+  std::vector<double> spread = tenths;
+  spread[3] += 1e-9;
+  EXPECT_TRUE(paired_t_test(spread, zeros).testable);
+  // the scale is the values', not the differences': tiny values with a relative spread are tested
+  const std::vector<double> tiny = {1e-18, 2e-18, 3e-18}, none(3, 0.0);
+  EXPECT_TRUE(paired_t_test(tiny, none).testable);
+}
+
 TEST(Statistics, HolmOnKnownSets) {
   // sorted 0.005, 0.01, 0.03, 0.04 times 4, 3, 2, 1: 0.02, 0.03, 0.06, 0.04 -> monotone 0.06
   const auto h = holm({0.01, 0.04, 0.03, 0.005});
@@ -124,7 +142,8 @@ TEST(Statistics, TTestPowerAndTheSeedsItNeeds) {
   EXPECT_EQ(seeds_for_power(3000, 0.05), 2);
   EXPECT_EQ(t_test_power(3000, 100000, 0.05), 1.0);
   // large effects at a strict level (a family of 22), against a numerical integration of the
-  // noncentral t over the chi distribution (docs/runs/ensemble_statements.py, Simpson's rule)
+  // noncentral t over the chi distribution (Simpson's rule on 4 000 intervals, done by a script
+  // of the repository's history: docs/runs/ensemble_statements.py at 129c4f0)
   EXPECT_EQ(seeds_for_power(2.0, 0.05 / 22), 9);
   EXPECT_EQ(seeds_for_power(-3.0, 0.05 / 22), 6);
   EXPECT_EQ(seeds_for_power(5.0, 0.05 / 22), 5);
