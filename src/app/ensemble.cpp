@@ -95,7 +95,8 @@ std::string differing_keys(const std::string& a, const std::string& b, const std
   for (const auto& [k, v] : fb) keys[k];
   std::string r;
   int n = 0;
-  for (const auto& [k, unused] : keys) {
+  for (const auto& entry : keys) {
+    const std::string& k = entry.first;  // a structured binding cannot be captured before C++20 (clang 14)
     if (std::any_of(ignore.begin(), ignore.end(), [&](const std::string& p) {
           return k.rfind(p, 0) == 0 && (k.size() == p.size() || k[p.size()] == '.' || k[p.size()] == '[');
         }))
