@@ -87,9 +87,7 @@ json findings_json(const std::vector<std::string>& order, const Values& values) 
     json per_seed = json::object();
     for (const auto& [seed, v] : values.at(p)) x.push_back(v), per_seed[seed] = v;
     const stats::Summary s = stats::summarize(x);
-    double scale = 0;
-    for (double v : x) scale = std::max(scale, std::abs(v));
-    const bool varies = s.n >= 2 && s.sd > stats::kRoundingSpread * scale;
+    const bool varies = stats::one_sample_t_test(x).testable;  // the test seeds_for_power_80_vs_zero plans
     f[p] = {{"n", s.n},
             {"mean", num_or_null(s.mean)},
             {"sd", num_or_null(s.sd)},
@@ -279,7 +277,7 @@ json paired_particles(const std::vector<Seed>& per_seed) {
     std::vector<double> d;
     for (const auto& sv : values.at(order[i])) d.push_back(sv.second);
     fams.push_back(family_of(order[i]));
-    tests.push_back(stats::paired_t_test(d, std::vector<double>(d.size(), 0.0)));
+    tests.push_back(stats::one_sample_t_test(d));
     tested.push_back(i);
   }
   std::vector<int> family_size;

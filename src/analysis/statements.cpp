@@ -206,7 +206,7 @@ json statements_table(const std::vector<SeedAnalysis>& newtonian,
   std::vector<bool> testable;
   for (const auto& t : tests) {
     const std::vector<double> x = column(t.values);
-    const stats::PairedTest r = stats::paired_t_test(x, std::vector<double>(x.size(), t.level));
+    const stats::PairedTest r = stats::one_sample_t_test(x, t.level);
     p.push_back(r.p);
     testable.push_back(r.testable);
   }

@@ -62,6 +62,10 @@ PairedTest paired_t_test(const std::vector<double>& a, const std::vector<double>
   return r;
 }
 
+PairedTest one_sample_t_test(const std::vector<double>& x, double mu, double level) {
+  return paired_t_test(x, std::vector<double>(x.size(), mu), level);
+}
+
 double t_test_power(double effect, int n, double alpha) {
   if (n < 2 || std::isnan(effect)) return kNaN;
   const double nu = n - 1;

@@ -40,6 +40,10 @@ inline constexpr double kRoundingSpread = 1e-12;
 /// @throws std::invalid_argument when a and b differ in size.
 PairedTest paired_t_test(const std::vector<double>& a, const std::vector<double>& b, double level = 0.95);
 
+/// The one-sample t-test of mean(x) = mu: the paired test of x against mu in every entry (the
+/// rounding scale includes |mu|).
+PairedTest one_sample_t_test(const std::vector<double>& x, double mu = 0, double level = 0.95);
+
 /// The power of the two-sided one-sample t-test of a zero mean (the paired t-test: of the
 /// differences) at level alpha with n observations, against a true mean of `effect` standard
 /// deviations: P(|T| > t_{1 − α/2, n − 1}) for T noncentral t with n − 1 degrees of freedom and

@@ -254,20 +254,31 @@ std::optional<double> seeds_shear_time(const std::vector<analysis::statements::S
   return t;
 }
 
-/// The paper's statements over the two ensembles when one is Newtonian and the other Carreau–Yasuda
-/// (null otherwise, with the reason printed).
-json statements(const std::string& dir, const std::vector<Seed>& a, const std::string& other,
-                const std::vector<Seed>& b, const std::vector<NeatRun>& neat) {
+/// Whether the two ensembles are the paper's pair: dir's fluid Newtonian and other's Carreau–Yasuda
+/// (true), the other way round (false), or not the pair (empty, with why in `why`).
+std::optional<bool> newtonian_first(const std::string& dir, const std::string& other, std::string& why) {
   const std::string ma = fluid_model(fs::path(dir) / "ensemble.yaml"),
                     mb = fluid_model(fs::path(other) / "ensemble.yaml");
-  const bool a_newtonian = ma == "newtonian" && mb == "carreau-yasuda";
-  if (!a_newtonian && !(mb == "newtonian" && ma == "carreau-yasuda")) {
-    std::printf(
-        "(no statements table: the paper's statements compare a newtonian and a carreau-yasuda "
-        "ensemble; these are %s and %s)\n",
-        ma.c_str(), mb.c_str());
+  if (ma == "newtonian" && mb == "carreau-yasuda") return true;
+  if (mb == "newtonian" && ma == "carreau-yasuda") return false;
+  why = fmt::format(
+      "the paper's statements compare a newtonian and a carreau-yasuda ensemble; '{}' is '{}' and '{}' is "
+      "'{}'",
+      dir, ma, other, mb);
+  return std::nullopt;
+}
+
+/// The paper's statements over the two ensembles when they are the paper's pair (null otherwise,
+/// with the reason printed).
+json statements(const std::string& dir, const std::vector<Seed>& a, const std::string& other,
+                const std::vector<Seed>& b, const std::vector<NeatRun>& neat) {
+  std::string why;
+  const std::optional<bool> pair = newtonian_first(dir, other, why);
+  if (!pair) {
+    std::printf("(no statements table: %s)\n", why.c_str());
     return nullptr;
   }
+  const bool a_newtonian = *pair;
   const std::string& n_dir = a_newtonian ? dir : other;
   const std::string& c_dir = a_newtonian ? other : dir;
   const auto n = seed_analyses(n_dir, a_newtonian ? a : b), c = seed_analyses(c_dir, a_newtonian ? b : a);
@@ -296,15 +307,8 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
         "analyze --neat: the neat runs are statement 8's levels in the table of the paper's statements, "
         "which needs both ensembles: add --compare OTHER_DIR");
   const std::vector<NeatRun> neat_runs = check_neat_runs(neat);
-  if (!neat.empty()) {
-    const std::string ma = fluid_model(fs::path(dir) / "ensemble.yaml"),
-                      mb = fluid_model(fs::path(*compare) / "ensemble.yaml");
-    if (!(ma == "newtonian" && mb == "carreau-yasuda") && !(mb == "newtonian" && ma == "carreau-yasuda"))
-      throw std::invalid_argument(fmt::format(
-          "analyze --neat: the paper's statements compare a newtonian and a carreau-yasuda ensemble; '{}' is "
-          "'{}' and '{}' is '{}'",
-          dir, ma, *compare, mb));
-  }
+  if (std::string why; !neat.empty() && !newtonian_first(dir, *compare, why))
+    throw std::invalid_argument("analyze --neat: " + why);
   const std::vector<Seed> a = load_seeds(dir, opt);
   std::vector<Seed> b;
   if (compare) {

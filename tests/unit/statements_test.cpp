@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -267,42 +268,41 @@ TEST(PaperStatementsCommand, TwoTinyEnsemblesWithANeatRun) {
   EXPECT_EQ(json::parse(read_text(tmp.path() / "swapped" / "ensemble.json"))["statements"]["rows"],
             t["rows"]);
 
-  // a neat run of another mesh, a run with particles, and two of one fluid are refused
+  // refused: no such run, another fluid model, two of one fluid, another mesh, a run with particles;
+  // and --neat of one run
   ASSERT_EQ(run_moldfill_logged({"run", cf.string(), "-o", coarse.string(), "--set", "particles=null",
                                  "--set", "mesh.nx=20", "--quiet"},
                                 log),
             0)
       << read_text(log);
-  const std::vector<std::pair<fs::path, std::string>> bad = {
-      {coarse, "(mesh.nx is 40 in the ensemble, 20 in the neat run)"},
-      {N / "seed-0001", "has particles: a neat run has none"}};
-  for (const auto& [dir, message] : bad) {
-    EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", C.string(), "--compare", N.string(), "--neat",
-                                   dir.string(), "-o", (tmp.path() / "bad").string()},
-                                  log),
-              1);
-    EXPECT_NE(read_text(log).find(message), std::string::npos) << read_text(log);
-  }
-  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", C.string(), "--compare", N.string(), "--neat",
-                                 neat.string(), "--neat", neat.string(), "-o", (tmp.path() / "bad").string()},
-                                log),
-            1);
-  EXPECT_NE(read_text(log).find("two neat runs of newtonian"), std::string::npos) << read_text(log);
-  // no such run; a run of another fluid model (checked before any seed is analysed); --neat of one run
   const fs::path cross = tmp.path() / "cross";
   fs::create_directories(cross);
   std::ofstream(cross / "case.yaml") << "fluid: {model: cross, eta0: 1, eta_inf: 0, lambda: 1, n: 0.5}\n";
   std::ofstream(cross / "summary.json") << "{}\n";
-  const std::vector<std::pair<fs::path, std::string>> refused = {
-      {tmp.path() / "nowhere", "is not a finished run's output directory (no case.yaml)"},
-      {cross, "is a run of fluid model 'cross'"}};
-  for (const auto& [dir, message] : refused) {
-    EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", C.string(), "--compare", N.string(), "--neat",
-                                   dir.string(), "-o", (tmp.path() / "bad").string()},
-                                  log),
-              1);
-    EXPECT_NE(read_text(log).find(message), std::string::npos) << read_text(log);
-    EXPECT_EQ(read_text(log).find("analysing"), std::string::npos) << read_text(log);
+  // a seed's analysis made stale: the refusals checked before any seed is analysed print no "analysing"
+  fs::last_write_time(N / "seed-0001" / "summary.json",
+                      fs::file_time_type::clock::now() + std::chrono::minutes(1));
+  struct Refusal {
+    std::vector<std::string> neat;
+    std::string message;
+    bool before_the_seeds;
+  };
+  const std::vector<Refusal> refused = {
+      {{(tmp.path() / "nowhere").string()}, "is not a finished run's output directory (no case.yaml)", true},
+      {{cross.string()}, "is a run of fluid model 'cross'", true},
+      {{neat.string(), neat.string()}, "two neat runs of newtonian", true},
+      {{coarse.string()}, "(mesh.nx is 40 in the ensemble, 20 in the neat run)", false},
+      {{(N / "seed-0001").string()}, "has particles: a neat run has none", false}};
+  for (const auto& r : refused) {
+    std::vector<std::string> args = {
+        "analyze", "--ensemble", C.string(), "--compare", N.string(), "-o", (tmp.path() / "bad").string()};
+    for (const auto& d : r.neat) args.insert(args.end(), {"--neat", d});
+    EXPECT_EQ(run_moldfill_logged(args, log), 1) << r.message;
+    const std::string out = read_text(log);
+    EXPECT_NE(out.find(r.message), std::string::npos) << out;
+    if (r.before_the_seeds) {
+      EXPECT_EQ(out.find("analysing"), std::string::npos) << out;
+    }
   }
   EXPECT_EQ(run_moldfill_logged({"analyze", (N / "seed-0001").string(), "--neat", neat.string()}, log), 1);
   EXPECT_NE(read_text(log).find("--neat belongs to --ensemble DIR --compare OTHER_DIR"), std::string::npos)
