@@ -311,3 +311,24 @@ TEST(PaperStatementsCommand, TwoTinyEnsemblesWithANeatRun) {
 
 }  // namespace
 }  // namespace moldfill
+
+// docs/paper-comparison.md embeds the statements table the program wrote last; the copy between
+// the markers must be that file, line for line (docs/runs/ensembles/embed-statements.sh renews it).
+TEST(PaperComparison, EmbedsTheCurrentStatementsTable) {
+  const fs::path root(MOLDFILL_SOURCE_DIR);
+  const std::string doc = read_text(root / "docs" / "paper-comparison.md");
+  const std::string table =
+      read_text(root / "docs" / "runs" / "ensembles" / "paper-carreau" / "statements.md");
+  const std::string begins = "<!-- statements.md begins", ends = "\n<!-- statements.md ends -->";
+  const std::size_t a = doc.find(begins), b = doc.find(ends);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  const std::size_t from = doc.find('\n', a) + 1;
+  ASSERT_LE(from, b + 1);
+  std::string embedded = doc.substr(from, b + 1 - from), current = table;
+  while (!current.empty() && current.back() == '\n') current.pop_back();
+  while (!embedded.empty() && embedded.back() == '\n') embedded.pop_back();
+  EXPECT_FALSE(current.empty());
+  EXPECT_EQ(embedded, current) << "docs/paper-comparison.md embeds another statements table than "
+                                  "paper-carreau/statements.md: run docs/runs/ensembles/embed-statements.sh";
+}
