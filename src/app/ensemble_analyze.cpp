@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "analysis/ensemble.h"
+#include "analysis/run_records.h"
 #include "analysis/statements.h"
 #include "app/analyze.h"
 #include "app/ensemble.h"
@@ -111,6 +112,27 @@ void report_unfinished(const std::string& dir, const std::vector<Seed>& seeds) {
   for (const auto& s : seeds)
     if (!s.finished)
       std::fprintf(stderr, "warning: %s/%s is left out: %s\n", dir.c_str(), s.name.c_str(), s.reason.c_str());
+}
+
+/// Each seed's run record (analysis/run_records.h), from its summary.json when it has one.
+std::vector<json> run_records(const std::string& dir, const std::vector<Seed>& seeds) {
+  std::vector<json> out;
+  for (const auto& s : seeds) {
+    const fs::path run = fs::path(dir) / s.name;
+    std::error_code ec;
+    if (fs::exists(run / "summary.json", ec)) try {
+        out.push_back(analysis::ensemble::run_record(
+            s.name, json::parse(io::read_file((run / "summary.json").string()))));
+        continue;
+      } catch (const json::exception& e) {
+        out.push_back(analysis::ensemble::unfinished_run_record(
+            s.name, std::string("its summary.json does not parse: ") + e.what(), std::nullopt));
+        continue;
+      }
+    out.push_back(analysis::ensemble::unfinished_run_record(
+        s.name, s.reason, analysis::ensemble::newest_checkpoint_step(run.string())));
+  }
+  return out;
 }
 
 std::string num(const json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "n/a"; }
@@ -337,8 +359,12 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
         analysis::ensemble::paired_particles(paired_particle_seeds(dir, a, *compare, b));
     out["statements"] = statements(dir, a, *compare, b, neat_runs);
   }
+  const std::vector<json> runs = run_records(dir, a);
+  out["runs"] = runs;
   const fs::path to(opt.write_to.empty() ? dir : opt.write_to);
   fs::create_directories(to);
+  io::write_file_atomically((to / "runs.md").string(),
+                            analysis::ensemble::runs_markdown(case_name(dir), runs));
   io::write_file_atomically((to / "ensemble.json").string(), out.dump(2) + "\n");
   const auto figs = figures::draw_ensemble_figures((to / "figures").string(), out);
 
@@ -382,7 +408,7 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
     std::printf("the paper's statements over the seeds:\n%s", md.c_str());
     std::printf("%s\n", (to / "statements.md").string().c_str());
   }
-  std::printf("%s\n", (to / "ensemble.json").string().c_str());
+  std::printf("%s\n%s\n", (to / "ensemble.json").string().c_str(), (to / "runs.md").string().c_str());
   for (const auto& f : figs) std::printf("%s\n", f.c_str());
   return 0;
 }

@@ -245,6 +245,17 @@ TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed
   EXPECT_TRUE(e["paired_particles"]["seeds_left_out"].empty());
   EXPECT_TRUE(e["findings"].contains("newer_in_core.slices[x0=1].rank_correlation")) << e["findings"].dump(1);
   EXPECT_TRUE(fs::exists(A / "figures" / "ensemble_findings_01.png"));
+  // each seed's run record, from its summary.json (runs.md and ensemble.json's "runs")
+  ASSERT_EQ(e["runs"].size(), 3u);
+  const json s1 = json::parse(read_text(A / "seed-0001" / "summary.json"));
+  EXPECT_EQ(e["runs"][0]["steps"], s1["steps"]);
+  EXPECT_EQ(e["runs"][0]["wall_penetrations"], s1["wall_penetrations"]);
+  EXPECT_FALSE(e["runs"][2]["finished"].get<bool>());
+  const std::string runs_md = read_text(A / "runs.md");
+  EXPECT_NE(runs_md.find("| seed-0001 | " + std::to_string(s1["steps"].get<int>()) + " | – |"),
+            std::string::npos)
+      << runs_md;
+  EXPECT_NE(runs_md.find("- seed-0003: not started"), std::string::npos) << runs_md;
   // each seed's analysis made once: a second analyze reuses it, a newer summary.json redoes it
   const fs::path aj = A / "seed-0001" / "analysis.json";
   ASSERT_TRUE(fs::exists(aj));

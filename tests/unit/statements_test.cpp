@@ -309,9 +309,6 @@ TEST(PaperStatementsCommand, TwoTinyEnsemblesWithANeatRun) {
       << read_text(log);
 }
 
-}  // namespace
-}  // namespace moldfill
-
 // docs/paper-comparison.md embeds the statements table the program wrote last; the copy between
 // the markers must be that file, line for line (docs/runs/ensembles/embed-statements.sh renews it).
 TEST(PaperComparison, EmbedsTheCurrentStatementsTable) {
@@ -332,3 +329,6 @@ TEST(PaperComparison, EmbedsTheCurrentStatementsTable) {
   EXPECT_EQ(embedded, current) << "docs/paper-comparison.md embeds another statements table than "
                                   "paper-carreau/statements.md: run docs/runs/ensembles/embed-statements.sh";
 }
+
+}  // namespace
+}  // namespace moldfill
