@@ -66,12 +66,13 @@ json run_record(const std::string& seed, const json& summary) {
   r["dropped_points_max_per_step"] = number_at(summary, "/dropped_points_max_per_step");
   r["phi_min"] = number_at(summary, "/phi_min");
   r["phi_max"] = number_at(summary, "/phi_max");
-  r["program"] = summary.contains("git_commit") && summary["git_commit"].is_string() ? summary["git_commit"]
-                                                                                    : json();
+  r["program"] =
+      summary.contains("git_commit") && summary["git_commit"].is_string() ? summary["git_commit"] : json();
   return r;
 }
 
-json unfinished_run_record(const std::string& seed, const std::string& reason, std::optional<long> checkpoint_step) {
+json unfinished_run_record(const std::string& seed, const std::string& reason,
+                           std::optional<long> checkpoint_step) {
   json r;
   r["seed"] = seed;
   r["finished"] = false;
@@ -114,19 +115,20 @@ std::string runs_markdown(const std::string& case_name, const std::vector<json>&
     if (!r.value("finished", false)) continue;
     ++finished;
     const json& depth = r["worst_wall_penetration_depth"];
-    const std::string worst =
-        !depth.is_number() || as_double(depth) == 0
-            ? fmt_or(depth, "{:.2g}")
-            : fmt::format("{:.2g} ({} R)", as_double(depth), fmt_or(r["worst_wall_penetration_by_radius"], "{:.2g}"));
-    md += fmt::format("| {} | {} | {} | {} s | {} | {} | {} | {} MB | {} | {} | {} | {} | {} ({}) | {} | {} |\n",
-                      r["seed"].get<std::string>(), int_or(r["steps"]),
-                      r["resumed_at_step"].is_number() ? int_or(r["resumed_at_step"]) : "–",
-                      fmt_or(r["wall_time_s"], "{:.0f}"), fmt_or(r["median_s_per_step"], "{:.2f}"),
-                      fmt_or(r["picard_iterations_per_step"], "{:.1f}"), int_or(r["threads"]),
-                      fmt_or(r["peak_memory_mb"], "{:.0f}"), int_or(r["particles"]), int_or(r["overlaps"]),
-                      int_or(r["wall_penetrations"]), worst, int_or(r["dropped_points"]),
-                      int_or(r["dropped_points_max_per_step"]), phi_range(r["phi_min"], r["phi_max"]),
-                      r["program"].is_string() ? r["program"].get<std::string>() : "n/a");
+    const std::string worst = !depth.is_number() || as_double(depth) == 0
+                                  ? fmt_or(depth, "{:.2g}")
+                                  : fmt::format("{:.2g} ({} R)", as_double(depth),
+                                                fmt_or(r["worst_wall_penetration_by_radius"], "{:.2g}"));
+    md += fmt::format(
+        "| {} | {} | {} | {} s | {} | {} | {} | {} MB | {} | {} | {} | {} | {} ({}) | {} | {} |\n",
+        r["seed"].get<std::string>(), int_or(r["steps"]),
+        r["resumed_at_step"].is_number() ? int_or(r["resumed_at_step"]) : "–",
+        fmt_or(r["wall_time_s"], "{:.0f}"), fmt_or(r["median_s_per_step"], "{:.2f}"),
+        fmt_or(r["picard_iterations_per_step"], "{:.1f}"), int_or(r["threads"]),
+        fmt_or(r["peak_memory_mb"], "{:.0f}"), int_or(r["particles"]), int_or(r["overlaps"]),
+        int_or(r["wall_penetrations"]), worst, int_or(r["dropped_points"]),
+        int_or(r["dropped_points_max_per_step"]), phi_range(r["phi_min"], r["phi_max"]),
+        r["program"].is_string() ? r["program"].get<std::string>() : "n/a");
   }
   if (finished == 0) md += "| (no seed has finished) |||||||||||||||\n";
   bool header = false;

@@ -2,6 +2,8 @@
 // seed's summary.json (hand-made here, with the values of a real seed), the derived ones (Picard
 // iterations a step, the worst wall penetration as a fraction of R, memory in MB) computed by hand,
 // missing entries shown as n/a, an unfinished seed listed with its newest checkpoint.
+#include "analysis/run_records.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,7 +12,6 @@
 #include <string>
 
 #include "../common/test_util.h"
-#include "analysis/run_records.h"
 
 namespace moldfill {
 namespace {
@@ -64,9 +65,10 @@ TEST(RunRecords, AResumedRunAndMissingEntries) {
   EXPECT_TRUE(r["peak_memory_mb"].is_null());
   EXPECT_TRUE(r["picard_iterations_per_step"].is_null());
   const std::string md = runs_markdown("x", {r});
-  EXPECT_NE(md.find("| seed-0002 | 3201 | 2035 | 3608 s | 1.12 | n/a | 2 | n/a MB | 450 | 0 | 3147 | 0 | 99 (1) | "
-                    "[-1.7e-18, 1] |"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| seed-0002 | 3201 | 2035 | 3608 s | 1.12 | n/a | 2 | n/a MB | 450 | 0 | 3147 | 0 | 99 (1) | "
+              "[-1.7e-18, 1] |"),
+      std::string::npos)
       << md;
 }
 
@@ -82,9 +84,9 @@ TEST(RunRecords, UnfinishedSeedsListedWithTheirNewestCheckpoint) {
   ASSERT_TRUE(newest_checkpoint_step(run.string()).has_value());
   EXPECT_EQ(*newest_checkpoint_step(run.string()), 1127);
 
-  const std::string md =
-      runs_markdown("paper-newtonian", {unfinished_run_record("seed-0005", "not finished (no summary.json)", 1127),
-                                        unfinished_run_record("seed-0006", "not started", std::nullopt)});
+  const std::string md = runs_markdown(
+      "paper-newtonian", {unfinished_run_record("seed-0005", "not finished (no summary.json)", 1127),
+                          unfinished_run_record("seed-0006", "not started", std::nullopt)});
   EXPECT_NE(md.find("(no seed has finished)"), std::string::npos) << md;
   EXPECT_NE(md.find("- seed-0005: not finished (no summary.json); its newest checkpoint is at step 1127\n"),
             std::string::npos)
