@@ -101,7 +101,8 @@ std::optional<long> newest_checkpoint_step(const std::string& run_dir) {
 std::string runs_markdown(const std::string& case_name, const std::vector<json>& records) {
   std::string md = fmt::format(
       "# The runs of the ensemble {}\n\nFrom each seed's summary.json (written by `moldfill analyze "
-      "--ensemble`). Wall penetrations are particle-steps with a collocation point outside the mold; "
+      "--ensemble`). Wall penetrations are particle-steps in which a particle crosses a wall (its wall gap "
+      "below 0); "
       "the worst depth also as a fraction of the radius R. Wall time and median s/step: over all of a "
       "run's steps, a resumed run's earlier segments included.\n\n",
       case_name.empty() ? "(unnamed)" : case_name);
