@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "io/checkpoint.h"
+
 namespace moldfill::analysis::ensemble {
 
 namespace {
@@ -12,10 +14,15 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-/// summary[/a/b/...] when it is a number, else null.
+/// summary[/a/b/...] when it is a finite number, else null.
 json number_at(const json& summary, const std::string& pointer) {
-  const json::json_pointer p(pointer);
-  return summary.contains(p) && summary.at(p).is_number() ? summary.at(p) : json();
+  try {
+    const json::json_pointer p(pointer);
+    if (!summary.contains(p) || !summary.at(p).is_number()) return json();
+    return std::isfinite(summary.at(p).get<double>()) ? summary.at(p) : json();
+  } catch (const json::exception&) {
+    return json();
+  }
 }
 
 double as_double(const json& v) { return v.get<double>(); }
@@ -30,7 +37,10 @@ std::string fmt_or(const json& v, const char* f) {
 }
 
 std::string int_or(const json& v) {
-  return v.is_number() ? fmt::format("{}", static_cast<long long>(std::llround(as_double(v)))) : "n/a";
+  if (!v.is_number()) return "n/a";
+  const double d = as_double(v);
+  return std::abs(d) < 1e15 ? fmt::format("{}", static_cast<long long>(std::llround(d)))
+                            : fmt::format("{:.3g}", d);
 }
 
 std::string phi_range(const json& lo, const json& hi) {
@@ -42,10 +52,11 @@ std::string phi_range(const json& lo, const json& hi) {
 
 }  // namespace
 
-json run_record(const std::string& seed, const json& summary) {
+json run_record(const std::string& seed, const json& summary, const std::string& left_out) {
   json r;
   r["seed"] = seed;
   r["finished"] = true;
+  r["left_out"] = left_out.empty() ? json() : json(left_out);
   r["steps"] = number_at(summary, "/steps");
   r["resumed_at_step"] = number_at(summary, "/resumed_at_step");
   r["simulated_time"] = number_at(summary, "/simulated_time");
@@ -72,7 +83,7 @@ json run_record(const std::string& seed, const json& summary) {
 }
 
 json unfinished_run_record(const std::string& seed, const std::string& reason,
-                           std::optional<long> checkpoint_step) {
+                           std::optional<int> checkpoint_step) {
   json r;
   r["seed"] = seed;
   r["finished"] = false;
@@ -81,66 +92,62 @@ json unfinished_run_record(const std::string& seed, const std::string& reason,
   return r;
 }
 
-std::optional<long> newest_checkpoint_step(const std::string& run_dir) {
-  std::optional<long> newest;
-  std::error_code ec;
-  const fs::path dir = fs::path(run_dir) / "checkpoints";
-  if (!fs::is_directory(dir, ec)) return newest;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string f = e.path().filename().string();
-    const std::string head = "checkpoint_", tail = ".h5";
-    if (!f.starts_with(head) || !f.ends_with(tail) || f.size() <= head.size() + tail.size()) continue;
-    const std::string digits = f.substr(head.size(), f.size() - head.size() - tail.size());
-    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 12) continue;
-    const long step = std::stol(digits);
-    if (!newest || step > *newest) newest = step;
-  }
-  return newest;
+std::optional<int> newest_checkpoint_step(const std::string& run_dir) {
+  const auto files = io::list_checkpoints((fs::path(run_dir) / "checkpoints").string());  // sorted by step
+  return files.empty() ? std::nullopt : std::optional<int>(files.back().step);
 }
 
 std::string runs_markdown(const std::string& case_name, const std::vector<json>& records) {
   std::string md = fmt::format(
-      "# The runs of the ensemble {}\n\nFrom each seed's summary.json (written by `moldfill analyze "
-      "--ensemble`). Wall penetrations are particle-steps in which a particle crosses a wall (its wall gap "
-      "below 0); "
-      "the worst depth also as a fraction of the radius R. Wall time and median s/step: over all of a "
-      "run's steps, a resumed run's earlier segments included.\n\n",
+      "# The runs of the ensemble {}\n\nWritten by `moldfill analyze --ensemble` from each seed's "
+      "summary.json. "
+      "Wall penetrations: particle-steps in which a particle crosses a wall (its wall gap below 0); the "
+      "worst depth also as a fraction of the case's particle radius R. Of a resumed run: the wall time is "
+      "its last segment's plus the step seconds of the earlier steps (log.csv), the median s/step is over "
+      "all steps, 'resumed at' is its last segment's first step, and threads, peak memory and program are "
+      "its last segment's.\n\n",
       case_name.empty() ? "(unnamed)" : case_name);
   md +=
-      "| seed | steps | resumed at | wall time | median s/step | Picard its a step | threads | peak memory | "
-      "particles | overlaps | wall penetrations | worst penetration | dropped points (most a step) | φ range "
-      "| program |\n"
+      "| seed | steps | resumed at | wall time (s) | median s/step | Picard its a step | threads | peak "
+      "memory "
+      "(MB) | particles | overlaps | wall penetrations | worst penetration | dropped points (most a step) | "
+      "φ range | program |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int finished = 0;
   for (const auto& r : records) {
     if (!r.value("finished", false)) continue;
     ++finished;
     const json& depth = r["worst_wall_penetration_depth"];
-    const std::string worst = !depth.is_number() || as_double(depth) == 0
-                                  ? fmt_or(depth, "{:.2g}")
-                                  : fmt::format("{:.2g} ({} R)", as_double(depth),
-                                                fmt_or(r["worst_wall_penetration_by_radius"], "{:.2g}"));
-    md += fmt::format(
-        "| {} | {} | {} | {} s | {} | {} | {} | {} MB | {} | {} | {} | {} | {} ({}) | {} | {} |\n",
-        r["seed"].get<std::string>(), int_or(r["steps"]),
-        r["resumed_at_step"].is_number() ? int_or(r["resumed_at_step"]) : "–",
-        fmt_or(r["wall_time_s"], "{:.0f}"), fmt_or(r["median_s_per_step"], "{:.2f}"),
-        fmt_or(r["picard_iterations_per_step"], "{:.1f}"), int_or(r["threads"]),
-        fmt_or(r["peak_memory_mb"], "{:.0f}"), int_or(r["particles"]), int_or(r["overlaps"]),
-        int_or(r["wall_penetrations"]), worst, int_or(r["dropped_points"]),
-        int_or(r["dropped_points_max_per_step"]), phi_range(r["phi_min"], r["phi_max"]),
-        r["program"].is_string() ? r["program"].get<std::string>() : "n/a");
+    const json& by_r = r["worst_wall_penetration_by_radius"];
+    const std::string worst = depth.is_number() && as_double(depth) != 0 && by_r.is_number()
+                                  ? fmt::format("{:.2g} ({:.2g} R)", as_double(depth), as_double(by_r))
+                                  : fmt_or(depth, "{:.2g}");
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ({}) | {} | {} |\n",
+                      r["seed"].get<std::string>(), int_or(r["steps"]),
+                      r["resumed_at_step"].is_number() ? int_or(r["resumed_at_step"]) : "–",
+                      fmt_or(r["wall_time_s"], "{:.0f}"), fmt_or(r["median_s_per_step"], "{:.2f}"),
+                      fmt_or(r["picard_iterations_per_step"], "{:.1f}"), int_or(r["threads"]),
+                      fmt_or(r["peak_memory_mb"], "{:.0f}"), int_or(r["particles"]), int_or(r["overlaps"]),
+                      int_or(r["wall_penetrations"]), worst, int_or(r["dropped_points"]),
+                      int_or(r["dropped_points_max_per_step"]), phi_range(r["phi_min"], r["phi_max"]),
+                      r["program"].is_string() ? r["program"].get<std::string>() : "n/a");
   }
   if (finished == 0) md += "| (no seed has finished) |||||||||||||||\n";
-  bool header = false;
-  for (const auto& r : records) {
-    if (r.value("finished", false)) continue;
-    if (!header) md += "\nNot finished:\n\n", header = true;
-    md += fmt::format("- {}: {}", r["seed"].get<std::string>(), r["reason"].get<std::string>());
-    if (r["checkpoint_step"].is_number())
-      md += fmt::format("; its newest checkpoint is at step {}", r["checkpoint_step"].get<long>());
-    md += "\n";
-  }
+  const auto list = [&](const char* title, bool finished_ones) {
+    bool header = false;
+    for (const auto& r : records) {
+      const bool f = r.value("finished", false);
+      if (f != finished_ones || (f && !r["left_out"].is_string())) continue;
+      if (!header) md += fmt::format("\n{}:\n\n", title), header = true;
+      md += fmt::format("- {}: {}", r["seed"].get<std::string>(),
+                        (f ? r["left_out"] : r["reason"]).get<std::string>());
+      if (!f && r["checkpoint_step"].is_number())
+        md += fmt::format("; its newest checkpoint is at step {}", r["checkpoint_step"].get<int>());
+      md += "\n";
+    }
+  };
+  list("Not finished", false);
+  list("Finished, but left out of the findings", true);
   return md;
 }
 

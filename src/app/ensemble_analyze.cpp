@@ -120,17 +120,19 @@ std::vector<json> run_records(const std::string& dir, const std::vector<Seed>& s
   for (const auto& s : seeds) {
     const fs::path run = fs::path(dir) / s.name;
     std::error_code ec;
-    if (fs::exists(run / "summary.json", ec)) try {
-        out.push_back(analysis::ensemble::run_record(
-            s.name, json::parse(io::read_file((run / "summary.json").string()))));
-        continue;
-      } catch (const json::exception& e) {
-        out.push_back(analysis::ensemble::unfinished_run_record(
-            s.name, std::string("its summary.json does not parse: ") + e.what(), std::nullopt));
-        continue;
-      }
-    out.push_back(analysis::ensemble::unfinished_run_record(
-        s.name, s.reason, analysis::ensemble::newest_checkpoint_step(run.string())));
+    if (!fs::exists(run / "summary.json", ec)) {
+      out.push_back(analysis::ensemble::unfinished_run_record(
+          s.name, s.reason, analysis::ensemble::newest_checkpoint_step(run.string())));
+      continue;
+    }
+    try {
+      const json summary = json::parse(io::read_file((run / "summary.json").string()));
+      out.push_back(analysis::ensemble::run_record(s.name, summary, s.finished ? "" : s.reason));
+    } catch (const std::exception& e) {
+      out.push_back(analysis::ensemble::unfinished_run_record(
+          s.name, std::string("its summary.json cannot be read: ") + e.what(),
+          analysis::ensemble::newest_checkpoint_step(run.string())));
+    }
   }
   return out;
 }

@@ -267,6 +267,17 @@ TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed
   fs::last_write_time(A / "seed-0001" / "summary.json", old + std::chrono::minutes(1));
   ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
   EXPECT_GT(fs::last_write_time(aj), old);
+  // a finished seed whose analysis fails is a finished run left out of the findings, with why
+  std::ofstream(A / "seed-0002" / "particles.csv") << "not,a,particles,table\n1,2\n";
+  fs::last_write_time(A / "seed-0002" / "summary.json",
+                      fs::file_time_type::clock::now() + std::chrono::minutes(1));
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  const std::string runs_left_out = read_text(A / "runs.md");
+  EXPECT_NE(runs_left_out.find("| seed-0002 | "), std::string::npos) << runs_left_out;
+  EXPECT_NE(
+      runs_left_out.find("Finished, but left out of the findings:\n\n- seed-0002: its analysis failed: "),
+      std::string::npos)
+      << runs_left_out;
   // errors: not an ensemble, other seeds
   EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", tmp.path().string()}, log), 1);
   EXPECT_NE(read_text(log).find("not an ensemble directory"), std::string::npos) << read_text(log);

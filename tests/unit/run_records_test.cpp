@@ -46,7 +46,7 @@ TEST(RunRecords, EveryNumberFromTheSummaryAndTheDerivedOnesByHand) {
 
   const std::string md = runs_markdown("paper-carreau", {r});
   EXPECT_NE(md.find("# The runs of the ensemble paper-carreau"), std::string::npos) << md;
-  EXPECT_NE(md.find("| seed-0003 | 3201 | – | 3608 s | 1.12 | 7.1 | 2 | 798 MB | 450 | 0 | 3147 | "
+  EXPECT_NE(md.find("| seed-0003 | 3201 | – | 3608 | 1.12 | 7.1 | 2 | 798 | 450 | 0 | 3147 | "
                     "0.00056 (0.023 R) | 99 (1) | [-1.7e-18, 1 + 2.8e-14] | bb8b826b7245 |"),
             std::string::npos)
       << md;
@@ -65,9 +65,28 @@ TEST(RunRecords, AResumedRunAndMissingEntries) {
   EXPECT_TRUE(r["peak_memory_mb"].is_null());
   EXPECT_TRUE(r["picard_iterations_per_step"].is_null());
   const std::string md = runs_markdown("x", {r});
+  EXPECT_NE(md.find("| seed-0002 | 3201 | 2035 | 3608 | 1.12 | n/a | 2 | n/a | 450 | 0 | 3147 | 0 | 99 (1) | "
+                    "[-1.7e-18, 1] |"),
+            std::string::npos)
+      << md;
+}
+
+TEST(RunRecords, NonNumericEntriesAndAMissingRadiusAreNotNumbers) {
+  json s = run_records_summary_fixture();
+  s["steps"] = "3201";
+  s["resolved_case"].erase("particles");
+  const json r = run_record("seed-0007", s, "its analysis failed: no particles.csv");
+  EXPECT_TRUE(r["steps"].is_null());
+  EXPECT_TRUE(r["picard_iterations_per_step"].is_null());
+  EXPECT_TRUE(r["worst_wall_penetration_by_radius"].is_null());
+  const std::string md = runs_markdown("x", {r});
   EXPECT_NE(
-      md.find("| seed-0002 | 3201 | 2035 | 3608 s | 1.12 | n/a | 2 | n/a MB | 450 | 0 | 3147 | 0 | 99 (1) | "
-              "[-1.7e-18, 1] |"),
+      md.find("| seed-0007 | n/a | – | 3608 | 1.12 | n/a | 2 | 798 | 450 | 0 | 3147 | 0.00056 | 99 (1) |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find(
+          "Finished, but left out of the findings:\n\n- seed-0007: its analysis failed: no particles.csv\n"),
       std::string::npos)
       << md;
 }
@@ -81,6 +100,9 @@ TEST(RunRecords, UnfinishedSeedsListedWithTheirNewestCheckpoint) {
   for (const char* f : {"checkpoint_000400.h5", "checkpoint_001127.h5", "checkpoint_.h5", "checkpoint_12x.h5",
                         "latest", "other_009999.h5", "checkpoint_002000.h5.tmp"})
     std::ofstream(run / "checkpoints" / f) << "";
+  // what `--restart DIR/checkpoints/latest` would not take either: a directory, a step of 10 digits
+  fs::create_directories(run / "checkpoints" / "checkpoint_009000.h5");
+  std::ofstream(run / "checkpoints" / "checkpoint_1234567890.h5") << "";
   ASSERT_TRUE(newest_checkpoint_step(run.string()).has_value());
   EXPECT_EQ(*newest_checkpoint_step(run.string()), 1127);
 
