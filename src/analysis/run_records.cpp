@@ -133,21 +133,20 @@ std::string runs_markdown(const std::string& case_name, const std::vector<json>&
                       r["program"].is_string() ? r["program"].get<std::string>() : "n/a");
   }
   if (finished == 0) md += "| (no seed has finished) |||||||||||||||\n";
-  const auto list = [&](const char* title, bool finished_ones) {
-    bool header = false;
-    for (const auto& r : records) {
-      const bool f = r.value("finished", false);
-      if (f != finished_ones || (f && !r["left_out"].is_string())) continue;
-      if (!header) md += fmt::format("\n{}:\n\n", title), header = true;
-      md += fmt::format("- {}: {}", r["seed"].get<std::string>(),
-                        (f ? r["left_out"] : r["reason"]).get<std::string>());
-      if (!f && r["checkpoint_step"].is_number())
-        md += fmt::format("; its newest checkpoint is at step {}", r["checkpoint_step"].get<int>());
-      md += "\n";
+  std::string not_finished, left_out;
+  for (const auto& r : records) {
+    const std::string seed = r["seed"].get<std::string>();
+    if (!r.value("finished", false)) {
+      not_finished += fmt::format("- {}: {}", seed, r["reason"].get<std::string>());
+      if (r["checkpoint_step"].is_number())
+        not_finished += fmt::format("; its newest checkpoint is at step {}", r["checkpoint_step"].get<int>());
+      not_finished += "\n";
+    } else if (r["left_out"].is_string()) {
+      left_out += fmt::format("- {}: {}\n", seed, r["left_out"].get<std::string>());
     }
-  };
-  list("Not finished", false);
-  list("Finished, but left out of the findings", true);
+  }
+  if (!not_finished.empty()) md += "\nNot finished:\n\n" + not_finished;
+  if (!left_out.empty()) md += "\nFinished, but left out of the findings:\n\n" + left_out;
   return md;
 }
 
