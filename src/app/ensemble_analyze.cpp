@@ -57,9 +57,9 @@ Seed load_seed(const std::string& dir, const std::string& name, const analysis::
   std::error_code ec;
   if (!fs::exists(run / "summary.json", ec)) {
     const bool started = fs::is_directory(run, ec);
-    s.reason = !started
-                   ? "not started (no directory " + run.string() + ")"
-                   : "not finished (no summary.json; the workflow continues it from its latest checkpoint)";
+    s.reason = !started ? "not started (no directory " + run.string() + ")"
+                        : "not finished (no summary.json; the next workflow run continues it from its newest "
+                          "checkpoint, or from the start when it has none)";
     return s;
   }
   const fs::path aj = run / "analysis.json";
