@@ -13,7 +13,7 @@ CASE ?=
 # ccache, when installed, speeds up rebuilds in several checkouts (not needed otherwise)
 LAUNCHER := $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: deps build run test test-asan bench fuzz format format-check clean
+.PHONY: deps build run test check-standalone test-asan bench fuzz format format-check clean
 
 deps:
 	@missing() { for p in "$$@"; do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done; }; \
@@ -37,6 +37,11 @@ run: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# Every test file compiles on its own, not only inside its unity batch (CMakeLists.txt); CI runs it.
+check-standalone: build
+	cmake --build $(BUILD) -j $(JOBS) --target moldfill_tests_standalone
+	@echo "every test file compiles on its own"
 
 # clang, so that the same tree also builds the fuzzer (make fuzz): CI compiles the sanitized
 # library once, not twice. -gline-tables-only: the sanitizers' reports keep file and line, and the
