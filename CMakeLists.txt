@@ -120,8 +120,8 @@ endif()
 gtest_discover_tests(moldfill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 # Each test file must also compile on its own: in a unity batch a file can lean on a declaration
 # an earlier file of its batch brought in, and break when files are added and the batches shift.
-# `make check-standalone` (CI) checks every file by itself, syntax only (no code generated: ~2 min
-# of CPU for all of them, against ~10 for compiling them one by one).
+# `make check-standalone` (CI) checks every file by itself, syntax only (no code generated: 2.6 min
+# of CPU for all of them, measured; the target is never up to date, so each call checks them all).
 add_library(moldfill_tests_standalone OBJECT EXCLUDE_FROM_ALL ${TEST_SOURCES})
 target_link_libraries(moldfill_tests_standalone PRIVATE moldfill_lib GTest::gtest PkgConfig::HDF5C ZLIB::ZLIB)
 target_compile_definitions(moldfill_tests_standalone PRIVATE MOLDFILL_BINARY="$<TARGET_FILE:moldfill>"
