@@ -16,13 +16,9 @@ namespace fs = std::filesystem;
 
 /// summary[/a/b/...] when it is a finite number, else null.
 json number_at(const json& summary, const std::string& pointer) {
-  try {
-    const json::json_pointer p(pointer);
-    if (!summary.contains(p) || !summary.at(p).is_number()) return json();
-    return std::isfinite(summary.at(p).get<double>()) ? summary.at(p) : json();
-  } catch (const json::exception&) {
-    return json();
-  }
+  const json::json_pointer p(pointer);
+  if (!summary.contains(p) || !summary.at(p).is_number()) return json();
+  return std::isfinite(summary.at(p).get<double>()) ? summary.at(p) : json();
 }
 
 double as_double(const json& v) { return v.get<double>(); }
@@ -138,8 +134,12 @@ std::string runs_markdown(const std::string& case_name, const std::vector<json>&
     const std::string seed = r["seed"].get<std::string>();
     if (!r.value("finished", false)) {
       not_finished += fmt::format("- {}: {}", seed, r["reason"].get<std::string>());
-      if (r["checkpoint_step"].is_number())
-        not_finished += fmt::format("; its newest checkpoint is at step {}", r["checkpoint_step"].get<int>());
+      not_finished += r["checkpoint_step"].is_number()
+                          ? fmt::format(
+                                "; the next workflow run continues it from its newest checkpoint, "
+                                "step {}",
+                                r["checkpoint_step"].get<int>())
+                          : std::string("; no checkpoint yet: the next workflow run starts it from step 0");
       not_finished += "\n";
     } else if (r["left_out"].is_string()) {
       left_out += fmt::format("- {}: {}\n", seed, r["left_out"].get<std::string>());

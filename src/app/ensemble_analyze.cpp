@@ -57,9 +57,8 @@ Seed load_seed(const std::string& dir, const std::string& name, const analysis::
   std::error_code ec;
   if (!fs::exists(run / "summary.json", ec)) {
     const bool started = fs::is_directory(run, ec);
-    s.reason = !started ? "not started (no directory " + run.string() + ")"
-                        : "not finished (no summary.json; the next workflow run continues it from its newest "
-                          "checkpoint, or from the start when it has none)";
+    s.reason =
+        !started ? "not started (no directory " + run.string() + ")" : "not finished (no summary.json)";
     return s;
   }
   const fs::path aj = run / "analysis.json";

@@ -110,10 +110,14 @@ TEST(RunRecords, UnfinishedSeedsListedWithTheirNewestCheckpoint) {
       "paper-newtonian", {unfinished_run_record("seed-0005", "not finished (no summary.json)", 1127),
                           unfinished_run_record("seed-0006", "not started", std::nullopt)});
   EXPECT_NE(md.find("(no seed has finished)"), std::string::npos) << md;
-  EXPECT_NE(md.find("- seed-0005: not finished (no summary.json); its newest checkpoint is at step 1127\n"),
+  EXPECT_NE(md.find("- seed-0005: not finished (no summary.json); the next workflow run continues it from "
+                    "its newest checkpoint, step 1127\n"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("- seed-0006: not started\n"), std::string::npos) << md;
+  EXPECT_NE(
+      md.find("- seed-0006: not started; no checkpoint yet: the next workflow run starts it from step 0\n"),
+      std::string::npos)
+      << md;
 }
 
 }  // namespace
