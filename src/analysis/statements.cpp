@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "analysis/statistics.h"
 
@@ -114,6 +115,46 @@ std::vector<double> column(const std::map<std::string, double>& m) {
 }
 
 std::string level_text(double level) { return level == 0 ? "0" : fmt::format("{:.4g}", level); }
+
+/// A table cell's text: `|` escaped (|y - H/2| inside a cell).
+std::string escape_bars(std::string text) {
+  for (std::size_t i = 0; (i = text.find('|', i)) != std::string::npos; i += 2) text.replace(i, 1, "\\|");
+  return text;
+}
+
+/// The per-seed differences of the paired rows, one row each, a column per seed (the union of the
+/// rows' seeds in name order; "–" where a row lacks the seed); a paired row without values is left
+/// out, and the whole table when none is left.
+std::string paired_values_markdown(const json& table) {
+  std::vector<const json*> paired;
+  std::set<std::string> seeds;
+  for (const auto& r : table["rows"])
+    if (r.contains("newtonian") && r.contains("values") && r["values"].is_object() && !r["values"].empty()) {
+      paired.push_back(&r);
+      for (auto it = r["values"].begin(); it != r["values"].end(); ++it) seeds.insert(it.key());
+    }
+  if (paired.empty()) return {};
+  std::string md =
+      "\nper-seed differences C-Y − N of the paired rows (seeds paired by name):\n\n| # | measure |";
+  std::string rule = "|---|---|";
+  for (const std::string& name : seeds) md += " " + name + " |", rule += "---|";
+  md += "\n" + rule + "\n";
+  for (const json* r : paired) {
+    md += fmt::format("| {} | {} |", (*r)["statement"].get<std::string>(),
+                      escape_bars((*r)["measure"].get<std::string>()));
+    for (const std::string& name : seeds) {
+      const json& v = (*r)["values"];
+      if (!v.contains(name) || !v[name].is_number()) {
+        md += " – |";
+        continue;
+      }
+      const double x = v[name].get<double>();
+      md += x == 0 ? std::string(" 0 |") : fmt::format(" {:+.3g} |", x);
+    }
+    md += "\n";
+  }
+  return md;
+}
 
 }  // namespace
 
@@ -293,13 +334,12 @@ std::string statements_markdown(const json& table) {
                              : k.get<int>() < 0  ? "> 100 000"
                              : k.get<int>() == 0 ? "– (mean at the level)"
                                                  : std::to_string(k.get<int>());
-    std::string measure =
-        r["measure"].get<std::string>() + (r.contains("newtonian") ? "" : " (" + fluid + ")");
-    for (std::size_t i = 0; (i = measure.find('|', i)) != std::string::npos; i += 2)
-      measure.replace(i, 1, "\\|");  // |y - H/2| inside a table cell
+    const std::string measure =
+        escape_bars(r["measure"].get<std::string>() + (r.contains("newtonian") ? "" : " (" + fluid + ")"));
     md += fmt::format("| {} | {}; {} | {} | {} | {} | {} | {} | {} |\n", r["statement"].get<std::string>(),
                       measure, r["test"].get<std::string>(), n, c, d, p, verdict, need);
   }
+  md += paired_values_markdown(table);
   return md;
 }
 

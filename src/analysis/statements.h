@@ -65,7 +65,8 @@ nlohmann::json statements_table(const std::vector<SeedAnalysis>& newtonian,
 
 /// A table made by statements_table as markdown (the ensemble column of docs/paper-comparison.md):
 /// a line with the seeds and the family size, then | # | measure (test) | N | C-Y | C-Y − N |
-/// p (Holm) | verdict | seeds to decide |.
+/// p (Holm) | verdict | seeds to decide |, then (when a row is paired) each paired row's per-seed
+/// differences C-Y − N, a column per seed.
 std::string statements_markdown(const nlohmann::json& table);
 
 }  // namespace moldfill::analysis::statements

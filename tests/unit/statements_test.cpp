@@ -202,6 +202,38 @@ TEST(PaperStatements, NearFrontCountsFromTheSeriesWhenTheTimeIsNotAnAtEntry) {
   EXPECT_NEAR((*r1)["mean"].get<double>(), 0.6, 1e-12);  // 30 of 50
 }
 
+TEST(PaperStatements, MarkdownListsEachPairedRowsPerSeedDifferences) {
+  // p10: C-Y - N = -0.4 in seed-0001, 0 in seed-0002; #6 at t = 7: +3 in seed-0002 only (seed-0001's
+  // Newtonian front had not reached it); one-fluid rows get no per-seed line
+  const auto seed = [](const char* name, double p10, const char* at7) {
+    return seed_analysis(name, fmt::format(R"({{"shear_rate": {{"p10": {}}}, "first_set_near_front": {{"at": [
+      {}]}}}})",
+                                           p10, at7));
+  };
+  const std::vector<SeedAnalysis> n = {
+      seed("seed-0001", 0.7, R"({"t": 7, "reached": false})"),
+      seed("seed-0002", 0.8, R"({"t": 7, "n_near_front": 2, "reached": true})")};
+  const std::vector<SeedAnalysis> c = {
+      seed("seed-0001", 0.3, R"({"t": 7, "n_near_front": 4, "reached": true})"),
+      seed("seed-0002", 0.8, R"({"t": 7, "n_near_front": 5, "reached": true})")};
+  const std::string md = statements_markdown(statements_table(n, c));
+  const std::size_t head = md.find("per-seed differences C-Y − N of the paired rows");
+  ASSERT_NE(head, std::string::npos) << md;
+  EXPECT_NE(md.find("| # | measure | seed-0001 | seed-0002 |\n|---|---|---|---|\n", head), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 6 | first-set particles near the front at t = 7, C-Y minus N | – | +3 |\n", head),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 11 | γ̇ 10th percentile over the fluid, C-Y minus N | -0.4 | 0 |\n", head),
+            std::string::npos)
+      << md;
+  // a paired row without a pair (#7's measures: no values) and the one-fluid rows are left out
+  EXPECT_EQ(md.find("| 7 |", head), std::string::npos) << md;
+  EXPECT_EQ(md.find("| 1 |", head), std::string::npos) << md;
+  // no paired values, no per-seed table
+  EXPECT_EQ(statements_markdown(statements_table(n, {})).find("per-seed"), std::string::npos);
+}
+
 TEST(PaperStatementsCommand, TwoTinyEnsemblesWithANeatRun) {
   TempDir tmp;
   const fs::path cf = tmp.path() / "tiny.yaml";
