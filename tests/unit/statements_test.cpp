@@ -341,25 +341,34 @@ TEST(PaperStatementsCommand, TwoTinyEnsemblesWithANeatRun) {
       << read_text(log);
 }
 
-// docs/paper-comparison.md embeds the statements table the program wrote last; the copy between
-// the markers must be that file, line for line (docs/runs/ensembles/embed-statements.sh renews it).
-TEST(PaperComparison, EmbedsTheCurrentStatementsTable) {
+// docs/paper-comparison.md embeds the statements tables the program wrote last; each copy between
+// a pair of markers must be the file its begin marker names, line for line
+// (docs/runs/ensembles/embed-statements.sh renews them).
+TEST(PaperComparison, EmbedsTheCurrentStatementsTables) {
   const fs::path root(MOLDFILL_SOURCE_DIR);
   const std::string doc = read_text(root / "docs" / "paper-comparison.md");
-  const std::string table =
-      read_text(root / "docs" / "runs" / "ensembles" / "paper-carreau" / "statements.md");
-  const std::string begins = "<!-- statements.md begins", ends = "\n<!-- statements.md ends -->";
-  const std::size_t a = doc.find(begins), b = doc.find(ends);
-  ASSERT_NE(a, std::string::npos);
-  ASSERT_NE(b, std::string::npos);
-  const std::size_t from = doc.find('\n', a) + 1;
-  ASSERT_LE(from, b + 1);
-  std::string embedded = doc.substr(from, b + 1 - from), current = table;
-  while (!current.empty() && current.back() == '\n') current.pop_back();
-  while (!embedded.empty() && embedded.back() == '\n') embedded.pop_back();
-  EXPECT_FALSE(current.empty());
-  EXPECT_EQ(embedded, current) << "docs/paper-comparison.md embeds another statements table than "
-                                  "paper-carreau/statements.md: run docs/runs/ensembles/embed-statements.sh";
+  const std::string begins = "\n<!-- statements.md begins: ", as_written = ", as written -->\n",
+                    ends = "\n<!-- statements.md ends -->";
+  const auto trimmed = [](std::string s) {
+    while (!s.empty() && s.back() == '\n') s.pop_back();
+    return s;
+  };
+  int n = 0;
+  for (std::size_t a = doc.find(begins); a != std::string::npos; a = doc.find(begins, a + 1), ++n) {
+    const std::size_t name_at = a + begins.size(), name_end = doc.find(as_written, name_at);
+    ASSERT_NE(name_end, std::string::npos) << "a begin marker without ', as written -->'";
+    const std::string name = doc.substr(name_at, name_end - name_at);
+    const std::size_t from = name_end + as_written.size(), b = doc.find(ends, name_at);
+    ASSERT_NE(b, std::string::npos) << name << ": no end marker";
+    ASSERT_LT(b, doc.find(begins, name_at)) << name << ": the next begin marker comes before this one's end";
+    ASSERT_TRUE(fs::exists(root / name)) << name;
+    const std::string current = trimmed(read_text(root / name));
+    EXPECT_FALSE(current.empty()) << name;
+    EXPECT_EQ(trimmed(doc.substr(from, b + 1 - from)), current)
+        << "docs/paper-comparison.md embeds another table than " << name
+        << ": run docs/runs/ensembles/embed-statements.sh";
+  }
+  EXPECT_GE(n, 1) << "docs/paper-comparison.md has no statements.md markers";
 }
 
 }  // namespace
