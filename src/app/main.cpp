@@ -190,8 +190,14 @@ int main(int argc, char** argv) {
   try {
     return run_main(argc, argv);
   } catch (const std::bad_alloc&) {
-    std::cerr << "error: out of memory (std::bad_alloc) while setting up: the mesh (mesh.nx × mesh.ny) or "
-                 "particles.collocation_points is too large for the memory available\n";
+    // the time loop reports its own (with the step); here: a run's or check's set-up, or another command
+    const std::string command = argc > 1 ? argv[1] : "";
+    if (command == "run" || command == "check")
+      std::cerr << "error: out of memory (std::bad_alloc) while setting up: the mesh (mesh.nx × mesh.ny) or "
+                   "particles.collocation_points is too large for the memory available\n";
+    else
+      std::cerr << "error: out of memory (std::bad_alloc) in 'moldfill " << command
+                << "': it needed more memory than is available\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "analysis/ensemble.h"
+#include "analysis/statistics.h"
 #include "figures/plot.h"
 #include "figures/run_figures.h"
 
@@ -150,7 +151,16 @@ class Pages {
   std::vector<std::string> written_;
 };
 
-bool varies(const json& f) { return get(f, "sd") > 0; }
+/// The finding's seeds differ by more than rounding (the statistics' rule, stats::kRoundingSpread:
+/// ten seeds of 0.025 have an SD of 4e-18 from the rounding of their mean, and an axis over that
+/// range has no ticks the doubles can tell apart).
+bool varies(const json& f) {
+  double scale = 0;
+  if (f.contains("values") && f["values"].is_object())
+    for (const auto& v : f["values"])
+      if (v.is_number()) scale = std::max(scale, std::abs(v.get<double>()));
+  return get(f, "sd") > analysis::stats::kRoundingSpread * scale;
+}
 
 }  // namespace
 

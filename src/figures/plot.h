@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -106,15 +107,24 @@ inline void text_vertical(cairo_t* cr, double x, double y, const std::string& s)
   cairo_restore(cr);
 }
 
+/// Ticks at the multiples of a 1-2-5 step in [lo, hi], about `target` of them. The k-th tick is
+/// k × step (not a running sum, which stops moving once step is below lo's resolution); a range
+/// the doubles cannot split into ticks (or not finite) gets its two ends.
 inline std::vector<double> nice_ticks(double lo, double hi, int target) {
-  std::vector<double> r;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return {};
   if (!(hi > lo)) return {lo};
   const double raw = (hi - lo) / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double norm = raw / mag;
   const double step = (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * mag;
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+  const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
+  const double resolution = 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(lo), std::abs(hi));
+  if (!(step > resolution) || !(last - first < 1000)) return {lo, hi};
+  std::vector<double> r;
+  for (double k = first; k <= last; k += 1) {
+    const double v = k * step;
     r.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  }
   return r;
 }
 

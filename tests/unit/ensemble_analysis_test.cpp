@@ -2,6 +2,7 @@
 // path in analysis.json (array elements by set / slot, never by id), the aggregate over seeds with
 // the unfinished ones listed, the paired test over the seeds finished in both, Holm per family; and
 // the command on two tiny ensembles.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -15,6 +16,8 @@
 #include "../common/test_util.h"
 #include "analysis/ensemble.h"
 #include "analysis/statistics.h"
+#include "figures/ensemble_figures.h"
+#include "figures/plot.h"
 
 namespace moldfill {
 namespace {
@@ -193,6 +196,41 @@ TEST(EnsembleFindings, PairedParticlesTestTheSignedMeanDifferencesOverSeedsAgain
 const std::string ensemble_analysis_case =
     small_filling_case("tiny-ensemble", "0.4", "0.6",
                        "{interval: 0.1, fields: false, figures: false, checkpoint_interval: 0.2}");
+
+// Ticks are multiples of a 1-2-5 step; a range below the doubles' resolution gets its ends (a
+// running sum lo + step + step ... stood still there and grew the tick list until memory ran out).
+TEST(EnsembleFigures, TicksOfARangeAndOfARangeTheDoublesCannotSplit) {
+  const std::vector<double> unit = figures::plot::nice_ticks(0, 1, 4);
+  ASSERT_EQ(unit.size(), 6u);
+  for (std::size_t k = 0; k < unit.size(); ++k) EXPECT_NEAR(unit[k], 0.2 * k, 1e-15);
+  const double r = 0.025, ulp = std::nextafter(r, 1.0) - r;
+  EXPECT_LE(figures::plot::nice_ticks(r - 0.5 * ulp, r + ulp, 4).size(), 2u);
+  EXPECT_TRUE(figures::plot::nice_ticks(0, INFINITY, 4).empty());
+}
+
+// A finding the same in every seed up to the rounding of its mean (ten seeds of R = 0.025: SD 4e-18)
+// is not drawn, as the statistics do not test it; one that varies is.
+TEST(EnsembleFigures, AFindingThatVariesOnlyByRoundingIsNotDrawn) {
+  const auto finding = [](const std::vector<double>& x) {
+    const analysis::stats::Summary s = analysis::stats::summarize(x);
+    json f = {{"n", s.n},
+              {"mean", s.mean},
+              {"sd", s.sd},
+              {"ci95", {s.ci_low, s.ci_high}},
+              {"values", json::object()}};
+    for (std::size_t k = 0; k < x.size(); ++k) f["values"][fmt::format("seed-{:04d}", k + 1)] = x[k];
+    return f;
+  };
+  const std::vector<double> radius(10, 0.025);
+  ASSERT_GT(analysis::stats::summarize(radius).sd, 0);  // the rounding this test is about
+  TempDir tmp;
+  json e = {{"ensemble", "e"}, {"findings", {{"particle_radius", finding(radius)}}}};
+  EXPECT_TRUE(figures::draw_ensemble_figures(tmp.path().string(), e).empty());
+  e["findings"]["n_arrived"] = finding({20, 22, 25, 21, 23, 24, 19, 22, 26, 21});
+  const std::vector<std::string> files = figures::draw_ensemble_figures(tmp.path().string(), e);
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_TRUE(fs::exists(files[0]));
+}
 
 TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed) {
   TempDir tmp;
