@@ -17,6 +17,7 @@
 #include <iostream>
 #include <new>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/analyze.h"
@@ -191,7 +192,7 @@ int main(int argc, char** argv) {
     return run_main(argc, argv);
   } catch (const std::bad_alloc&) {
     // the time loop reports its own (with the step); here: a run's or check's set-up, or another command
-    const std::string command = argc > 1 ? argv[1] : "";
+    const std::string_view command = argc > 1 ? argv[1] : "";  // no allocation here
     if (command == "run" || command == "check")
       std::cerr << "error: out of memory (std::bad_alloc) while setting up: the mesh (mesh.nx × mesh.ny) or "
                    "particles.collocation_points is too large for the memory available\n";

@@ -109,7 +109,8 @@ inline void text_vertical(cairo_t* cr, double x, double y, const std::string& s)
 
 /// Ticks at the multiples of a 1-2-5 step in [lo, hi], about `target` of them. The k-th tick is
 /// k × step (not a running sum, which stops moving once step is below lo's resolution); a range
-/// the doubles cannot split into ticks (or not finite) gets its two ends.
+/// the doubles cannot split into ticks (or whose width overflows) gets its two ends, an empty or
+/// reversed one {lo}, non-finite ends none.
 inline std::vector<double> nice_ticks(double lo, double hi, int target) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) return {};
   if (!(hi > lo)) return {lo};
@@ -119,7 +120,7 @@ inline std::vector<double> nice_ticks(double lo, double hi, int target) {
   const double step = (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * mag;
   const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
   const double resolution = 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(lo), std::abs(hi));
-  if (!(step > resolution) || !(last - first < 1000)) return {lo, hi};
+  if (!std::isfinite(step) || !(step > resolution) || !(last - first < 1000)) return {lo, hi};
   std::vector<double> r;
   for (double k = first; k <= last; k += 1) {
     const double v = k * step;

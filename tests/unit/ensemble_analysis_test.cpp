@@ -204,7 +204,10 @@ TEST(EnsembleFigures, TicksOfARangeAndOfARangeTheDoublesCannotSplit) {
   ASSERT_EQ(unit.size(), 6u);
   for (std::size_t k = 0; k < unit.size(); ++k) EXPECT_NEAR(unit[k], 0.2 * k, 1e-15);
   const double r = 0.025, ulp = std::nextafter(r, 1.0) - r;
-  EXPECT_LE(figures::plot::nice_ticks(r - 0.5 * ulp, r + ulp, 4).size(), 2u);
+  const double below = std::nextafter(r, 0.0), above = r + ulp;
+  EXPECT_EQ(figures::plot::nice_ticks(below, above, 4), (std::vector<double>{below, above}));
+  EXPECT_EQ(figures::plot::nice_ticks(-1e308, 1e308, 4),
+            (std::vector<double>{-1e308, 1e308}));  // width overflows
   EXPECT_TRUE(figures::plot::nice_ticks(0, INFINITY, 4).empty());
 }
 
