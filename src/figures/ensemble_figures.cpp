@@ -151,15 +151,15 @@ class Pages {
   std::vector<std::string> written_;
 };
 
-/// The finding's seeds differ by more than rounding (the statistics' rule, stats::kRoundingSpread:
-/// ten seeds of 0.025 have an SD of 4e-18 from the rounding of their mean, and an axis over that
-/// range has no ticks the doubles can tell apart).
+/// The finding's seeds differ by more than rounding: the test ensemble.json's findings are planned
+/// with (analysis/ensemble.cpp), whose rule, stats::kRoundingSpread, leaves out ten seeds of 0.025
+/// with an SD of 4e-18 from the rounding of their mean (an axis over that range has no ticks).
 bool varies(const json& f) {
-  double scale = 0;
+  std::vector<double> x;
   if (f.contains("values") && f["values"].is_object())
     for (const auto& v : f["values"])
-      if (v.is_number()) scale = std::max(scale, std::abs(v.get<double>()));
-  return get(f, "sd") > analysis::stats::kRoundingSpread * scale;
+      if (v.is_number()) x.push_back(v.get<double>());
+  return analysis::stats::one_sample_t_test(x).testable;
 }
 
 }  // namespace

@@ -5,35 +5,37 @@
 #   <!-- statements.md ends -->
 # by the current file the begin marker names (a path from the repository root). Run from anywhere,
 # after `analyze --ensemble`. The test PaperComparison.EmbedsTheCurrentStatementsTables fails while
-# a copy and its file differ. Markers that do not pair up leave the document as it was.
+# a copy and its file differ. Markers that do not pair up, or name a file that cannot be read,
+# leave the document as it was.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../../.." && pwd)"
 doc="$root/docs/paper-comparison.md"
-grep -q '^<!-- statements.md begins: [^,]*, as written -->$' "$doc" ||
-  { echo "embed-statements: $doc lacks the statements.md markers" >&2; exit 1; }
-tables="$(sed -n 's/^<!-- statements.md begins: \([^,]*\), as written -->$/\1/p' "$doc")"
-for table in $tables; do
-  [ -r "$root/$table" ] || { echo "embed-statements: $doc names $table, which is not a readable file" >&2; exit 1; }
-done
-if ! awk -v root="$root" '
+if ! awk -v root="$root" -v doc="$doc" '
+  function fail(why) { print "embed-statements: " doc ": " why > "/dev/stderr"; bad = 1; exit 1 }
   /^<!-- statements.md begins: [^,]*, as written -->$/ {
-    if (skip) { print "embed-statements: line " NR ": a begin marker inside another pair" > "/dev/stderr"; bad = 1; exit 1 }
+    if (skip) fail("line " NR ": a begin marker inside another pair")
     print
-    table = $0
-    sub(/^<!-- statements.md begins: /, "", table)
-    sub(/, as written -->$/, "", table)
-    table = root "/" table
-    while ((getline line < table) > 0) print line
+    name = $0
+    sub(/^<!-- statements.md begins: /, "", name)
+    sub(/, as written -->$/, "", name)
+    table = root "/" name
+    if ((got = getline line < table) < 0) fail("line " NR " names " name ", which cannot be read")
+    for (; got > 0; got = getline line < table) print line
     close(table)
     skip = 1
+    pairs++
     next
   }
   /^<!-- statements.md ends -->$/ {
-    if (!skip) { print "embed-statements: line " NR ": an end marker without a begin marker" > "/dev/stderr"; bad = 1; exit 1 }
+    if (!skip) fail("line " NR ": an end marker without a begin marker")
     skip = 0
   }
   !skip { print }
-  END { if (!bad && skip) { print "embed-statements: a begin marker without an end marker" > "/dev/stderr"; exit 1 } }' "$doc" > "$doc.tmp"; then
+  END {
+    if (bad) exit 1
+    if (skip) fail("a begin marker without an end marker")
+    if (!pairs) fail("no statements.md markers")
+  }' "$doc" > "$doc.tmp"; then
   rm -f "$doc.tmp"
   exit 1
 fi
