@@ -2,7 +2,7 @@
 //
 //   moldfill run [CASE] [-o OUTDIR] [--set key.path=value ...] [--restart CHECKPOINT] [--threads N]
 //                [--overwrite] [--quiet]
-//   moldfill check CASE
+//   moldfill check CASE [--set key.path=value ...]
 //   moldfill cases
 //   moldfill analyze OUTDIR [--compare OTHER_OUTDIR]
 //   moldfill figures OUTDIR [--compare OTHER_OUTDIR]
@@ -60,7 +60,11 @@ int run_main(int argc, char** argv) {
   // check
   auto* check = app.add_subcommand("check", "validate a case and print it resolved");
   std::string check_case_arg;
+  std::vector<std::string> check_sets;
   check->add_option("CASE", check_case_arg, "YAML case file or built-in case name")->required();
+  check->add_option("--set", check_sets, "override a case key as run does: --set key.path=value (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
 
   // cases
   auto* cases = app.add_subcommand("cases", "list the built-in cases");
@@ -140,7 +144,7 @@ int run_main(int argc, char** argv) {
     return moldfill::app::run_case(c, opt);
   }
   if (*check) {
-    const moldfill::sim::Case c = moldfill::io::load_case(check_case_arg);
+    const moldfill::sim::Case c = moldfill::io::load_case(check_case_arg, check_sets);
     // constructing the simulation draws the particle placements: a set that cannot be drawn is an error
     const moldfill::sim::Simulation probe(c);
     for (const auto& w : moldfill::io::case_warnings(c)) std::cerr << "warning: " << w << "\n";
