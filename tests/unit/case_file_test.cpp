@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -485,6 +487,19 @@ TEST(CaseFile, BuiltinCases) {
   // a file path
   const Case f = moldfill::io::load_case(std::string(MOLDFILL_SOURCE_DIR) + "/cases/quick.yaml");
   expect_case_eq(f, moldfill::io::load_case("quick"));
+}
+
+// README.md's table of built-in cases names every case compiled into the binary (between
+// "Built-in cases:" and the next section), each as `name`.
+TEST(CaseFile, TheReadmeListsEveryBuiltinCase) {
+  std::ifstream in(std::string(MOLDFILL_SOURCE_DIR) + "/README.md");
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t begin = readme.find("Built-in cases:");
+  ASSERT_NE(begin, std::string::npos) << "README.md has no 'Built-in cases:' table";
+  const std::string table = readme.substr(begin, readme.find("\n## ", begin) - begin);
+  for (const auto& b : moldfill::io::builtin_cases())
+    EXPECT_NE(table.find("`" + b.name + "`"), std::string::npos)
+        << b.name << " is not in README's built-in cases";
 }
 
 TEST(CaseFile, GivenKeysAreTheKeysTheUserSet) {
