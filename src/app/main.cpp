@@ -12,6 +12,7 @@
 // The command line is fixed (README, docs/method.md §5). Errors are caught once: "error: <message>", exit 1.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <csignal>
 #include <exception>
 #include <iostream>
@@ -33,9 +34,83 @@
 
 namespace {
 
+/// Levenshtein distance of two short strings (an unknown option against the known ones).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The long option names of a command ("--restart", ...).
+std::vector<std::string> long_options(const CLI::App& sub) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : sub.get_options())
+    for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+  return names;
+}
+
+/// A parse error of the command line, said as every other error ("error: ...", exit 1): the command
+/// it belongs to, each unknown option with the nearest of that command's options or the command
+/// that has it, and where the options are listed.
+int usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  const CLI::App* sub = nullptr;
+  std::string commands;
+  for (const CLI::App* s : app.get_subcommands({})) {
+    if (argc > 1 && s->get_name() == argv[1]) sub = s;
+    commands += (commands.empty() ? "" : ", ") + s->get_name();
+  }
+  if (!sub) {
+    std::cerr << "error: " << (argc > 1 ? std::string(e.what()) : "a command is required: " + commands)
+              << " (moldfill --help)\n";
+    return 1;
+  }
+  const std::string where = "moldfill " + sub->get_name();
+  std::string unknown, hints;
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+    const std::vector<std::string> known = long_options(*sub);
+    for (int i = 2; i < argc; ++i) {
+      const std::string token = argv[i];
+      if (token == "--") break;
+      if (token.size() < 2 || token[0] != '-' || std::isdigit(static_cast<unsigned char>(token[1])) ||
+          token[1] == '.')
+        continue;  // a value (negative numbers included), not an option
+      const std::string name = token.substr(0, token.find('='));
+      if (sub->get_option_no_throw(name) != nullptr) continue;
+      unknown += (unknown.empty() ? "'" : ", '") + name + "'";
+      std::string best;
+      std::size_t best_d = 3;  // at most 2 edits
+      for (const auto& k : known)
+        if (const std::size_t d = edit_distance(name, k); d < best_d) best_d = d, best = k;
+      if (!best.empty()) {
+        hints += "; did you mean " + best + "?";
+        continue;
+      }
+      for (const CLI::App* other : app.get_subcommands({}))
+        if (other != sub && other->get_option_no_throw(name) != nullptr) {
+          hints += "; " + name + " is an option of moldfill " + other->get_name();
+          break;
+        }
+    }
+  }
+  std::cerr << "error: " << where << ": "
+            << (unknown.empty() ? std::string(e.what()) : "unknown option " + unknown + hints) << " ("
+            << where << " --help lists its options)\n";
+  return 1;
+}
+
 int run_main(int argc, char** argv) {
   CLI::App app{"moldfill: 2D mold filling by a particle-laden polymer melt (inertia-free Stokes flow)"};
-  app.set_version_flag("--version", std::string(moldfill::version) + " (" + moldfill::git_commit + ")");
+  app.set_version_flag("--version",
+                       "moldfill " + std::string(moldfill::version) + " (" + moldfill::git_commit + ")");
   app.require_subcommand(1);
 
   // run
@@ -133,7 +208,8 @@ int run_main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return usage_error(app, e, argc, argv);
   }
 
   if (*run) {

@@ -707,8 +707,14 @@ int figures_command(const std::string& outdir, const std::optional<std::string>&
       written.push_back(q);
     }
   }
+  if (written.empty()) {
+    std::error_code ec;
+    fs::remove(figdir, ec);  // only when empty: nothing of ours was in it
+    throw std::invalid_argument("figures: nothing to draw in '" + outdir +
+                                "': it holds none of what the figures are drawn from (particles.csv, "
+                                "front.csv, figures/front_contours.csv, figures/last_state.bin)");
+  }
   for (const auto& w : written) std::printf("%s\n", w.c_str());
-  if (written.empty()) std::printf("figures: nothing to draw in %s\n", outdir.c_str());
   return 0;
 }
 

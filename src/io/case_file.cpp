@@ -7,7 +7,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -215,6 +217,19 @@ int second_document_line(const std::string& text, const std::vector<YAML::Node>&
   return documents[1].Mark().line >= 0 ? documents[1].Mark().line + 1 : 1;
 }
 
+/// A YAML syntax error at 0-based line `error_line` after a tab in the indentation of a line up to
+/// it: said plainly (yaml-cpp reports what the tab broke, e.g. "illegal map value"), else "".
+std::string indentation_hint(const std::string& text, int error_line) {
+  std::istringstream in(text);
+  std::string line;
+  for (int k = 0; std::getline(in, line) && k <= std::max(0, error_line); ++k) {
+    const std::size_t lead = line.find_first_not_of(" \t");
+    if (line.substr(0, lead).find('\t') != std::string::npos)
+      return fmt::format(" (line {} indents with a tab: YAML indents with spaces only)", k + 1);
+  }
+  return "";
+}
+
 const embedded::File* find_builtin(const std::string& name) {
   for (const embedded::File* f = embedded::case_files; f->name; ++f)
     if (name == f->name) return f;
@@ -239,8 +254,9 @@ sim::Case parse_case(const std::string& yaml_text, const std::string& source_nam
                         source_name, second_document_line(yaml_text, documents)));
       if (!documents.empty()) root = documents.front();
     } catch (const YAML::ParserException& e) {
-      throw std::invalid_argument(fmt::format("{}: line {}, column {}: YAML syntax error: {}", source_name,
-                                              e.mark.line + 1, e.mark.column + 1, e.msg));
+      throw std::invalid_argument(fmt::format("{}: line {}, column {}: YAML syntax error: {}{}", source_name,
+                                              e.mark.line + 1, e.mark.column + 1, e.msg,
+                                              indentation_hint(yaml_text, e.mark.line)));
     }
     if ((!root.IsDefined() || root.IsNull()) && overrides.empty())
       throw std::invalid_argument(
@@ -291,7 +307,15 @@ sim::Case load_case(const std::string& case_arg, const std::vector<std::string>&
                                 ", the resolved case a run writes) or a built-in case name");
   std::ifstream in(case_arg, std::ios::binary);
   if (!in) {
-    if (looks_like_path) throw std::invalid_argument("cannot open case file '" + case_arg + "'");
+    const int why = errno;
+    if (looks_like_path) {
+      // a built-in case's name with a file's ending (quick.yaml where no such file is): say so
+      const std::string stem = std::filesystem::path(case_arg).stem().string();
+      const bool builtin_stem = case_arg.find('/') == std::string::npos && find_builtin(stem) != nullptr;
+      throw std::invalid_argument(
+          "cannot open case file '" + case_arg + "': " + std::strerror(why) +
+          (builtin_stem ? " (the built-in case is '" + stem + "', without .yaml)" : ""));
+    }
     std::vector<std::string> names;
     for (const auto& b : builtin_cases()) names.push_back(b.name);
     throw std::invalid_argument("'" + case_arg + "' is neither a built-in case (" + list_str(names) +

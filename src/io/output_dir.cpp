@@ -163,6 +163,23 @@ bool is_output_name(const std::string& rel_in) {
 
 bool has_manifest(const std::string& dir) { return fs::exists(fs::path(dir) / manifest_file_name); }
 
+namespace {
+/// fs::create_directories, its failure said with the part of the path that stops it (a file where
+/// a directory should be) instead of the library's "filesystem error: ...".
+void create_output_directories(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!ec) return;
+  for (fs::path p = fs::path(dir).parent_path(); !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p) && !fs::is_directory(p))
+      throw std::invalid_argument("cannot create the output directory '" + dir + "': '" + p.string() +
+                                  "' is a file, not a directory");
+    if (p == p.parent_path()) break;
+  }
+  throw std::runtime_error("cannot create the output directory '" + dir + "': " + ec.message());
+}
+}  // namespace
+
 OutputDirLock::OutputDirLock(const std::string& dir, bool shared) {
   static std::once_flag once;
   std::call_once(once, [] { pthread_atfork(nullptr, nullptr, close_locks_in_child); });
@@ -170,11 +187,14 @@ OutputDirLock::OutputDirLock(const std::string& dir, bool shared) {
   std::error_code ec;
   if (fs::exists(d, ec) && !fs::is_directory(d, ec))
     throw std::invalid_argument("output directory '" + dir + "' exists and is not a directory");
-  if (!shared) fs::create_directories(d);
+  if (!shared) create_output_directories(dir);
   const std::string path = (d / lock_file_name).string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // a reader does not create the lock file: a directory without one has never held a run (a run
+  // makes it before its first output and leaves it), so there is nothing to wait for
+  fd_ = shared ? ::open(path.c_str(), O_RDONLY | O_CLOEXEC)
+               : ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) {
-    if (shared) return;  // a reader of a directory it may not write: nothing to hold
+    if (shared) return;  // no lock file, or a directory the reader may not read it in: nothing to hold
     throw std::runtime_error("cannot create the lock file '" + path + "': " + std::strerror(errno));
   }
   // a holder that has just died (its pid gone) is being released by the kernel: wait a little
@@ -220,17 +240,22 @@ void prepare_output_dir(const std::string& outdir, bool overwrite) {
   const fs::path dir(outdir);
   if (fs::exists(dir) && !fs::is_directory(dir))
     throw std::invalid_argument("output directory '" + outdir + "' exists and is not a directory");
-  fs::create_directories(dir);
+  create_output_directories(outdir);
   const bool manifest = has_manifest(outdir);
   const bool legacy = !manifest && (fs::exists(dir / "summary.json") || fs::exists(dir / "log.csv"));
   const std::set<std::string> listed = manifest ? read_manifest(dir) : std::set<std::string>{};
   // a manifest holds a run once a file it lists exists (not one killed before its first output)
-  const bool listed_exist = std::any_of(listed.begin(), listed.end(),
-                                        [&](const std::string& rel) { return fs::exists(dir / rel); });
-  if ((listed_exist || legacy) && !overwrite)
-    throw std::invalid_argument("output directory '" + outdir +
-                                "' holds a previous run (summary.json, log.csv or " + manifest_file_name +
+  const auto listed_existing = std::find_if(listed.begin(), listed.end(),
+                                            [&](const std::string& rel) { return fs::exists(dir / rel); });
+  const bool listed_exist = listed_existing != listed.end();
+  if ((listed_exist || legacy) && !overwrite) {
+    // the file that says so: one the manifest lists, or the summary.json / log.csv of an older run
+    const std::string found = listed_exist ? std::string(manifest_file_name) + " lists " + *listed_existing
+                              : fs::exists(dir / "summary.json") ? std::string("summary.json")
+                                                                 : std::string("log.csv");
+    throw std::invalid_argument("output directory '" + outdir + "' holds a previous run (" + found +
                                 "); use --overwrite to replace it or choose another directory with -o");
+  }
   std::vector<std::string> ours, foreign;
   for (const auto& rel : files_in(dir)) {
     if (rel == manifest_file_name || rel == lock_file_name) continue;

@@ -136,7 +136,7 @@ TEST(CaseCli, CommandLineErrors) {
   // analyze on a directory without a run: a clear error naming it, exit 1
   const Result no_analysis = run_moldfill({"analyze", "no/such/run"});
   EXPECT_EQ(no_analysis.exit_code, 1);
-  EXPECT_NE(no_analysis.err.find("error: 'no/such/run' is not a directory"), std::string::npos)
+  EXPECT_NE(no_analysis.err.find("error: 'no/such/run' does not exist"), std::string::npos)
       << no_analysis.err;
   // a directory given as the case file: say so
   const fs::path dir = fs::path(testing::TempDir()) / fmt::format("moldfill_case_dir_{}", ::getpid());
@@ -159,4 +159,71 @@ TEST(CaseCli, CommandLineErrors) {
   const Result no_run = run_moldfill({"figures", "no/such/run", "--compare", "out/y"});
   EXPECT_EQ(no_run.exit_code, 1);
   EXPECT_NE(no_run.err.find("no/such/run"), std::string::npos) << no_run.err;
+}
+
+// Parse errors of the command line are said as every other error: "error: moldfill COMMAND: ...",
+// exit 1, an unknown option with the nearest of the command's options or the command that has it.
+TEST(CaseCli, ParseErrorsNameTheCommandAndTheNearestOption) {
+  const Result typo = run_moldfill({"run", "quick", "--restrat", "x"});
+  EXPECT_EQ(typo.exit_code, 1);
+  EXPECT_NE(typo.err.find("error: moldfill run: unknown option '--restrat'; did you mean --restart?"),
+            std::string::npos)
+      << typo.err;
+  const Result other = run_moldfill({"check", "quick", "--threads", "2"});
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.err.find("--threads is an option of moldfill run"), std::string::npos) << other.err;
+  const Result none = run_moldfill({});
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("error: a command is required: run, check"), std::string::npos) << none.err;
+  const Result convert = run_moldfill({"ensemble", "quick", "--seeds", "abc", "-o", "never"});
+  EXPECT_EQ(convert.exit_code, 1);
+  EXPECT_EQ(convert.err.rfind("error: moldfill ensemble: ", 0), 0u) << convert.err;
+  EXPECT_NE(convert.err.find("abc"), std::string::npos) << convert.err;
+  const Result missing = run_moldfill({"check"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("error: moldfill check: CASE is required"), std::string::npos) << missing.err;
+  const Result version = run_moldfill({"--version"});
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("moldfill ", 0), 0u) << version.out;
+}
+
+// Files and directories that are not what a command needs: said with the path and the reason, and
+// nothing left behind in a directory that was only read or refused.
+TEST(CaseCli, PathErrorsSayWhatIsWrongAndLeaveNothingBehind) {
+  const fs::path dir = fs::path(testing::TempDir()) / fmt::format("moldfill_paths_{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Result yaml = run_moldfill({"check", "quick.yaml"});
+  EXPECT_EQ(yaml.exit_code, 1);
+  EXPECT_NE(yaml.err.find("cannot open case file 'quick.yaml': No such file or directory (the built-in case "
+                          "is 'quick', without .yaml)"),
+            std::string::npos)
+      << yaml.err;
+  std::ofstream((dir / "a_file").string()) << "x\n";
+  const Result through = run_moldfill({"run", "quick", "-o", (dir / "a_file" / "sub").string()});
+  EXPECT_EQ(through.exit_code, 1);
+  EXPECT_NE(through.err.find("'" + (dir / "a_file").string() + "' is a file, not a directory"),
+            std::string::npos)
+      << through.err;
+  // a directory that holds no run: analyze and figures refuse it and leave it as it was
+  const fs::path not_run = dir / "not_run";
+  fs::create_directories(not_run);
+  std::ofstream((not_run / "summary.json").string()) << "{}\n";
+  const Result figures = run_moldfill({"figures", not_run.string()});
+  EXPECT_EQ(figures.exit_code, 1);
+  EXPECT_NE(figures.err.find("error: figures: nothing to draw in"), std::string::npos) << figures.err;
+  const fs::path empty = dir / "empty";
+  fs::create_directories(empty);
+  EXPECT_EQ(run_moldfill({"analyze", empty.string()}).exit_code, 1);
+  for (const fs::path& d : {not_run, empty}) {
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().filename() != "summary.json") left.push_back(e.path().filename().string());
+    EXPECT_TRUE(left.empty()) << d << " holds " << (left.empty() ? "" : left.front());
+  }
+  // a previous run is named by the file that marks it
+  const Result previous = run_moldfill({"run", "quick", "-o", not_run.string()});
+  EXPECT_EQ(previous.exit_code, 1);
+  EXPECT_NE(previous.err.find("holds a previous run (summary.json)"), std::string::npos) << previous.err;
+  fs::remove_all(dir);
 }
