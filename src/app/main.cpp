@@ -19,6 +19,7 @@
 #include <new>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "app/analyze.h"
@@ -74,36 +75,48 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** 
     return 1;
   }
   const std::string where = "moldfill " + sub->get_name();
-  std::string unknown, hints;
+  std::string unknown, extra, hints;
   if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+    // the arguments CLI11 left over, in the order given
+    const std::vector<std::string> left = app.remaining(true);
     const std::vector<std::string> known = long_options(*sub);
+    bool value_of_unknown = false;  // the word after an unknown option is taken as its value
     for (int i = 2; i < argc; ++i) {
       const std::string token = argv[i];
-      if (token == "--") break;
-      if (token.size() < 2 || token[0] != '-' || std::isdigit(static_cast<unsigned char>(token[1])) ||
-          token[1] == '.')
-        continue;  // a value (negative numbers included), not an option
-      const std::string name = token.substr(0, token.find('='));
-      if (sub->get_option_no_throw(name) != nullptr) continue;
-      unknown += (unknown.empty() ? "'" : ", '") + name + "'";
-      std::string best;
-      std::size_t best_d = 3;  // at most 2 edits
-      for (const auto& k : known)
-        if (const std::size_t d = edit_distance(name, k); d < best_d) best_d = d, best = k;
-      if (!best.empty()) {
-        hints += "; did you mean " + best + "?";
+      const bool was_value = std::exchange(value_of_unknown, false);
+      if (std::find(left.begin(), left.end(), token) == left.end()) continue;
+      const bool option = token.size() >= 2 && token[0] == '-' &&
+                          !std::isdigit(static_cast<unsigned char>(token[1])) && token[1] != '.';
+      if (!option) {
+        if (!was_value) extra += (extra.empty() ? "'" : ", '") + token + "'";
         continue;
       }
+      value_of_unknown = token.find('=') == std::string::npos;
+      const std::string name = token.substr(0, token.find('='));
+      unknown += (unknown.empty() ? "'" : ", '") + name + "'";
+      // an option of another command, exactly; else the nearest of this command's (2 edits for
+      // long names, 1 for short ones: --at is not a typo of --set)
+      std::string owners;
       for (const CLI::App* other : app.get_subcommands({}))
-        if (other != sub && other->get_option_no_throw(name) != nullptr) {
-          hints += "; " + name + " is an option of moldfill " + other->get_name();
-          break;
-        }
+        if (other != sub && other->get_option_no_throw(name) != nullptr)
+          owners += (owners.empty() ? "" : ", ") + other->get_name();
+      if (!owners.empty()) {
+        hints += "; " + name + " is an option of moldfill " + owners;
+        continue;
+      }
+      std::string best;
+      std::size_t best_d = name.size() >= 8 ? 3 : 2;
+      for (const auto& k : known)
+        if (const std::size_t d = edit_distance(name, k); d < best_d) best_d = d, best = k;
+      if (!best.empty()) hints += "; did you mean " + best + "?";
     }
   }
-  std::cerr << "error: " << where << ": "
-            << (unknown.empty() ? std::string(e.what()) : "unknown option " + unknown + hints) << " ("
-            << where << " --help lists its options)\n";
+  std::string what = e.what();
+  if (!unknown.empty() || !extra.empty()) {
+    what = unknown.empty() ? "" : "unknown option " + unknown + hints;
+    if (!extra.empty()) what += (what.empty() ? "" : "; ") + std::string("unexpected argument ") + extra;
+  }
+  std::cerr << "error: " << where << ": " << what << " (" << where << " --help lists its options)\n";
   return 1;
 }
 

@@ -690,6 +690,7 @@ int figures_command(const std::string& outdir, const std::optional<std::string>&
   const RunData d = rundata::load_run(outdir);
   rundata::print_warnings(d);
   const std::string figdir = (fs::path(outdir) / "figures").string();
+  const bool had_figdir = fs::exists(figdir);
   std::vector<std::string> written = draw_run_figures(d, figdir);
   if (compare) {
     const RunData o = rundata::load_run(*compare);
@@ -709,10 +710,10 @@ int figures_command(const std::string& outdir, const std::optional<std::string>&
   }
   if (written.empty()) {
     std::error_code ec;
-    fs::remove(figdir, ec);  // only when empty: nothing of ours was in it
+    if (!had_figdir) fs::remove(figdir, ec);  // made here and empty
     throw std::invalid_argument("figures: nothing to draw in '" + outdir +
-                                "': it holds none of what the figures are drawn from (particles.csv, "
-                                "front.csv, figures/front_contours.csv, figures/last_state.bin)");
+                                "': none of particles.csv, front.csv, figures/front_contours.csv and "
+                                "figures/last_state.bin holds anything to draw");
   }
   for (const auto& w : written) std::printf("%s\n", w.c_str());
   return 0;

@@ -222,12 +222,15 @@ int second_document_line(const std::string& text, const std::vector<YAML::Node>&
 std::string indentation_hint(const std::string& text, int error_line) {
   std::istringstream in(text);
   std::string line;
+  int nearest = -1;  // the last such line up to the error (blank and comment lines may hold tabs)
   for (int k = 0; std::getline(in, line) && k <= std::max(0, error_line); ++k) {
     const std::size_t lead = line.find_first_not_of(" \t");
-    if (line.substr(0, lead).find('\t') != std::string::npos)
-      return fmt::format(" (line {} indents with a tab: YAML indents with spaces only)", k + 1);
+    if (lead == std::string::npos || line[lead] == '#') continue;
+    if (line.find('\t') < lead) nearest = k;
   }
-  return "";
+  return nearest < 0
+             ? ""
+             : fmt::format(" (line {} indents with a tab: YAML indents with spaces only)", nearest + 1);
 }
 
 const embedded::File* find_builtin(const std::string& name) {
@@ -277,7 +280,10 @@ sim::Case parse_case(const std::string& yaml_text, const std::string& source_nam
     std::string msg = source_name + ": " + (e.path.empty() ? "(top level)" : e.path) + ": " + e.message;
     for (auto it = applied.rbegin(); it != applied.rend(); ++it) {
       const std::string& k = it->first;
-      const bool related = e.path == k || e.path.rfind(k + ".", 0) == 0 || e.path.rfind(k + "[", 0) == 0;
+      // a model set by --set: what its parameters lack comes from it
+      const bool model = k == "fluid.model" && e.path.rfind("fluid.", 0) == 0;
+      const bool related =
+          e.path == k || e.path.rfind(k + ".", 0) == 0 || e.path.rfind(k + "[", 0) == 0 || model;
       if (related) {
         msg += " (from --set " + it->second + ")";
         break;
@@ -311,7 +317,8 @@ sim::Case load_case(const std::string& case_arg, const std::vector<std::string>&
     if (looks_like_path) {
       // a built-in case's name with a file's ending (quick.yaml where no such file is): say so
       const std::string stem = std::filesystem::path(case_arg).stem().string();
-      const bool builtin_stem = case_arg.find('/') == std::string::npos && find_builtin(stem) != nullptr;
+      const bool builtin_stem =
+          why == ENOENT && case_arg.find('/') == std::string::npos && find_builtin(stem) != nullptr;
       throw std::invalid_argument(
           "cannot open case file '" + case_arg + "': " + std::strerror(why) +
           (builtin_stem ? " (the built-in case is '" + stem + "', without .yaml)" : ""));

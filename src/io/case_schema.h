@@ -156,9 +156,20 @@ std::vector<std::string> key_names(std::span<const Key<S>> keys) {
 template <class S>
 void read_keys(Context& ctx, const Map& m, S& s, std::span<const Key<S>> keys,
                const std::string& missing = "required key is missing") {
+  // every required key that is missing, named in one message (a model changed by --set lacks all
+  // of its parameters at once)
+  std::vector<std::string> absent;
+  for (const auto& k : keys)
+    if (k.required && !m.has(k.name)) absent.emplace_back(k.name);
   for (const auto& k : keys) {
     if (!m.has(k.name)) {
-      if (k.required || (k.needed && k.needed(s))) m.need(k.name, k.why ? k.why : missing);
+      if (k.required || (k.needed && k.needed(s))) {
+        std::string others;
+        for (const auto& a : absent)
+          if (a != k.name) others += (others.empty() ? "" : ", ") + a;
+        m.need(k.name, std::string(k.why ? k.why : missing) +
+                           (others.empty() ? "" : " (also missing: " + others + ")"));
+      }
       continue;
     }
     ctx.given.insert(m.path(k.name));

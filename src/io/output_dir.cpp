@@ -171,7 +171,9 @@ void create_output_directories(const std::string& dir) {
   fs::create_directories(dir, ec);
   if (!ec) return;
   for (fs::path p = fs::path(dir).parent_path(); !p.empty(); p = p.parent_path()) {
-    if (fs::exists(p) && !fs::is_directory(p))
+    std::error_code sec;
+    const fs::file_status st = fs::status(p, sec);
+    if (!sec && fs::exists(st) && !fs::is_directory(st))
       throw std::invalid_argument("cannot create the output directory '" + dir + "': '" + p.string() +
                                   "' is a file, not a directory");
     if (p == p.parent_path()) break;
@@ -189,10 +191,14 @@ OutputDirLock::OutputDirLock(const std::string& dir, bool shared) {
     throw std::invalid_argument("output directory '" + dir + "' exists and is not a directory");
   if (!shared) create_output_directories(dir);
   const std::string path = (d / lock_file_name).string();
-  // a reader does not create the lock file: a directory without one has never held a run (a run
-  // makes it before its first output and leaves it), so there is nothing to wait for
-  fd_ = shared ? ::open(path.c_str(), O_RDONLY | O_CLOEXEC)
-               : ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // a reader creates the lock file only in a directory that holds a run (a run of before the lock
+  // files, or a copy without its dot files), so that analyze of any other directory leaves it as it
+  // was; a run makes the file before its first output and leaves it
+  const bool holds_run = fs::exists(d / "summary.json", ec) || fs::exists(d / "log.csv", ec) ||
+                         fs::exists(d / manifest_file_name, ec);
+  fd_ = shared && !holds_run ? ::open(path.c_str(), O_RDONLY | O_CLOEXEC)
+                             : ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0 && shared && holds_run) fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);  // read-only dir
   if (fd_ < 0) {
     if (shared) return;  // no lock file, or a directory the reader may not read it in: nothing to hold
     throw std::runtime_error("cannot create the lock file '" + path + "': " + std::strerror(errno));

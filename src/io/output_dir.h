@@ -28,9 +28,11 @@ inline constexpr const char* lock_file_name = ".moldfill.lock";
 bool is_output_name(const std::string& rel);
 
 /// An exclusive (or, for readers, shared) flock on dir/.moldfill.lock, held while the object
-/// lives; creates dir (and the lock file) when needed. Forked children (the solver's worker) do
-/// not keep it. @throws std::invalid_argument when another process holds it, naming its pid; a
-/// lock file that cannot be created is an error for a writer and skipped by a reader.
+/// lives; a writer creates dir and the lock file when needed, a reader the lock file only in a
+/// directory that holds a run (summary.json, log.csv or the manifest). Forked children (the
+/// solver's worker) do not keep it. @throws std::invalid_argument when another process holds it,
+/// naming its pid; a lock file that cannot be created is an error for a writer and skipped by a
+/// reader.
 class OutputDirLock {
  public:
   explicit OutputDirLock(const std::string& dir, bool shared = false);

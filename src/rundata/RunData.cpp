@@ -359,7 +359,9 @@ bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1
 RunData load_run(const std::string& outdir, std::optional<RunInfo> info) {
   const fs::path dir(outdir);
   std::error_code ec;
-  if (!fs::exists(dir, ec)) throw std::invalid_argument("'" + outdir + "' does not exist");
+  const bool exists = fs::exists(dir, ec);
+  if (ec) throw std::invalid_argument("cannot read '" + outdir + "': " + ec.message());
+  if (!exists) throw std::invalid_argument("'" + outdir + "' does not exist");
   if (!fs::is_directory(dir, ec)) throw std::invalid_argument("'" + outdir + "' is not a directory");
   const bool has_summary = fs::exists(dir / "summary.json");
   if (!has_summary && !fs::exists(dir / "front.csv") && !fs::exists(dir / "particles.csv") &&

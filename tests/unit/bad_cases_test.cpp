@@ -172,6 +172,13 @@ TEST(CaseCli, ParseErrorsNameTheCommandAndTheNearestOption) {
   const Result other = run_moldfill({"check", "quick", "--threads", "2"});
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_NE(other.err.find("--threads is an option of moldfill run"), std::string::npos) << other.err;
+  // an exact option of another command is named as such, not as a typo of a short one (--at, --set)
+  const Result at = run_moldfill({"run", "quick", "--at", "3"});
+  EXPECT_NE(at.err.find("'--at'; --at is an option of moldfill analyze"), std::string::npos) << at.err;
+  const Result extra = run_moldfill({"cases", "extra"});
+  EXPECT_EQ(extra.exit_code, 1);
+  EXPECT_NE(extra.err.find("error: moldfill cases: unexpected argument 'extra'"), std::string::npos)
+      << extra.err;
   const Result none = run_moldfill({});
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.err.find("error: a command is required: run, check"), std::string::npos) << none.err;
@@ -182,6 +189,13 @@ TEST(CaseCli, ParseErrorsNameTheCommandAndTheNearestOption) {
   const Result missing = run_moldfill({"check"});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("error: moldfill check: CASE is required"), std::string::npos) << missing.err;
+  // a model changed by --set: every parameter it lacks, and the --set it comes from
+  const Result model = run_moldfill({"check", "quick", "--set", "fluid.model=carreau-yasuda"});
+  EXPECT_EQ(model.exit_code, 1);
+  EXPECT_NE(model.err.find("fluid.eta0: required for model carreau-yasuda (also missing: lambda, n, a) "
+                           "(from --set fluid.model=carreau-yasuda)"),
+            std::string::npos)
+      << model.err;
   const Result version = run_moldfill({"--version"});
   EXPECT_EQ(version.exit_code, 0);
   EXPECT_EQ(version.out.rfind("moldfill ", 0), 0u) << version.out;
@@ -217,8 +231,9 @@ TEST(CaseCli, PathErrorsSayWhatIsWrongAndLeaveNothingBehind) {
   EXPECT_EQ(run_moldfill({"analyze", empty.string()}).exit_code, 1);
   for (const fs::path& d : {not_run, empty}) {
     std::vector<std::string> left;
-    for (const auto& e : fs::directory_iterator(d))
-      if (e.path().filename() != "summary.json") left.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(d))  // the lock only where a run's summary.json is
+      if (e.path().filename() != "summary.json" && (d == empty || e.path().filename() != ".moldfill.lock"))
+        left.push_back(e.path().filename().string());
     EXPECT_TRUE(left.empty()) << d << " holds " << (left.empty() ? "" : left.front());
   }
   // a previous run is named by the file that marks it
