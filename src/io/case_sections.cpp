@@ -15,6 +15,10 @@ namespace moldfill::io::schema {
 
 namespace {
 
+/// The finest wall row against the height: the upper rows' edges are height − y, so a row below
+/// about 1e-16 of the height vanishes there; 1e-9 keeps them to ~1e-7 relative.
+constexpr double kMinWallCellFraction = 1e-9;
+
 using sim::Case;
 
 std::string yes_no(bool b) { return b ? "true" : "false"; }
@@ -65,6 +69,12 @@ const Key<Case> kMeshKeys[] = {
              fail(p, fmt::format("mesh.ny = {} has no row between the wall rows to grow: graded rows need "
                                  "mesh.ny >= 3 (or wall_cell = domain.height / mesh.ny = {}), got {}",
                                  c.ny, num(uniform), num(h0)));
+           // the upper rows are height − (the lower edges): a wall row below the height's round-off
+           // would vanish there (domain.height 1e20 with wall_cell 0.005: rows of height 0)
+           if (h0 < c.height * kMinWallCellFraction)
+             fail(p, fmt::format("must be at least domain.height × {:g} = {:.3g}: finer wall rows are lost "
+                                 "in the round-off of the upper rows' edges (height − y), got {}",
+                                 kMinWallCellFraction, c.height * kMinWallCellFraction, num(h0)));
            c.wall_cell = h0;
          },
      .write = [](const Case& c) { return c.wall_cell ? num(*c.wall_cell) : std::string(); }},

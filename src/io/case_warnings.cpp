@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "mesh/Grid.h"
@@ -27,7 +28,10 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
     auto coarse = [&](long n) {
       return mesh::row_sizes(static_cast<int>(n), c.height, c.wall_cell).hy_max > hx;
     };
-    long lo = c.ny, hi = std::max<long>(lo + 1, static_cast<long>(std::floor(c.height / *c.wall_cell)));
+    // (at most the largest int: a tall domain of thin wall rows would overflow it)
+    const double uniform_ny =
+        std::min(std::floor(c.height / *c.wall_cell), static_cast<double>(std::numeric_limits<int>::max()));
+    long lo = c.ny, hi = std::max<long>(lo + 1, static_cast<long>(uniform_ny));
     while (hi - lo > 1) (coarse((lo + hi) / 2) ? lo : hi) = (lo + hi) / 2;
     const long ny = hi;
     w.push_back(
