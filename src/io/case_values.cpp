@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "io/case_schema.h"
@@ -164,11 +165,16 @@ Map::Map(const YAML::Node& node, std::string path, const std::vector<std::string
                                                     describe(node_) +
                                                     (node_.IsNull() ? " (write {} for all defaults)" : ""));
   }
-  std::set<std::string> seen;
+  std::map<std::string, int> seen;  // key -> its line (0-based; -1 where yaml-cpp has none)
   for (const auto& kv : node_) {
     if (!kv.first.IsScalar()) fail_not_a_name(path_, kv.first, allowed);
     const std::string key = kv.first.Scalar();
-    if (!seen.insert(key).second) fail(join(path_, key), "duplicate key");
+    const int line = kv.first.Mark().line;
+    if (const auto [it, fresh] = seen.emplace(key, line); !fresh)
+      fail(join(path_, key), it->second < 0 || line < 0 ? std::string("duplicate key")
+                             : it->second == line
+                                 ? fmt::format("duplicate key (twice on line {})", line + 1)
+                                 : fmt::format("duplicate key (lines {} and {})", it->second + 1, line + 1));
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       const std::string where = path_.empty() ? "top-level keys" : "keys of " + path_;
       fail(join(path_, key),
