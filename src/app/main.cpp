@@ -77,15 +77,24 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** 
   const std::string where = "moldfill " + sub->get_name();
   std::string unknown, extra, hints;
   if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
-    // the arguments CLI11 left over, in the order given
-    const std::vector<std::string> left = app.remaining(true);
+    // the arguments CLI11 left over, in the order given (each matched once: a word may also be a
+    // value that was parsed)
+    std::vector<std::string> left = app.remaining(true);
     const std::vector<std::string> known = long_options(*sub);
     bool value_of_unknown = false;  // the word after an unknown option is taken as its value
+    bool after_dashes = false;      // after "--" every word is a plain argument
     for (int i = 2; i < argc; ++i) {
       const std::string token = argv[i];
       const bool was_value = std::exchange(value_of_unknown, false);
-      if (std::find(left.begin(), left.end(), token) == left.end()) continue;
-      const bool option = token.size() >= 2 && token[0] == '-' &&
+      const auto at = std::find(left.begin(), left.end(), token);
+      if (!after_dashes && token == "--") {
+        after_dashes = true;
+        if (at != left.end()) left.erase(at);
+        continue;
+      }
+      if (at == left.end()) continue;
+      left.erase(at);
+      const bool option = !after_dashes && token.size() >= 2 && token[0] == '-' &&
                           !std::isdigit(static_cast<unsigned char>(token[1])) && token[1] != '.';
       if (!option) {
         if (!was_value) extra += (extra.empty() ? "'" : ", '") + token + "'";

@@ -12,7 +12,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -79,6 +81,23 @@ std::string apply_override(YAML::Node& root, const std::string& text) {
   } catch (const YAML::Exception& e) {
     fail("--set", "the value is not valid YAML: " + e.msg);
   }
+  // a key twice inside the value: said here (the case's own check would give the value's lines as
+  // if they were the file's)
+  const std::function<void(const YAML::Node&, const std::string&)> no_twice = [&](const YAML::Node& n,
+                                                                                  const std::string& at) {
+    if (n.IsSequence())
+      for (std::size_t i = 0; i < n.size(); ++i) no_twice(n[i], at + "[" + std::to_string(i) + "]");
+    if (!n.IsMap()) return;
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      if (!k.empty() && !seen.insert(k).second)
+        fail(key,
+             fmt::format("the value holds the key '{}' twice{}", k, at.empty() ? "" : " (in " + at + ")"));
+      no_twice(kv.second, at.empty() ? k : at + "." + k);
+    }
+  };
+  no_twice(value, "");
   const bool remove = !value.IsDefined() || value.IsNull();
   if (!root.IsMap()) {
     if (root.IsDefined() && !root.IsNull()) fail("(top level)", "expected a mapping, got " + describe(root));
@@ -278,17 +297,17 @@ sim::Case parse_case(const std::string& yaml_text, const std::string& source_nam
     return schema::parse_tree(root, stem(source_name));
   } catch (const CaseError& e) {
     std::string msg = source_name + ": " + (e.path.empty() ? "(top level)" : e.path) + ": " + e.message;
-    for (auto it = applied.rbegin(); it != applied.rend(); ++it) {
-      const std::string& k = it->first;
-      // a model set by --set: what its parameters lack comes from it
-      const bool model = k == "fluid.model" && e.path.rfind("fluid.", 0) == 0;
-      const bool related =
-          e.path == k || e.path.rfind(k + ".", 0) == 0 || e.path.rfind(k + "[", 0) == 0 || model;
-      if (related) {
-        msg += " (from --set " + it->second + ")";
-        break;
-      }
-    }
+    // the newest --set of the key or a section holding it; else a --set fluid.model, whose
+    // parameters' errors come from it
+    auto source = std::find_if(applied.rbegin(), applied.rend(), [&](const auto& a) {
+      const std::string& k = a.first;
+      return e.path == k || e.path.rfind(k + ".", 0) == 0 || e.path.rfind(k + "[", 0) == 0;
+    });
+    if (source == applied.rend())
+      source = std::find_if(applied.rbegin(), applied.rend(), [&](const auto& a) {
+        return a.first == "fluid.model" && e.path.rfind("fluid.", 0) == 0;
+      });
+    if (source != applied.rend()) msg += " (from --set " + source->second + ")";
     throw std::invalid_argument(msg);
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(source_name + ": " + e.what());

@@ -28,17 +28,22 @@ std::vector<std::string> case_warnings(const sim::Case& c) {
     auto coarse = [&](long n) {
       return mesh::row_sizes(static_cast<int>(n), c.height, c.wall_cell).hy_max > hx;
     };
-    // (at most the largest int: a tall domain of thin wall rows would overflow it)
+    // (at most the largest int, a guard: mesh.wall_cell >= domain.height x 1e-9 keeps it below)
     const double uniform_ny =
         std::min(std::floor(c.height / *c.wall_cell), static_cast<double>(std::numeric_limits<int>::max()));
     long lo = c.ny, hi = std::max<long>(lo + 1, static_cast<long>(uniform_ny));
     while (hi - lo > 1) (coarse((lo + hi) / 2) ? lo : hi) = (lo + hi) / 2;
     const long ny = hi;
+    // rows no finer than the wall row: with wall_cell > h_x no mesh.ny brings the core within h_x
+    const std::string cure = coarse(ny) ? fmt::format(
+                                              "no mesh.ny does with mesh.wall_cell = {:.4g} > h_x; make "
+                                              "the wall row finer than h_x",
+                                              *c.wall_cell)
+                                        : fmt::format("mesh.ny = {} keeps it within h_x", ny);
     w.push_back(
         fmt::format("mesh.wall_cell: the centre row ({:.4g} high) is coarser than h_x = domain.length / "
-                    "mesh.nx = {:.4g}: graded rows take resolution from the core; mesh.ny = {} keeps "
-                    "it within h_x",
-                    g.hy_max, hx, ny));
+                    "mesh.nx = {:.4g}: graded rows take resolution from the core; {}",
+                    g.hy_max, hx, cure));
   }
   if (graded) {
     const double thin = hx / g.hy_min, tall = g.hy_max / hx;

@@ -196,6 +196,23 @@ TEST(CaseCli, ParseErrorsNameTheCommandAndTheNearestOption) {
                            "(from --set fluid.model=carreau-yasuda)"),
             std::string::npos)
       << model.err;
+  // a word given twice is named once; "--" ends the options
+  const Result twice = run_moldfill({"check", "quick", "quick"});
+  EXPECT_NE(twice.err.find("unexpected argument 'quick' ("), std::string::npos) << twice.err;
+  const Result dashes = run_moldfill({"check", "--", "quick", "extra"});
+  EXPECT_EQ(dashes.err.find("unknown option"), std::string::npos) << dashes.err;
+  EXPECT_NE(dashes.err.find("unexpected argument 'extra'"), std::string::npos) << dashes.err;
+  // a key twice inside a --set value is the value's fault, said so (no case-file lines)
+  const Result set_twice = run_moldfill({"check", "quick", "--set", "mesh={nx: 10, nx: 20, ny: 4}"});
+  EXPECT_EQ(set_twice.exit_code, 1);
+  EXPECT_NE(set_twice.err.find(
+                "mesh: the value holds the key 'nx' twice (from --set mesh={nx: 10, nx: 20, ny: 4})"),
+            std::string::npos)
+      << set_twice.err;
+  // the --set of the key itself takes the blame before a --set fluid.model
+  const Result blame =
+      run_moldfill({"check", "quick", "--set", "fluid.viscosity=-1", "--set", "fluid.model=newtonian"});
+  EXPECT_NE(blame.err.find("(from --set fluid.viscosity=-1)"), std::string::npos) << blame.err;
   const Result version = run_moldfill({"--version"});
   EXPECT_EQ(version.exit_code, 0);
   EXPECT_EQ(version.out.rfind("moldfill ", 0), 0u) << version.out;
