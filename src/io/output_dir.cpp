@@ -164,6 +164,12 @@ bool is_output_name(const std::string& rel_in) {
 bool has_manifest(const std::string& dir) { return fs::exists(fs::path(dir) / manifest_file_name); }
 
 namespace {
+/// summary.json or log.csv: the files that mark a run of before the manifests.
+bool has_run_files(const fs::path& d) {
+  std::error_code ec;
+  return fs::exists(d / "summary.json", ec) || fs::exists(d / "log.csv", ec);
+}
+
 /// fs::create_directories, its failure said with the part of the path that stops it (a file where
 /// a directory should be) instead of the library's "filesystem error: ...".
 void create_output_directories(const std::string& dir) {
@@ -194,8 +200,7 @@ OutputDirLock::OutputDirLock(const std::string& dir, bool shared) {
   // a reader creates the lock file only in a directory that holds a run (a run of before the lock
   // files, or a copy without its dot files), so that analyze of any other directory leaves it as it
   // was; a run makes the file before its first output and leaves it
-  const bool holds_run = fs::exists(d / "summary.json", ec) || fs::exists(d / "log.csv", ec) ||
-                         fs::exists(d / manifest_file_name, ec);
+  const bool holds_run = has_run_files(d) || has_manifest(dir);
   fd_ = shared && !holds_run ? ::open(path.c_str(), O_RDONLY | O_CLOEXEC)
                              : ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0 && shared && holds_run) fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);  // read-only dir
@@ -248,7 +253,7 @@ void prepare_output_dir(const std::string& outdir, bool overwrite) {
     throw std::invalid_argument("output directory '" + outdir + "' exists and is not a directory");
   create_output_directories(outdir);
   const bool manifest = has_manifest(outdir);
-  const bool legacy = !manifest && (fs::exists(dir / "summary.json") || fs::exists(dir / "log.csv"));
+  const bool legacy = !manifest && has_run_files(dir);
   const std::set<std::string> listed = manifest ? read_manifest(dir) : std::set<std::string>{};
   // a manifest holds a run once a file it lists exists (not one killed before its first output)
   const auto listed_existing = std::find_if(listed.begin(), listed.end(),
@@ -303,7 +308,7 @@ ManifestScope::ManifestScope(const std::string& dir, bool create) : dir_(key_of(
   const fs::path d(dir);
   const bool start = !has_manifest(dir);
   if (start) {
-    const bool legacy = fs::exists(d / "summary.json") || fs::exists(d / "log.csv");
+    const bool legacy = has_run_files(d);
     if (!create || legacy) return;
   }
   std::lock_guard g(active_mutex);
