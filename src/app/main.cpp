@@ -10,15 +10,20 @@
 //   moldfill analyze --ensemble DIR [--compare OTHER_DIR [--neat NEAT_OUTDIR ...]]
 //
 // The command line is fixed (README, docs/method.md §5). Errors are caught once: "error: <message>", exit 1.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <csignal>
 #include <exception>
 #include <iostream>
+#include <limits>
 #include <new>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -49,6 +54,22 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     }
   }
   return row[b.size()];
+}
+
+/// An integer option's check, made before CLI11 converts the word, so that "two", "2.5" and "0"
+/// are all said the same way as a case key's ("must be an integer >= 1, got 'two'").
+CLI::Validator integer_at_least(long lo, long hi = std::numeric_limits<long>::max()) {
+  const bool bounded = hi != std::numeric_limits<long>::max();
+  return CLI::Validator(
+      [lo, hi, bounded](std::string& word) -> std::string {
+        long v = 0;
+        const char* end = word.data() + word.size();
+        const auto [p, ec] = std::from_chars(word.data(), end, v);
+        if (ec == std::errc() && p == end && v >= lo && v <= hi) return {};
+        return bounded ? fmt::format("must be an integer from {} to {}, got '{}'", lo, hi, word)
+                       : fmt::format("must be an integer >= {}, got '{}'", lo, word);
+      },
+      bounded ? fmt::format("INT in [{} - {}]", lo, hi) : fmt::format("INT >= {}", lo));
 }
 
 /// The long option names of a command ("--restart", ...).
@@ -149,7 +170,7 @@ int run_main(int argc, char** argv) {
       ->type_name("KEY=VALUE");
   run->add_option("--restart", restart, "continue from a checkpoint (a file, a run directory or DIR/latest)");
   run->add_option("--threads", opt.threads, "cores to use (>= 1; from 2 the solver runs in two processes)")
-      ->check(CLI::Range(1, 1 << 16))
+      ->check(integer_at_least(1, 1 << 16))
       ->capture_default_str();
   run->add_flag("--overwrite", opt.overwrite, "replace an existing output directory");
   run->add_flag("--quiet", opt.quiet, "print only errors");
@@ -171,8 +192,9 @@ int run_main(int argc, char** argv) {
       app.add_subcommand("ensemble", "one case per seed and a Snakemake workflow that runs them");
   moldfill::app::EnsembleOptions eopt;
   ensemble->add_option("CASE", eopt.case_arg, "YAML case file or built-in case name")->required();
-  ensemble->add_option("--seeds", eopt.seeds, "number of seeds N (>= 1)")->required();
-  ensemble->add_option("--first-seed", eopt.first_seed, "the first seed S (>= 1; S + N - 1 the last)")
+  ensemble->add_option("--seeds", eopt.seeds, "number of seeds N")->check(integer_at_least(1))->required();
+  ensemble->add_option("--first-seed", eopt.first_seed, "the first seed S (S + N - 1 the last)")
+      ->check(integer_at_least(1))
       ->capture_default_str();
   ensemble->add_option("-o", eopt.dir, "the ensemble's directory")->required();
   ensemble->add_option("--set", eopt.sets, "override a case key: --set key.path=value (repeatable)")

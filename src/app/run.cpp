@@ -330,9 +330,10 @@ int run_case(sim::Case c, const RunOptions& options) {
     // continue a run in its own directory: check the checkpoint against this case, cut the tables
     // back to its time (the rows from t_checkpoint on are redone), append
     // lock the run directory before looking for its checkpoints: the run holding it may not have
-    // written one yet, and its holder is what the user needs to hear about
+    // written one yet, and its holder is what the user needs to hear about (a directory without
+    // a run is left without a lock file: it is refused below for having no checkpoint)
     const std::string named_dir = restart_directory_of_argument(*options.restart);
-    if (!named_dir.empty()) lock = std::make_unique<io::OutputDirLock>(named_dir);
+    if (!named_dir.empty() && io::holds_run(named_dir)) lock = std::make_unique<io::OutputDirLock>(named_dir);
     const std::string path = io::resolve_checkpoint_path(*options.restart);
     if (named_dir.empty() || !std::filesystem::equivalent(named_dir, run_directory_of(path)))
       lock = std::make_unique<io::OutputDirLock>(run_directory_of(path).string());

@@ -55,6 +55,10 @@ void prepare_output_dir(const std::string& outdir, bool overwrite);
 /// Whether dir holds a manifest.
 bool has_manifest(const std::string& dir);
 
+/// Whether dir holds a run or a run's beginning: a manifest, summary.json, log.csv, a lock file
+/// (a run makes it before anything else) or a checkpoints/ folder.
+bool holds_run(const std::string& dir);
+
 /// While alive, record_output() of a path inside dir records it in dir's manifest. create: start
 /// the manifest if dir has none (a directory without a run: what analyze writes there); without
 /// create and without a manifest (a run directory from before the manifest) nothing is recorded.

@@ -185,7 +185,17 @@ TEST(CaseCli, ParseErrorsNameTheCommandAndTheNearestOption) {
   const Result convert = run_moldfill({"ensemble", "quick", "--seeds", "abc", "-o", "never"});
   EXPECT_EQ(convert.exit_code, 1);
   EXPECT_EQ(convert.err.rfind("error: moldfill ensemble: ", 0), 0u) << convert.err;
-  EXPECT_NE(convert.err.find("abc"), std::string::npos) << convert.err;
+  EXPECT_NE(convert.err.find("--seeds: must be an integer >= 1, got 'abc'"), std::string::npos)
+      << convert.err;
+  // an integer option says what it allows the same way for a word, a fraction and a number out of range
+  for (const char* word : {"two", "2.5", "0"}) {
+    const Result threads = run_moldfill({"run", "quick", "--threads", word, "-o", "never"});
+    EXPECT_EQ(threads.exit_code, 1);
+    EXPECT_NE(
+        threads.err.find(std::string("--threads: must be an integer from 1 to 65536, got '") + word + "'"),
+        std::string::npos)
+        << threads.err;
+  }
   const Result missing = run_moldfill({"check"});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("error: moldfill check: CASE is required"), std::string::npos) << missing.err;
@@ -246,6 +256,10 @@ TEST(CaseCli, PathErrorsSayWhatIsWrongAndLeaveNothingBehind) {
   const fs::path empty = dir / "empty";
   fs::create_directories(empty);
   EXPECT_EQ(run_moldfill({"analyze", empty.string()}).exit_code, 1);
+  // a restart from a directory without a run: refused for its missing checkpoint, no lock left there
+  const Result restart = run_moldfill({"run", "quick", "--restart", empty.string()});
+  EXPECT_EQ(restart.exit_code, 1);
+  EXPECT_NE(restart.err.find("no checkpoint files"), std::string::npos) << restart.err;
   for (const fs::path& d : {not_run, empty}) {
     std::vector<std::string> left;
     for (const auto& e : fs::directory_iterator(d))  // the lock only where a run's summary.json is
