@@ -331,11 +331,11 @@ int run_case(sim::Case c, const RunOptions& options) {
     // back to its time (the rows from t_checkpoint on are redone), append
     // lock the run directory before looking for its checkpoints: the run holding it may not have
     // written one yet, and its holder is what the user needs to hear about (a directory without
-    // a run is left without a lock file: it is refused below for having no checkpoint)
+    // a run gets a lock file only once a checkpoint is found in it)
     const std::string named_dir = restart_directory_of_argument(*options.restart);
     if (!named_dir.empty() && io::holds_run(named_dir)) lock = std::make_unique<io::OutputDirLock>(named_dir);
     const std::string path = io::resolve_checkpoint_path(*options.restart);
-    if (named_dir.empty() || !std::filesystem::equivalent(named_dir, run_directory_of(path)))
+    if (!lock || !std::filesystem::equivalent(named_dir, run_directory_of(path)))
       lock = std::make_unique<io::OutputDirLock>(run_directory_of(path).string());
     io::CheckpointData ck = io::read_checkpoint(path);
     // A checkpoint from a version before a key: compared as if it had the value that version

@@ -176,5 +176,34 @@ TEST_F(OutdirSafety, SecondRunIsRefusedWithTheHoldersPid) {
   EXPECT_EQ(run(d, {"--overwrite"}), 0) << log();
 }
 
+// A checkpoint copied into a plain directory (no run there before) continues in that directory,
+// and the continuation holds the directory's lock like any run.
+TEST_F(OutdirSafety, ARestartFromACopiedCheckpointHoldsItsDirectorysLock) {
+  const fs::path d = tmp_.path() / "d", copy = tmp_.path() / "copy", first_log = tmp_.path() / "first.log";
+  ASSERT_EQ(run(d), 0) << log();
+  fs::create_directories(copy);
+  std::size_t copied = 0;
+  for (const auto& e : fs::directory_iterator(d / "checkpoints"))
+    if (e.path().extension() == ".h5") fs::copy_file(e.path(), copy / e.path().filename()), ++copied;
+  ASSERT_GT(copied, 0u);
+  const pid_t first = spawn_moldfill({"run", case_file_.string(), "--restart", copy.string(), "--set",
+                                      "time.end=50", "--set", "output.checkpoint_interval=40", "--quiet"},
+                                     first_log);
+  ASSERT_GT(first, 0);
+  const bool started = wait_until([&] { return read_lines(copy / "log.csv").size() >= 4; }, 300);
+  if (!started) {
+    kill(first, SIGKILL);
+    wait_for_exit(first);
+    FAIL() << "the restart wrote no steps: " << read_text(first_log);
+  }
+  EXPECT_EQ(
+      run_moldfill_logged(
+          {"run", case_file_.string(), "--restart", copy.string(), "--set", "time.end=50", "--quiet"}, log_),
+      1);
+  EXPECT_NE(log().find("pid " + std::to_string(first)), std::string::npos) << log();
+  ASSERT_EQ(kill(first, SIGKILL), 0);
+  EXPECT_EQ(wait_for_exit(first), -SIGKILL);
+}
+
 }  // namespace
 }  // namespace moldfill
