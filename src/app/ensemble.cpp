@@ -125,11 +125,16 @@ std::uint32_t member_seed(SeedStream s, std::uint64_t k) {
 std::string member_name(long k) { return fmt::format("seed-{:04d}", k); }
 
 EnsembleWritten write_ensemble(const EnsembleOptions& opt) {
-  if (opt.seeds < 1)
-    throw std::invalid_argument(fmt::format("ensemble: --seeds must be an integer >= 1, got {}", opt.seeds));
-  if (opt.first_seed < 1)
+  if (opt.seeds < 1 || opt.seeds > kMaxSeed)
     throw std::invalid_argument(
-        fmt::format("ensemble: --first-seed must be an integer >= 1, got {}", opt.first_seed));
+        fmt::format("ensemble: --seeds must be an integer from 1 to {}, got {}", kMaxSeed, opt.seeds));
+  if (opt.first_seed < 1 || opt.first_seed > kMaxSeed)
+    throw std::invalid_argument(fmt::format("ensemble: --first-seed must be an integer from 1 to {}, got {}",
+                                            kMaxSeed, opt.first_seed));
+  if (opt.first_seed - 1 > kMaxSeed - opt.seeds)
+    throw std::invalid_argument(
+        fmt::format("ensemble: the last seed, --first-seed + --seeds - 1 = {}, is above {}",
+                    opt.first_seed + opt.seeds - 1, kMaxSeed));
   if (opt.dir.empty()) throw std::invalid_argument("ensemble: -o DIR is required (the ensemble's directory)");
   for (const auto& s : opt.sets)
     for (const char* key : {"particles.injection.seed", "particles.random.seed"})

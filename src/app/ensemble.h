@@ -37,11 +37,14 @@ std::string differing_keys(const std::string& a, const std::string& b,
                            const std::vector<std::string>& ignore = {},
                            const std::string& in_a = "in the ensemble", const std::string& in_b = "now");
 
+/// The largest seed number (and ensemble size) accepted: the names run seed-0001 ... seed-999999.
+inline constexpr long kMaxSeed = 999999;
+
 struct EnsembleOptions {
   std::string case_arg;           ///< a YAML file or a built-in case name
   std::vector<std::string> sets;  ///< --set key=value, applied before the seeds
   long seeds = 0;                 ///< N >= 1
-  long first_seed = 1;            ///< S >= 1
+  long first_seed = 1;            ///< S >= 1, S + N - 1 <= kMaxSeed
   std::string dir;                ///< -o DIR
   std::string moldfill_binary;    ///< the program the Snakefile runs (default: this program)
 };

@@ -57,19 +57,22 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 /// An integer option's check, made before CLI11 converts the word, so that "two", "2.5" and "0"
-/// are all said the same way as a case key's ("must be an integer >= 1, got 'two'").
-CLI::Validator integer_at_least(long lo, long hi = std::numeric_limits<long>::max()) {
-  const bool bounded = hi != std::numeric_limits<long>::max();
+/// are all said the same way as a case key's ("must be an integer >= 1, got 'two'"). The word is
+/// read as a decimal number (an optional '+', no "0x"; "010" is ten) and handed on as that number,
+/// so CLI11's own conversion (base 0: "010" would be eight) never sees another spelling.
+CLI::Validator integer_in(long lo, long hi) {
   return CLI::Validator(
-      [lo, hi, bounded](std::string& word) -> std::string {
-        long v = 0;
+      [lo, hi](std::string& word) -> std::string {
+        const char* begin = word.data() + (!word.empty() && word[0] == '+' ? 1 : 0);
         const char* end = word.data() + word.size();
-        const auto [p, ec] = std::from_chars(word.data(), end, v);
-        if (ec == std::errc() && p == end && v >= lo && v <= hi) return {};
-        return bounded ? fmt::format("must be an integer from {} to {}, got '{}'", lo, hi, word)
-                       : fmt::format("must be an integer >= {}, got '{}'", lo, word);
+        long v = 0;
+        const auto [p, ec] = std::from_chars(begin, end, v);
+        if (begin == end || ec != std::errc() || p != end || v < lo || v > hi)
+          return fmt::format("must be an integer from {} to {}, got '{}'", lo, hi, word);
+        word = std::to_string(v);
+        return {};
       },
-      bounded ? fmt::format("INT in [{} - {}]", lo, hi) : fmt::format("INT >= {}", lo));
+      fmt::format("INT in [{} - {}]", lo, hi));
 }
 
 /// The long option names of a command ("--restart", ...).
@@ -170,7 +173,7 @@ int run_main(int argc, char** argv) {
       ->type_name("KEY=VALUE");
   run->add_option("--restart", restart, "continue from a checkpoint (a file, a run directory or DIR/latest)");
   run->add_option("--threads", opt.threads, "cores to use (>= 1; from 2 the solver runs in two processes)")
-      ->check(integer_at_least(1, 1 << 16))
+      ->transform(integer_in(1, 1 << 16))
       ->capture_default_str();
   run->add_flag("--overwrite", opt.overwrite, "replace an existing output directory");
   run->add_flag("--quiet", opt.quiet, "print only errors");
@@ -192,9 +195,11 @@ int run_main(int argc, char** argv) {
       app.add_subcommand("ensemble", "one case per seed and a Snakemake workflow that runs them");
   moldfill::app::EnsembleOptions eopt;
   ensemble->add_option("CASE", eopt.case_arg, "YAML case file or built-in case name")->required();
-  ensemble->add_option("--seeds", eopt.seeds, "number of seeds N")->check(integer_at_least(1))->required();
+  ensemble->add_option("--seeds", eopt.seeds, "number of seeds N")
+      ->transform(integer_in(1, moldfill::app::kMaxSeed))
+      ->required();
   ensemble->add_option("--first-seed", eopt.first_seed, "the first seed S (S + N - 1 the last)")
-      ->check(integer_at_least(1))
+      ->transform(integer_in(1, moldfill::app::kMaxSeed))
       ->capture_default_str();
   ensemble->add_option("-o", eopt.dir, "the ensemble's directory")->required();
   ensemble->add_option("--set", eopt.sets, "override a case key: --set key.path=value (repeatable)")

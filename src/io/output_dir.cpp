@@ -175,7 +175,7 @@ bool has_run_files(const fs::path& d) {
 bool holds_run(const std::string& dir) {
   const fs::path d(dir);
   std::error_code ec;
-  return has_run_files(d) || has_manifest(dir) || fs::exists(d / lock_file_name, ec) ||
+  return has_run_files(d) || fs::exists(d / manifest_file_name, ec) || fs::exists(d / lock_file_name, ec) ||
          fs::is_directory(d / "checkpoints", ec);
 }
 
@@ -210,10 +210,11 @@ OutputDirLock::OutputDirLock(const std::string& dir, bool shared) {
   // a reader creates the lock file only in a directory that holds a run (a run of before the lock
   // files, or a copy without its dot files), so that analyze of any other directory leaves it as it
   // was; a run makes the file before its first output and leaves it
-  const bool holds_run = has_run_files(d) || has_manifest(dir);
-  fd_ = shared && !holds_run ? ::open(path.c_str(), O_RDONLY | O_CLOEXEC)
-                             : ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0 && shared && holds_run) fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);  // read-only dir
+  const bool reader_may_create = has_run_files(d) || has_manifest(dir);
+  fd_ = shared && !reader_may_create ? ::open(path.c_str(), O_RDONLY | O_CLOEXEC)
+                                     : ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0 && shared && reader_may_create)
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);  // read-only dir
   if (fd_ < 0) {
     if (shared) return;  // no lock file, or a directory the reader may not read it in: nothing to hold
     throw std::runtime_error("cannot create the lock file '" + path + "': " + std::strerror(errno));

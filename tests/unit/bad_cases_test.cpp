@@ -185,10 +185,11 @@ TEST(CaseCli, ParseErrorsNameTheCommandAndTheNearestOption) {
   const Result convert = run_moldfill({"ensemble", "quick", "--seeds", "abc", "-o", "never"});
   EXPECT_EQ(convert.exit_code, 1);
   EXPECT_EQ(convert.err.rfind("error: moldfill ensemble: ", 0), 0u) << convert.err;
-  EXPECT_NE(convert.err.find("--seeds: must be an integer >= 1, got 'abc'"), std::string::npos)
+  EXPECT_NE(convert.err.find("--seeds: must be an integer from 1 to 999999, got 'abc'"), std::string::npos)
       << convert.err;
-  // an integer option says what it allows the same way for a word, a fraction and a number out of range
-  for (const char* word : {"two", "2.5", "0"}) {
+  // an integer option says what it allows the same way for a word, a fraction, a number out of range
+  // and another base; a decimal word with a leading zero or '+' is that decimal number
+  for (const char* word : {"two", "2.5", "0", "0x10", "65537", "+"}) {
     const Result threads = run_moldfill({"run", "quick", "--threads", word, "-o", "never"});
     EXPECT_EQ(threads.exit_code, 1);
     EXPECT_NE(
@@ -196,6 +197,14 @@ TEST(CaseCli, ParseErrorsNameTheCommandAndTheNearestOption) {
         std::string::npos)
         << threads.err;
   }
+  const fs::path seeds_dir = fs::path(testing::TempDir()) / fmt::format("moldfill_seed_words_{}", ::getpid());
+  fs::remove_all(seeds_dir);
+  const Result octal =
+      run_moldfill({"ensemble", "quick", "--seeds", "+1", "--first-seed", "010", "-o", seeds_dir.string()});
+  EXPECT_EQ(octal.exit_code, 0) << octal.err;
+  EXPECT_TRUE(fs::exists(seeds_dir / "cases" / "seed-0010.yaml")) << octal.out << octal.err;
+  EXPECT_FALSE(fs::exists(seeds_dir / "cases" / "seed-0008.yaml"));
+  fs::remove_all(seeds_dir);
   const Result missing = run_moldfill({"check"});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("error: moldfill check: CASE is required"), std::string::npos) << missing.err;

@@ -147,8 +147,11 @@ TEST(Ensemble, ClearErrors) {
   TempDir tmp;
   const fs::path cf = tmp.path() / "tiny.yaml";
   std::ofstream(cf) << tiny_case;
-  expect_error(options(tmp.path(), cf, 0), "--seeds must be an integer >= 1, got 0");
-  expect_error(options(tmp.path(), cf, 2, 0), "--first-seed must be an integer >= 1, got 0");
+  expect_error(options(tmp.path(), cf, 0), "--seeds must be an integer from 1 to 999999, got 0");
+  expect_error(options(tmp.path(), cf, 2, 0), "--first-seed must be an integer from 1 to 999999, got 0");
+  // no overflow of S + N - 1 (the command line bounds each; the library checks the sum)
+  expect_error(options(tmp.path(), cf, app::kMaxSeed, 2),
+               "the last seed, --first-seed + --seeds - 1 = 1000000");
   auto unknown = options(tmp.path(), cf, 2);
   unknown.case_arg = "no-such-case";
   expect_error(unknown, "no-such-case");
