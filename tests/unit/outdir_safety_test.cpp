@@ -36,6 +36,14 @@ class OutdirSafety : public ::testing::Test {
     return run_moldfill_logged(args, log_);
   }
   std::string log() const { return read_text(log_); }
+  /// Whether the spawned run pid has written steps into dir's log.csv within 300 s; if not, it is
+  /// killed (so that a failing test leaves no process behind).
+  static bool started_steps(pid_t pid, const fs::path& dir) {
+    if (wait_until([&] { return read_lines(dir / "log.csv").size() >= 4; }, 300)) return true;
+    kill(pid, SIGKILL);
+    wait_for_exit(pid);
+    return false;
+  }
   static void write(const fs::path& p, const std::string& text) {
     fs::create_directories(p.parent_path());
     std::ofstream(p) << text;
@@ -150,12 +158,7 @@ TEST_F(OutdirSafety, SecondRunIsRefusedWithTheHoldersPid) {
                                       "--set", "output.checkpoint_interval=40", "--threads", "2", "--quiet"},
                                      first_log, env);
   ASSERT_GT(first, 0);
-  const bool started = wait_until([&] { return read_lines(d / "log.csv").size() >= 4; }, 300);
-  if (!started) {
-    kill(first, SIGKILL);
-    wait_for_exit(first);
-    FAIL() << "the first run wrote no steps: " << read_text(first_log);
-  }
+  ASSERT_TRUE(started_steps(first, d)) << "the first run wrote no steps: " << read_text(first_log);
   const std::string pid_text = "pid " + std::to_string(first);
   for (const auto& extra : std::vector<std::vector<std::string>>{{}, {"--overwrite"}}) {
     EXPECT_EQ(run(d, extra), 1) << log();
@@ -190,12 +193,7 @@ TEST_F(OutdirSafety, ARestartFromACopiedCheckpointHoldsItsDirectorysLock) {
                                       "time.end=50", "--set", "output.checkpoint_interval=40", "--quiet"},
                                      first_log);
   ASSERT_GT(first, 0);
-  const bool started = wait_until([&] { return read_lines(copy / "log.csv").size() >= 4; }, 300);
-  if (!started) {
-    kill(first, SIGKILL);
-    wait_for_exit(first);
-    FAIL() << "the restart wrote no steps: " << read_text(first_log);
-  }
+  ASSERT_TRUE(started_steps(first, copy)) << "the restart wrote no steps: " << read_text(first_log);
   EXPECT_EQ(
       run_moldfill_logged(
           {"run", case_file_.string(), "--restart", copy.string(), "--set", "time.end=50", "--quiet"}, log_),
