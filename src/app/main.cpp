@@ -19,7 +19,6 @@
 #include <csignal>
 #include <exception>
 #include <iostream>
-#include <limits>
 #include <new>
 #include <string>
 #include <string_view>

@@ -170,16 +170,6 @@ bool has_run_files(const fs::path& d) {
   return fs::exists(d / "summary.json", ec) || fs::exists(d / "log.csv", ec);
 }
 
-}  // namespace
-
-bool holds_run(const std::string& dir) {
-  const fs::path d(dir);
-  std::error_code ec;
-  return has_run_files(d) || fs::exists(d / manifest_file_name, ec) || fs::exists(d / lock_file_name, ec) ||
-         fs::is_directory(d / "checkpoints", ec);
-}
-
-namespace {
 /// fs::create_directories, its failure said with the part of the path that stops it (a file where
 /// a directory should be) instead of the library's "filesystem error: ...".
 void create_output_directories(const std::string& dir) {
@@ -197,6 +187,13 @@ void create_output_directories(const std::string& dir) {
   throw std::runtime_error("cannot create the output directory '" + dir + "': " + ec.message());
 }
 }  // namespace
+
+bool holds_run(const std::string& dir) {
+  const fs::path d(dir);
+  std::error_code ec;
+  return has_run_files(d) || fs::exists(d / manifest_file_name, ec) || fs::exists(d / lock_file_name, ec) ||
+         fs::is_directory(d / "checkpoints", ec);
+}
 
 OutputDirLock::OutputDirLock(const std::string& dir, bool shared) {
   static std::once_flag once;
