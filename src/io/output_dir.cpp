@@ -192,7 +192,7 @@ bool holds_run(const std::string& dir) {
   const fs::path d(dir);
   std::error_code ec;
   return has_run_files(d) || fs::exists(d / manifest_file_name, ec) || fs::exists(d / lock_file_name, ec) ||
-         fs::is_directory(d / "checkpoints", ec);
+         (fs::is_directory(d / "checkpoints", ec) && !fs::is_empty(d / "checkpoints", ec));
 }
 
 OutputDirLock::OutputDirLock(const std::string& dir, bool shared) {

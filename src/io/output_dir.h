@@ -56,7 +56,7 @@ void prepare_output_dir(const std::string& outdir, bool overwrite);
 bool has_manifest(const std::string& dir);
 
 /// Whether dir holds a run or a run's beginning: a manifest, summary.json, log.csv, a lock file
-/// (a run makes it before anything else) or a checkpoints/ folder.
+/// (a run makes it before anything else) or a checkpoints/ folder with something in it.
 bool holds_run(const std::string& dir);
 
 /// While alive, record_output() of a path inside dir records it in dir's manifest. create: start

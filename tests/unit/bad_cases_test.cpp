@@ -269,10 +269,17 @@ TEST(CaseCli, PathErrorsSayWhatIsWrongAndLeaveNothingBehind) {
   const Result restart = run_moldfill({"run", "quick", "--restart", empty.string()});
   EXPECT_EQ(restart.exit_code, 1);
   EXPECT_NE(restart.err.find("no checkpoint files"), std::string::npos) << restart.err;
-  for (const fs::path& d : {not_run, empty}) {
+  // nor from one whose checkpoints folder is empty
+  const fs::path no_checkpoints = dir / "no_checkpoints";
+  fs::create_directories(no_checkpoints / "checkpoints");
+  const Result restart_empty = run_moldfill({"run", "quick", "--restart", no_checkpoints.string()});
+  EXPECT_EQ(restart_empty.exit_code, 1);
+  EXPECT_NE(restart_empty.err.find("no checkpoint files"), std::string::npos) << restart_empty.err;
+  for (const fs::path& d : {not_run, empty, no_checkpoints}) {
     std::vector<std::string> left;
     for (const auto& e : fs::directory_iterator(d))  // the lock only where a run's summary.json is
-      if (e.path().filename() != "summary.json" && (d == empty || e.path().filename() != ".moldfill.lock"))
+      if (e.path().filename() != "summary.json" && e.path().filename() != "checkpoints" &&
+          (d != not_run || e.path().filename() != ".moldfill.lock"))
         left.push_back(e.path().filename().string());
     EXPECT_TRUE(left.empty()) << d << " holds " << (left.empty() ? "" : left.front());
   }
