@@ -275,6 +275,10 @@ nlohmann::json thermal_json(const ThermalFindings& f);
 /// The per-set summary of arrivals up to t (wall_arrivals of d, the particles of d).
 ArrivalSummary summarize_arrivals(const RunData& d, const std::vector<Arrival>& events, double t);
 
+/// The options an analysis was made with (all but write_to), as analysis.json's
+/// "analysis_options": a re-analysis is due when they differ from the ones asked for.
+nlohmann::json options_json(const Options& opt);
+
 /// analysis.json: runs[0]'s results with "run": dirs[0]; with a second run, its results under
 /// "compare" and the ratios of the shear-rate mean and median.
 nlohmann::json analysis_json(const std::vector<RunAnalysis>& runs, const std::vector<std::string>& dirs);

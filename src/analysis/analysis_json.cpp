@@ -264,6 +264,15 @@ json to_json(const RunAnalysis& a) {
   return j;
 }
 
+json options_json(const Options& opt) {
+  return {{"at", opt.at ? json(*opt.at) : json()},
+          {"front_times", opt.front_times},
+          {"profile_x", opt.profile_x},
+          {"profile_window", opt.profile_window},
+          {"profile_bins", opt.profile_bins},
+          {"slice_width", opt.slice_width}};
+}
+
 json analysis_json(const std::vector<RunAnalysis>& runs, const std::vector<std::string>& dirs) {
   json out = to_json(runs.at(0));
   out["run"] = dirs.at(0);

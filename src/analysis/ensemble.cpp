@@ -152,6 +152,7 @@ std::vector<std::pair<std::string, double>> numeric_findings(const json& analysi
   if (!analysis.is_object()) return out;
   for (auto it = analysis.begin(); it != analysis.end(); ++it) {
     if (it.key() == "compare" || it.key() == "shear_rate_ratio_to_compare") continue;  // another run's
+    if (it.key() == "analysis_options") continue;  // how it was made, not what it found
     collect(it.value(), it.key(), false, out);
   }
   return out;

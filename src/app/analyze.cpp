@@ -1,6 +1,7 @@
 #include "app/analyze.h"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -111,6 +112,16 @@ bool has_output_at(const rundata::RunData& d, double t) {
 
 }  // namespace
 
+std::string summary_crc32(const std::string& run_dir) {
+  std::error_code ec;
+  const fs::path f = fs::path(run_dir) / "summary.json";
+  if (!fs::is_regular_file(f, ec)) return "";
+  const std::string text = io::read_file(f.string());
+  const uLong crc = crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(text.data()),
+                          static_cast<uInt>(text.size()));
+  return fmt::format("{:08x}", static_cast<unsigned long>(crc));
+}
+
 int analyze_command(const std::string& outdir, const std::optional<std::string>& compare,
                     const analysis::Options& opt) {
   std::vector<rundata::RunData> runs;
@@ -138,7 +149,9 @@ int analyze_command(const std::string& outdir, const std::optional<std::string>&
   if (results.size() > 1 && results[0].particles && results[1].particles &&
       has_output_at(runs[1], results[0].particles->analysis_time))
     results[0].paired = analysis::paired_displacement(runs[0], runs[1], results[0].particles->analysis_time);
-  const nlohmann::json out = analysis::analysis_json(results, dirs);
+  nlohmann::json out = analysis::analysis_json(results, dirs);
+  out["analysis_options"] = analysis::options_json(opt);
+  if (const std::string crc = summary_crc32(outdir); !crc.empty()) out["summary_crc32"] = crc;
   const fs::path dir(opt.write_to.empty() ? outdir : opt.write_to);
   fs::create_directories(dir);
   io::write_file_atomically((dir / "analysis.json").string(), out.dump(2) + "\n");

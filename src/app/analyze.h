@@ -16,4 +16,9 @@ namespace moldfill::app {
 int analyze_command(const std::string& outdir, const std::optional<std::string>& compare,
                     const analysis::Options& opt);
 
+/// The CRC-32 (zlib) of run_dir/summary.json as 8 hex digits, "" without one: analysis.json's
+/// "summary_crc32", which tells which run an analysis is of where file times cannot (a checkout
+/// sets them in any order).
+std::string summary_crc32(const std::string& run_dir);
+
 }  // namespace moldfill::app

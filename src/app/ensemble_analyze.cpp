@@ -49,7 +49,58 @@ std::vector<std::string> seed_names(const std::string& dir) {
   return names;
 }
 
-/// One seed: analysed (its analysis.json made or refreshed when older than summary.json) or not.
+/// Why a seed's finished run is not the ensemble's member (empty when it is): its summary.json must
+/// be a run's, of the seed's case file (a seed directory copied, swapped or of another ensemble is
+/// not). Both cases are read by this program, so keys added since the run compare as defaults.
+std::string not_a_member(const std::string& dir, const std::string& name) {
+  const fs::path run = fs::path(dir) / name, case_file = fs::path(dir) / "cases" / (name + ".yaml");
+  json summary;
+  try {
+    summary = json::parse(io::read_file((run / "summary.json").string()));
+  } catch (const std::exception& e) {
+    return std::string("its summary.json cannot be read (") + e.what() +
+           "); the workflow takes the seed as finished while that file exists: remove it to run the seed "
+           "again";
+  }
+  if (!summary.is_object() || !summary.contains("resolved_case") || !summary["resolved_case"].is_object())
+    return "its summary.json is not a run's summary (no resolved_case); remove it to run the seed again";
+  try {
+    const std::string diff = differing_keys(
+        io::dump_case(io::parse_case(io::read_file(case_file.string()), case_file.string())),
+        io::dump_case(io::parse_case(summary["resolved_case"].dump(), (run / "summary.json").string())), {},
+        "in " + case_file.string(), "in the run");
+    if (!diff.empty()) return "its run is not of its case file (" + diff + ")";
+  } catch (const std::exception& e) {
+    return std::string("its case cannot be compared with its run's: ") + e.what();
+  }
+  return "";
+}
+
+/// Whether a seed's analysis.json is to be made again: missing, of another summary.json (its
+/// summary_crc32; one from before that key: older than summary.json), not an analysis (unreadable,
+/// no analysis_time) or made with other analysis options than `want` (one from before the options
+/// were recorded was made with the defaults).
+bool analysis_is_stale(const fs::path& run, const json& want) {
+  const fs::path aj = run / "analysis.json";
+  std::error_code ec;
+  if (!fs::exists(aj, ec)) return true;
+  try {
+    const json a = json::parse(io::read_file(aj.string()));
+    if (!a.is_object() || !a.contains("analysis_time") || !a["analysis_time"].is_number()) return true;
+    if (a.contains("summary_crc32")) {
+      if (a["summary_crc32"] != summary_crc32(run.string())) return true;
+    } else if (fs::last_write_time(aj, ec) < fs::last_write_time(run / "summary.json", ec)) {
+      return true;
+    }
+    const json made =
+        a.contains("analysis_options") ? a["analysis_options"] : analysis::options_json(analysis::Options{});
+    return made != want;
+  } catch (const std::exception&) {
+    return true;
+  }
+}
+
+/// One seed: analysed (its analysis.json made or refreshed when stale) or not.
 Seed load_seed(const std::string& dir, const std::string& name, const analysis::Options& opt) {
   Seed s;
   s.name = name;
@@ -61,17 +112,16 @@ Seed load_seed(const std::string& dir, const std::string& name, const analysis::
         !started ? "not started (no directory " + run.string() + ")" : "not finished (no summary.json)";
     return s;
   }
+  if (s.reason = not_a_member(dir, name); !s.reason.empty()) return s;
   const fs::path aj = run / "analysis.json";
-  const bool stale =
-      !fs::exists(aj, ec) || fs::last_write_time(aj, ec) < fs::last_write_time(run / "summary.json", ec);
   try {
-    if (stale) {
+    analysis::Options o = opt;
+    o.write_to.clear();
+    if (analysis_is_stale(run, analysis::options_json(o))) {
       std::printf("%s: analysing\n", run.string().c_str());
       std::fflush(stdout);
       const io::OutputDirLock reading(run.string(), /*shared=*/true);
       const io::ManifestScope manifest(run.string(), /*create=*/true);
-      analysis::Options o = opt;
-      o.write_to.clear();
       analyze_command(run.string(), std::nullopt, o);
     }
     s.findings = analysis::ensemble::numeric_findings(json::parse(io::read_file(aj.string())));
@@ -126,10 +176,11 @@ std::vector<json> run_records(const std::string& dir, const std::vector<Seed>& s
     }
     try {
       const json summary = json::parse(io::read_file((run / "summary.json").string()));
+      if (!summary.is_object()) throw std::runtime_error("not a JSON object");
       out.push_back(analysis::ensemble::run_record(s.name, summary, s.finished ? "" : s.reason));
     } catch (const std::exception& e) {
       out.push_back(analysis::ensemble::unfinished_run_record(
-          s.name, std::string("its summary.json cannot be read: ") + e.what(),
+          s.name, !s.reason.empty() ? s.reason : std::string("its summary.json cannot be read: ") + e.what(),
           analysis::ensemble::newest_checkpoint_step(run.string())));
     }
   }
@@ -225,10 +276,9 @@ std::vector<analysis::statements::SeedAnalysis> seed_analyses(const std::string&
   return out;
 }
 
-/// Statement 8's level from a neat run: its γ̇ mean over the fluid at its last state, which must be
-/// a run without particles of the ensemble's case (every key but name, particles and output, both
-/// resolved by this program) at the seeds' analysis time.
-double neat_level(const std::string& neat, const std::string& ens_dir, double seeds_time) {
+/// A neat run must be of the ensemble's case: every key but name, particles and output, both
+/// resolved by this program (checked before any seed is analysed, and again by neat_level).
+void check_neat_case(const std::string& neat, const std::string& ens_dir) {
   const std::string diff = differing_keys(
       io::dump_case(
           io::parse_case(io::read_file((fs::path(ens_dir) / "ensemble.yaml").string()), "ensemble.yaml")),
@@ -238,6 +288,12 @@ double neat_level(const std::string& neat, const std::string& ens_dir, double se
     throw std::invalid_argument(
         "analyze --neat: '" + neat + "' is a run of another case than the ensemble '" + ens_dir + "' (" +
         diff + "): statement 8 compares the shear rate with and without particles on one case");
+}
+
+/// Statement 8's level from a neat run: its γ̇ mean over the fluid at its last state, of a run
+/// without particles of the ensemble's case at the seeds' analysis time.
+double neat_level(const std::string& neat, const std::string& ens_dir, double seeds_time) {
+  check_neat_case(neat, ens_dir);
   const rundata::RunData d = rundata::load_run(neat);
   rundata::print_warnings(d);
   if (!d.particles.empty())
@@ -321,6 +377,56 @@ json statements(const std::string& dir, const std::vector<Seed>& a, const std::s
   return analysis::statements::statements_table(n, c, levels);
 }
 
+/// --compare pairs the seeds of one case with another fluid: the two ensembles' cases may differ in
+/// their name and fluid only, and the other ensemble is not this one.
+void check_compare_case(const std::string& dir, const std::string& other) {
+  std::error_code ec;
+  if (fs::equivalent(dir, other, ec))
+    throw std::invalid_argument("analyze --ensemble: --compare '" + other + "' is the ensemble '" + dir +
+                                "' itself: give the ensemble of the other fluid");
+  const fs::path ea = fs::path(dir) / "ensemble.yaml", eb = fs::path(other) / "ensemble.yaml";
+  if (!fs::is_regular_file(ea, ec) || !fs::is_regular_file(eb, ec)) return;  // seed_names says what is wrong
+  const std::string diff =
+      differing_keys(io::dump_case(io::parse_case(io::read_file(ea.string()), ea.string())),
+                     io::dump_case(io::parse_case(io::read_file(eb.string()), eb.string())),
+                     {"name", "fluid"}, "in '" + dir + "'", "in '" + other + "'");
+  if (!diff.empty())
+    throw std::invalid_argument("analyze --ensemble: '" + dir + "' and --compare '" + other +
+                                "' are ensembles of different cases (" + diff +
+                                "): a paired comparison takes one case with two fluids (they may differ "
+                                "in name and fluid only)");
+}
+
+/// The analysis time of a finished seed (from its analysis.json's findings); NaN if it has none.
+double analysis_time_of(const Seed& s) {
+  for (const auto& [k, v] : s.findings)
+    if (k == "analysis_time") return v;
+  return std::nan("");
+}
+
+/// Every finished seed (of both ensembles) analysed at one time: findings of different times are
+/// not averaged or paired.
+void check_one_analysis_time(const std::string& dir, const std::vector<Seed>& a, const std::string& other,
+                             const std::vector<Seed>& b) {
+  const Seed* first = nullptr;
+  std::string first_dir;
+  for (const auto* set : {&a, &b})
+    for (const auto& s : *set) {
+      if (!s.finished) continue;
+      const std::string& d = set == &a ? dir : other;
+      if (!first) {
+        first = &s, first_dir = d;
+        continue;
+      }
+      const double t0 = analysis_time_of(*first), t = analysis_time_of(s);
+      if (!(std::abs(t - t0) <= 1e-9 * std::max(1.0, std::abs(t0))))
+        throw std::invalid_argument(fmt::format(
+            "analyze --ensemble: the seeds' analyses are at different times ({}/{} at t = {:g}, {}/{} at "
+            "t = {:g}): their runs end at different times; give --at T, an output time of every seed",
+            first_dir, first->name, t0, d, s.name, t));
+    }
+}
+
 }  // namespace
 
 int ensemble_analyze_command(const std::string& dir, const std::optional<std::string>& compare,
@@ -329,9 +435,16 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
     throw std::invalid_argument(
         "analyze --neat: the neat runs are statement 8's levels in the table of the paper's statements, "
         "which needs both ensembles: add --compare OTHER_DIR");
+  // everything that can refuse the command is checked before a seed is analysed (which writes)
+  std::error_code ec;
+  if (!opt.write_to.empty() && fs::exists(opt.write_to, ec) && !fs::is_directory(opt.write_to, ec))
+    throw std::invalid_argument("analyze: -o '" + opt.write_to + "' is a file, not a directory");
+  if (compare) check_compare_case(dir, *compare);
   const std::vector<NeatRun> neat_runs = check_neat_runs(neat);
   if (std::string why; !neat.empty() && !newtonian_first(dir, *compare, why))
     throw std::invalid_argument("analyze --neat: " + why);
+  for (const auto& r : neat_runs)
+    check_neat_case(r.dir, (r.model == fluid_model(fs::path(dir) / "ensemble.yaml")) ? dir : *compare);
   const std::vector<Seed> a = load_seeds(dir, opt);
   std::vector<Seed> b;
   if (compare) {
@@ -351,7 +464,11 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
   };
   if (finished(a) == 0)
     throw std::invalid_argument("analyze --ensemble: no seed of '" + dir +
-                                "' has finished (see the warnings)");
+                                "' has finished and been analysed (see the warnings)");
+  if (compare && finished(b) == 0)
+    std::fprintf(stderr, "warning: no seed of '%s' has finished and been analysed: nothing is paired\n",
+                 compare->c_str());
+  check_one_analysis_time(dir, a, compare.value_or(""), b);
   json out = analysis::ensemble::aggregate(dir, a, compare.value_or(""), compare ? &b : nullptr);
   out["case_name"] = case_name(dir);
   if (compare) {

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <csignal>
 #include <exception>
 #include <iostream>
@@ -287,6 +288,14 @@ int run_main(int argc, char** argv) {
   if (*analyze && (ensemble_dir.empty() == outdir.empty()))
     throw std::invalid_argument(outdir.empty() ? "analyze: give a run's OUTDIR or --ensemble DIR"
                                                : "analyze: give either OUTDIR or --ensemble DIR, not both");
+  if (*analyze && *at_opt && !(std::isfinite(at) && at >= 0))
+    throw std::invalid_argument(
+        fmt::format("moldfill analyze: --at: must be an output time (a finite number >= 0), got {}", at));
+  if (*analyze)
+    for (const double x : aopt.profile_x)
+      if (!std::isfinite(x))
+        throw std::invalid_argument(
+            fmt::format("moldfill analyze: --profile-x: must be finite x positions, got {}", x));
   if (*analyze && !ensemble_dir.empty()) {
     if (*at_opt) aopt.at = at;
     return moldfill::app::ensemble_analyze_command(

@@ -31,7 +31,7 @@ TEST(EnsembleFindings, NamedByPathWithArrayElementsBySetAndSlotNeverById) {
   const json a = json::parse(R"({"a": 1, "b": {"c": 2.5, "d": "x", "e": true, "f": null},
     "bands": [{"set": 1, "wall": "bottom", "width": 0.3, "id": 7}, {"set": 2, "wall": "top", "width": 0.4}],
     "hist": [1, 2], "particles": [{"id": 9, "set": 1, "slot": 4, "dx": 0.5}],
-    "compare": {"a": 5}, "shear_rate_ratio_to_compare": {"mean": 2}})");
+    "compare": {"a": 5}, "shear_rate_ratio_to_compare": {"mean": 2}, "analysis_options": {"at": 4}})");
   const auto f = numeric_findings(a);
   const std::vector<std::pair<std::string, double>> expected = {{"a", 1},
                                                                 {"b.c", 2.5},
@@ -297,21 +297,35 @@ TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed
             std::string::npos)
       << runs_md;
   EXPECT_NE(runs_md.find("- seed-0003: not started"), std::string::npos) << runs_md;
-  // each seed's analysis made once: a second analyze reuses it, a newer summary.json redoes it
+  // each seed's analysis made once: a second analyze reuses it, also where the file times say
+  // otherwise (a checkout sets them in any order); another summary.json redoes it
   const fs::path aj = A / "seed-0001" / "analysis.json";
   ASSERT_TRUE(fs::exists(aj));
   const auto old = fs::file_time_type::clock::now() - std::chrono::hours(1);
   fs::last_write_time(aj, old);
+  fs::last_write_time(A / "seed-0001" / "summary.json", old + std::chrono::minutes(1));
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_EQ(fs::last_write_time(aj), old);
+  std::ofstream(A / "seed-0001" / "summary.json", std::ios::app) << "\n";  // another summary.json
   fs::last_write_time(A / "seed-0001" / "summary.json", old - std::chrono::minutes(1));
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_GT(fs::last_write_time(aj), old);
+  // one from before summary_crc32: redone when older than summary.json
+  {
+    json a1 = json::parse(read_text(aj));
+    a1.erase("summary_crc32");
+    std::ofstream(aj) << a1.dump(1);
+  }
+  fs::last_write_time(aj, old);
   ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
   EXPECT_EQ(fs::last_write_time(aj), old);
   fs::last_write_time(A / "seed-0001" / "summary.json", old + std::chrono::minutes(1));
   ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
   EXPECT_GT(fs::last_write_time(aj), old);
+  EXPECT_TRUE(json::parse(read_text(aj)).contains("summary_crc32"));
   // a finished seed whose analysis fails is a finished run left out of the findings, with why
   std::ofstream(A / "seed-0002" / "particles.csv") << "not,a,particles,table\n1,2\n";
-  fs::last_write_time(A / "seed-0002" / "summary.json",
-                      fs::file_time_type::clock::now() + std::chrono::minutes(1));
+  fs::remove(A / "seed-0002" / "analysis.json");
   ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
   const std::string runs_left_out = read_text(A / "runs.md");
   EXPECT_NE(runs_left_out.find("| seed-0002 | "), std::string::npos) << runs_left_out;
@@ -322,6 +336,80 @@ TEST(EnsembleAnalyze, TwoFluidsPairedOverTheFinishedSeedsWithTheUnfinishedListed
   // errors: not an ensemble, other seeds
   EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", tmp.path().string()}, log), 1);
   EXPECT_NE(read_text(log).find("not an ensemble directory"), std::string::npos) << read_text(log);
+}
+
+// What analyze --ensemble must not average or pair: analyses made with other options (redone),
+// analyses at different times, a seed directory that is not its case's run, a summary.json that is
+// not a run's, --compare of the ensemble itself or of another case (refused before any seed is
+// analysed).
+TEST(EnsembleAnalyze, OnlyTheEnsemblesOwnRunsAnalysedAlikeAreAveragedOrPaired) {
+  TempDir tmp;
+  const fs::path cf = tmp.path() / "tiny.yaml";
+  std::ofstream(cf) << ensemble_analysis_case;
+  const fs::path A = tmp.path() / "newtonian";
+  const fs::path log = tmp.path() / "analyze.log";
+  ASSERT_EQ(run_moldfill_logged({"ensemble", cf.string(), "--seeds", "3", "-o", A.string()}, log), 0);
+  for (const char* s : {"seed-0001", "seed-0002"})
+    ASSERT_EQ(run_moldfill_logged({"run", (A / "cases" / (std::string(s) + ".yaml")).string(), "-o",
+                                   (A / s).string(), "--quiet"},
+                                  log),
+              0)
+        << read_text(log);
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  const auto analysis_time = [&](const char* s) {
+    return json::parse(read_text(A / s / "analysis.json"))["analysis_time"].get<double>();
+  };
+  const double last = analysis_time("seed-0001");
+  // --at: every seed analysed again at that time (a fresh analysis of other options is not reused)
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--at", "0.2"}, log), 0)
+      << read_text(log);
+  EXPECT_NEAR(analysis_time("seed-0001"), 0.2, 1e-12);
+  EXPECT_NEAR(analysis_time("seed-0002"), 0.2, 1e-12);
+  EXPECT_NEAR(json::parse(read_text(A / "ensemble.json"))["findings"]["analysis_time"]["mean"].get<double>(),
+              0.2, 1e-12);
+  EXPECT_FALSE(json::parse(read_text(A / "ensemble.json"))["findings"].contains("analysis_options.at"));
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_NEAR(analysis_time("seed-0002"), last, 1e-12);
+  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--at", "nan"}, log), 1);
+  EXPECT_NE(read_text(log).find("--at: must be an output time (a finite number >= 0), got nan"),
+            std::string::npos)
+      << read_text(log);
+  // two fresh analyses at different times are refused, not averaged
+  {
+    json a2 = json::parse(read_text(A / "seed-0002" / "analysis.json"));
+    a2["analysis_time"] = 0.5;
+    std::ofstream(A / "seed-0002" / "analysis.json") << a2.dump(1);
+  }
+  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 1);
+  EXPECT_NE(read_text(log).find("the seeds' analyses are at different times"), std::string::npos)
+      << read_text(log);
+  fs::remove(A / "seed-0002" / "analysis.json");
+  // a seed directory copied into another seed's place: not that seed's run, left out with why
+  fs::copy(A / "seed-0001", A / "seed-0003", fs::copy_options::recursive);
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_NE(read_text(log).find("seed-0003 is left out: its run is not of its case file"), std::string::npos)
+      << read_text(log);
+  EXPECT_EQ(json::parse(read_text(A / "ensemble.json"))["seeds"], json({"seed-0001", "seed-0002"}));
+  // a summary.json that is no run's summary
+  std::ofstream(A / "seed-0003" / "summary.json") << "{}\n";
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_NE(read_text(log).find("seed-0003 is left out: its summary.json is not a run's summary"),
+            std::string::npos)
+      << read_text(log);
+  // --compare of the ensemble itself, or of an ensemble of another case: refused before analysing
+  const fs::path C = tmp.path() / "other-case";
+  ASSERT_EQ(run_moldfill_logged(
+                {"ensemble", cf.string(), "--seeds", "2", "-o", C.string(), "--set", "time.end=0.3"}, log),
+            0)
+      << read_text(log);
+  fs::remove(A / "seed-0001" / "analysis.json");
+  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--compare", A.string()}, log), 1);
+  EXPECT_NE(read_text(log).find("is the ensemble '" + A.string() + "' itself"), std::string::npos)
+      << read_text(log);
+  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--compare", C.string()}, log), 1);
+  EXPECT_NE(read_text(log).find("are ensembles of different cases (time.end is"), std::string::npos)
+      << read_text(log);
+  EXPECT_FALSE(fs::exists(A / "seed-0001" / "analysis.json"));  // nothing analysed
 }
 
 }  // namespace
