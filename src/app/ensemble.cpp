@@ -208,17 +208,34 @@ EnsembleWritten write_ensemble(const EnsembleOptions& opt) {
   return out;
 }
 
+namespace {
+
+/// A path as one word of a shell command line: as it is when it holds only characters no shell
+/// reads specially, else in single quotes (a ' as '\'').
+std::string shell_word(const std::string& path) {
+  if (!path.empty() && path.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+                                              "_./-+:,@%=") == std::string::npos)
+    return path;
+  std::string q = "'";
+  for (const char c : path) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
 int ensemble_command(const EnsembleOptions& opt) {
   const EnsembleWritten w = write_ensemble(opt);
-  std::printf("%s: seeds %s to %s, %zu case files written, %zu unchanged%s\n", opt.dir.c_str(),
+  std::printf("%s: seeds %s to %s, %zu case file%s written, %zu unchanged%s\n", opt.dir.c_str(),
               member_name(opt.first_seed).c_str(), member_name(opt.first_seed + opt.seeds - 1).c_str(),
-              w.written.size(), w.unchanged.size(), w.snakefile_written ? ", Snakefile written" : "");
+              w.written.size(), w.written.size() == 1 ? "" : "s", w.unchanged.size(),
+              w.snakefile_written ? ", Snakefile written" : "");
+  const std::string snakefile = shell_word(opt.dir + "/Snakefile"), dir = shell_word(opt.dir);
   std::printf(
-      "run the seeds here with\n  snakemake -s %s/Snakefile --cores 2\n"
-      "or on a Slurm cluster with\n  snakemake -s %s/Snakefile --slurm --jobs 10 --default-resources "
+      "run the seeds here with\n  snakemake -s %s --cores 2\n"
+      "or on a Slurm cluster with\n  snakemake -s %s --slurm --jobs 10 --default-resources "
       "slurm_account=ACCOUNT slurm_partition=PARTITION runtime=1440 mem_mb=4000\n"
       "then: moldfill analyze --ensemble %s\n",
-      opt.dir.c_str(), opt.dir.c_str(), opt.dir.c_str());
+      snakefile.c_str(), snakefile.c_str(), dir.c_str());
   return 0;
 }
 

@@ -32,6 +32,9 @@ using nlohmann::json;
 std::vector<std::string> seed_names(const std::string& dir) {
   std::vector<std::string> names;
   std::error_code ec;
+  if (!fs::exists(dir, ec)) throw std::invalid_argument("analyze --ensemble: '" + dir + "' does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw std::invalid_argument("analyze --ensemble: '" + dir + "' is a file, not an ensemble directory");
   const fs::path cases = fs::path(dir) / "cases";
   if (fs::is_directory(cases, ec))
     for (const auto& e : fs::directory_iterator(cases, ec)) {
@@ -140,7 +143,13 @@ std::vector<Seed> load_seeds(const std::string& dir, const analysis::Options& op
 
 /// particles.injection.seed and particles.random.seed of a seed's case file ("" when absent).
 std::string case_seeds(const std::string& dir, const std::string& name) {
-  const YAML::Node c = YAML::LoadFile((fs::path(dir) / "cases" / (name + ".yaml")).string());
+  const std::string file = (fs::path(dir) / "cases" / (name + ".yaml")).string();
+  YAML::Node c;
+  try {
+    c = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("analyze --ensemble: cannot read '" + file + "': " + e.what());
+  }
   std::string r;
   for (const char* part : {"injection", "random"})
     if (c["particles"] && c["particles"][part] && c["particles"][part]["seed"])

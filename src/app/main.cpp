@@ -75,6 +75,22 @@ CLI::Validator integer_in(long lo, long hi) {
       fmt::format("INT in [{} - {}]", lo, hi));
 }
 
+/// A positive finite number, said as the integer options say theirs (CLI::PositiveNumber printed
+/// its range with a 309-digit upper bound).
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& word) -> std::string {
+        const char* begin = word.data() + (!word.empty() && word[0] == '+' ? 1 : 0);
+        const char* end = word.data() + word.size();
+        double v = 0;
+        const auto [p, ec] = std::from_chars(begin, end, v);
+        if (begin == end || ec != std::errc() || p != end || !std::isfinite(v) || v <= 0)
+          return fmt::format("must be a finite number > 0, got '{}'", word);
+        return {};
+      },
+      "NUMBER > 0");
+}
+
 /// The long option names of a command ("--restart", ...).
 std::vector<std::string> long_options(const CLI::App& sub) {
   std::vector<std::string> names;
@@ -231,12 +247,12 @@ int run_main(int argc, char** argv) {
                    "x of the gap-wise concentration profiles (default 2 4 6 8)")
       ->delimiter(',');
   analyze->add_option("--profile-window", aopt.profile_window, "x-width of each profile's window")
-      ->check(CLI::PositiveNumber)
+      ->transform(positive_number())
       ->capture_default_str();
   analyze->add_option("-o,--output", aopt.write_to,
                       "directory for analysis.json, wall_arrivals.csv and figures/ (default: OUTDIR)");
   analyze->add_option("--slice-width", aopt.slice_width, "cross-section width of the newer-in-the-core test")
-      ->check(CLI::PositiveNumber)
+      ->transform(positive_number())
       ->capture_default_str();
 
   // a first word that is no command: say so (CLI11 would say "A subcommand is required")

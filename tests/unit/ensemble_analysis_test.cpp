@@ -410,6 +410,14 @@ TEST(EnsembleAnalyze, OnlyTheEnsemblesOwnRunsAnalysedAlikeAreAveragedOrPaired) {
   EXPECT_NE(read_text(log).find("are ensembles of different cases (time.end is"), std::string::npos)
       << read_text(log);
   EXPECT_FALSE(fs::exists(A / "seed-0001" / "analysis.json"));  // nothing analysed
+  // a directory that is not there, a number option out of its range
+  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", (tmp.path() / "missing").string()}, log), 1);
+  EXPECT_NE(read_text(log).find("'" + (tmp.path() / "missing").string() + "' does not exist"),
+            std::string::npos)
+      << read_text(log);
+  EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--profile-window", "0"}, log), 1);
+  EXPECT_NE(read_text(log).find("--profile-window: must be a finite number > 0, got '0'"), std::string::npos)
+      << read_text(log);
 }
 
 }  // namespace

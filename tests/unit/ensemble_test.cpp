@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/process_util.h"
 #include "../common/test_util.h"
 #include "io/case_file.h"
 #include "nlohmann/json.hpp"
@@ -178,6 +179,26 @@ int sh(const fs::path& dir, const std::string& cmd, const std::string& log) {
   const std::string full = "cd '" + dir.string() + "' && " + cmd + " > '" + (dir / log).string() + "' 2>&1";
   const int rc = std::system(full.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// The commands `moldfill ensemble` prints work when pasted, also for a directory with spaces and
+// quotes in its name (they were printed unquoted).
+TEST(Ensemble, TheCommandsItPrintsCanBePasted) {
+  TempDir tmp;
+  const fs::path cf = tmp.path() / "tiny.yaml";
+  std::ofstream(cf) << tiny_case;
+  const fs::path dir = tmp.path() / "sp ace" / "it's 1";
+  const fs::path log = tmp.path() / "ensemble.log";
+  ASSERT_EQ(run_moldfill_logged({"ensemble", cf.string(), "--seeds", "1", "-o", dir.string()}, log), 0)
+      << read_text(log);
+  const std::string out = read_text(log);
+  EXPECT_NE(out.find("1 case file written"), std::string::npos) << out;
+  const std::string here = "run the seeds here with\n  ";
+  const auto at = out.find(here);
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::string cmd = out.substr(at + here.size(), out.find('\n', at + here.size()) - at - here.size());
+  EXPECT_EQ(cmd, "snakemake -s '" + (tmp.path() / "sp ace").string() + "/it'\\''s 1/Snakefile' --cores 2");
+  ASSERT_EQ(sh(tmp.path(), cmd + " -n", "pasted.log"), 0) << read_text(tmp.path() / "pasted.log");
 }
 
 /// The count of `rule` in the job table of a `snakemake -n` output ("seed  2"); 0 without one.
