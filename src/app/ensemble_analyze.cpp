@@ -534,6 +534,13 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
     io::write_file_atomically((to / "statements.md").string(), md);
     std::printf("the paper's statements over the seeds:\n%s", md.c_str());
     std::printf("%s\n", (to / "statements.md").string().c_str());
+  } else if (std::error_code ec; fs::exists(to / "statements.md", ec)) {
+    // an earlier analysis's table would stand beside an ensemble.json without one
+    fs::remove(to / "statements.md", ec);
+    std::printf(
+        "%s removed: this analysis has no statements table (it needs --compare of the other "
+        "fluid's ensemble)\n",
+        (to / "statements.md").string().c_str());
   }
   std::printf("%s\n%s\n", (to / "ensemble.json").string().c_str(), (to / "runs.md").string().c_str());
   for (const auto& f : figs) std::printf("%s\n", f.c_str());

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
@@ -165,6 +166,15 @@ bool varies(const json& f) {
 }  // namespace
 
 std::vector<std::string> draw_ensemble_figures(const std::string& dir, const json& e) {
+  // the pages of an earlier drawing go first: fewer pages now (or none, one seed) leave none stale
+  std::error_code ec;
+  std::vector<std::filesystem::path> old;
+  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string n = f.path().filename().string();
+    if ((n.starts_with("ensemble_findings_") || n.starts_with("ensemble_arrays_")) && n.ends_with(".png"))
+      old.push_back(f.path());
+  }
+  for (const auto& f : old) std::filesystem::remove(f, ec);
   const json& fa = e["findings"];
   const bool cmp = e.contains("compare");
   const json empty = json::object();

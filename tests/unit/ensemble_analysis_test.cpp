@@ -360,6 +360,13 @@ TEST(EnsembleAnalyze, OnlyTheEnsemblesOwnRunsAnalysedAlikeAreAveragedOrPaired) {
     return json::parse(read_text(A / s / "analysis.json"))["analysis_time"].get<double>();
   };
   const double last = analysis_time("seed-0001");
+  // the outputs of an earlier analysis that this one does not make are not left beside its own
+  std::ofstream(A / "figures" / "ensemble_findings_09.png") << "an earlier page";
+  std::ofstream(A / "statements.md") << "an earlier table";
+  ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
+  EXPECT_FALSE(fs::exists(A / "figures" / "ensemble_findings_09.png"));
+  EXPECT_TRUE(fs::exists(A / "figures" / "ensemble_findings_01.png"));
+  EXPECT_FALSE(fs::exists(A / "statements.md"));
   // --at: every seed analysed again at that time (a fresh analysis of other options is not reused)
   ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--at", "0.2"}, log), 0)
       << read_text(log);
