@@ -9,6 +9,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "app/run.h"
 #include "io/case_file.h"
 #include "io/vtk.h"
 #include "moldfill/version.h"
@@ -208,28 +209,13 @@ EnsembleWritten write_ensemble(const EnsembleOptions& opt) {
   return out;
 }
 
-namespace {
-
-/// A path as one word of a shell command line: as it is when it holds only characters no shell
-/// reads specially, else in single quotes (a ' as '\'').
-std::string shell_word(const std::string& path) {
-  if (!path.empty() && path.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
-                                              "_./-+:,@%=") == std::string::npos)
-    return path;
-  std::string q = "'";
-  for (const char c : path) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-}  // namespace
-
 int ensemble_command(const EnsembleOptions& opt) {
   const EnsembleWritten w = write_ensemble(opt);
   std::printf("%s: seeds %s to %s, %zu case file%s written, %zu unchanged%s\n", opt.dir.c_str(),
               member_name(opt.first_seed).c_str(), member_name(opt.first_seed + opt.seeds - 1).c_str(),
               w.written.size(), w.written.size() == 1 ? "" : "s", w.unchanged.size(),
               w.snakefile_written ? ", Snakefile written" : "");
-  const std::string snakefile = shell_word(opt.dir + "/Snakefile"), dir = shell_word(opt.dir);
+  const std::string snakefile = shell_quoted(opt.dir + "/Snakefile"), dir = shell_quoted(opt.dir);
   std::printf(
       "run the seeds here with\n  snakemake -s %s --cores 2\n"
       "or on a Slurm cluster with\n  snakemake -s %s --slurm --jobs 10 --default-resources "

@@ -81,8 +81,9 @@ std::string not_a_member(const std::string& dir, const std::string& name) {
 
 /// Whether a seed's analysis.json is to be made again: missing, of another summary.json (its
 /// summary_crc32; one from before that key: older than summary.json), not an analysis (unreadable,
-/// no analysis_time) or made with other analysis options than `want` (one from before the options
-/// were recorded was made with the defaults).
+/// no analysis_time), one with a compare run (`moldfill analyze SEED --compare X`: its paired
+/// findings are not the seed's) or made with other analysis options than `want` (one from before
+/// the options were recorded was made with the defaults).
 bool analysis_is_stale(const fs::path& run, const json& want) {
   const fs::path aj = run / "analysis.json";
   std::error_code ec;
@@ -90,6 +91,7 @@ bool analysis_is_stale(const fs::path& run, const json& want) {
   try {
     const json a = json::parse(io::read_file(aj.string()));
     if (!a.is_object() || !a.contains("analysis_time") || !a["analysis_time"].is_number()) return true;
+    if (a.contains("compare")) return true;
     if (a.contains("summary_crc32")) {
       if (a["summary_crc32"] != summary_crc32(run.string())) return true;
     } else if (fs::last_write_time(aj, ec) < fs::last_write_time(run / "summary.json", ec)) {
@@ -389,12 +391,19 @@ json statements(const std::string& dir, const std::vector<Seed>& a, const std::s
 /// --compare pairs the seeds of one case with another fluid: the two ensembles' cases may differ in
 /// their name and fluid only, and the other ensemble is not this one.
 void check_compare_case(const std::string& dir, const std::string& other) {
+  // each an ensemble directory, or said what it is
+  seed_names(dir);
+  seed_names(other);
   std::error_code ec;
   if (fs::equivalent(dir, other, ec))
     throw std::invalid_argument("analyze --ensemble: --compare '" + other + "' is the ensemble '" + dir +
                                 "' itself: give the ensemble of the other fluid");
   const fs::path ea = fs::path(dir) / "ensemble.yaml", eb = fs::path(other) / "ensemble.yaml";
-  if (!fs::is_regular_file(ea, ec) || !fs::is_regular_file(eb, ec)) return;  // seed_names says what is wrong
+  for (const auto& e : {ea, eb})
+    if (!fs::is_regular_file(e, ec))
+      throw std::invalid_argument("analyze --ensemble: no " + e.string() +
+                                  ": --compare checks that both ensembles are of one case (moldfill ensemble "
+                                  "writes it)");
   const std::string diff =
       differing_keys(io::dump_case(io::parse_case(io::read_file(ea.string()), ea.string())),
                      io::dump_case(io::parse_case(io::read_file(eb.string()), eb.string())),
@@ -421,7 +430,7 @@ void check_one_analysis_time(const std::string& dir, const std::vector<Seed>& a,
   std::string first_dir;
   for (const auto* set : {&a, &b})
     for (const auto& s : *set) {
-      if (!s.finished) continue;
+      if (!s.finished || std::isnan(analysis_time_of(s))) continue;
       const std::string& d = set == &a ? dir : other;
       if (!first) {
         first = &s, first_dir = d;
@@ -454,18 +463,19 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
     throw std::invalid_argument("analyze --neat: " + why);
   for (const auto& r : neat_runs)
     check_neat_case(r.dir, (r.model == fluid_model(fs::path(dir) / "ensemble.yaml")) ? dir : *compare);
+  if (compare) {
+    const std::vector<std::string> names = seed_names(dir), other_names = seed_names(*compare);
+    for (const auto& s : names)
+      if (std::find(other_names.begin(), other_names.end(), s) != other_names.end() &&
+          case_seeds(dir, s) != case_seeds(*compare, s))
+        throw std::invalid_argument(
+            fmt::format("analyze --ensemble: {} has other seeds in '{}' ({}) than in '{}' ({}): a paired "
+                        "comparison needs the same seeds (both ensembles made by moldfill ensemble)",
+                        s, dir, case_seeds(dir, s), *compare, case_seeds(*compare, s)));
+  }
   const std::vector<Seed> a = load_seeds(dir, opt);
   std::vector<Seed> b;
-  if (compare) {
-    b = load_seeds(*compare, opt);
-    for (const auto& s : a)
-      for (const auto& t : b)
-        if (s.name == t.name && case_seeds(dir, s.name) != case_seeds(*compare, t.name))
-          throw std::invalid_argument(
-              fmt::format("analyze --ensemble: {} has other seeds in '{}' ({}) than in '{}' ({}): a paired "
-                          "comparison needs the same seeds (both ensembles made by moldfill ensemble)",
-                          s.name, dir, case_seeds(dir, s.name), *compare, case_seeds(*compare, t.name)));
-  }
+  if (compare) b = load_seeds(*compare, opt);
   report_unfinished(dir, a);
   if (compare) report_unfinished(*compare, b);
   const auto finished = [](const std::vector<Seed>& v) {
@@ -536,7 +546,9 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
     std::printf("%s\n", (to / "statements.md").string().c_str());
   } else if (std::error_code ec; fs::exists(to / "statements.md", ec)) {
     // an earlier analysis's table would stand beside an ensemble.json without one
-    fs::remove(to / "statements.md", ec);
+    if (!fs::remove(to / "statements.md", ec))
+      throw std::runtime_error("analyze --ensemble: cannot remove the earlier " +
+                               (to / "statements.md").string() + ": " + ec.message());
     std::printf(
         "%s removed: this analysis has no statements table (it needs --compare of the other "
         "fluid's ensemble)\n",

@@ -274,16 +274,6 @@ std::string restart_directory_of_argument(const std::string& arg) {
   return p.string();
 }
 
-std::string shell_quoted(const std::string& s) {
-  if (!s.empty() &&
-      s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-=+:,") ==
-          std::string::npos)
-    return s;
-  std::string r = "'";
-  for (char ch : s) r += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return r + "'";
-}
-
 // --- signals ------------------------------------------------------------------------------------
 
 std::atomic<int> stop_signal{0};
@@ -317,6 +307,16 @@ class StopSignals {
 };
 
 }  // namespace
+
+std::string shell_quoted(const std::string& s) {
+  if (!s.empty() && s[0] != '=' &&
+      s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-=+:,") ==
+          std::string::npos)
+    return s;
+  std::string r = "'";
+  for (char ch : s) r += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return r + "'";
+}
 
 int run_case(sim::Case c, const RunOptions& options) {
   namespace fs = std::filesystem;

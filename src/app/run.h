@@ -19,4 +19,8 @@ struct RunOptions {
 /// Runs the case; returns the process exit code.
 int run_case(sim::Case c, const RunOptions& options);
 
+/// s as one word of a shell command line, for the commands moldfill prints to be pasted: as it is
+/// when it holds only characters no shell reads specially, else in single quotes (a ' as '\'').
+std::string shell_quoted(const std::string& s);
+
 }  // namespace moldfill::app

@@ -198,6 +198,7 @@ TEST(Ensemble, TheCommandsItPrintsCanBePasted) {
   ASSERT_NE(at, std::string::npos) << out;
   const std::string cmd = out.substr(at + here.size(), out.find('\n', at + here.size()) - at - here.size());
   EXPECT_EQ(cmd, "snakemake -s '" + (tmp.path() / "sp ace").string() + "/it'\\''s 1/Snakefile' --cores 2");
+  if (sh(tmp.path(), "snakemake --version", "version.log") != 0) GTEST_SKIP() << "snakemake is not installed";
   ASSERT_EQ(sh(tmp.path(), cmd + " -n", "pasted.log"), 0) << read_text(tmp.path() / "pasted.log");
 }
 

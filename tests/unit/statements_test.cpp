@@ -311,9 +311,9 @@ TEST(PaperStatementsCommand, TwoTinyEnsemblesWithANeatRun) {
   fs::create_directories(cross);
   std::ofstream(cross / "case.yaml") << "fluid: {model: cross, eta0: 1, eta_inf: 0, lambda: 1, n: 0.5}\n";
   std::ofstream(cross / "summary.json") << "{}\n";
-  // a seed's analysis made stale: the refusals checked before any seed is analysed print no "analysing"
-  fs::last_write_time(N / "seed-0001" / "summary.json",
-                      fs::file_time_type::clock::now() + std::chrono::minutes(1));
+  // a seed's analysis to be made again: the refusals checked before any seed is analysed print no
+  // "analysing" (the last one, which needs the seeds' time, comes after)
+  fs::remove(N / "seed-0001" / "analysis.json");
   struct Refusal {
     std::vector<std::string> neat;
     std::string message;
@@ -323,7 +323,7 @@ TEST(PaperStatementsCommand, TwoTinyEnsemblesWithANeatRun) {
       {{(tmp.path() / "nowhere").string()}, "is not a finished run's output directory (no case.yaml)", true},
       {{cross.string()}, "is a run of fluid model 'cross'", true},
       {{neat.string(), neat.string()}, "two neat runs of newtonian", true},
-      {{coarse.string()}, "(mesh.nx is 40 in the ensemble, 20 in the neat run)", false},
+      {{coarse.string()}, "(mesh.nx is 40 in the ensemble, 20 in the neat run)", true},
       {{(N / "seed-0001").string()}, "has particles: a neat run has none", false}};
   for (const auto& r : refused) {
     std::vector<std::string> args = {
