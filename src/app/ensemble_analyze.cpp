@@ -79,29 +79,30 @@ std::string not_a_member(const std::string& dir, const std::string& name) {
   return "";
 }
 
-/// Whether a seed's analysis.json is to be made again: missing, of another summary.json (its
-/// summary_crc32; one from before that key: older than summary.json), not an analysis (unreadable,
-/// no analysis_time), one with a compare run (`moldfill analyze SEED --compare X`: its paired
-/// findings are not the seed's) or made with other analysis options than `want` (one from before
-/// the options were recorded was made with the defaults).
-bool analysis_is_stale(const fs::path& run, const json& want) {
+/// A seed's analysis.json when it can be reused (empty when it is to be made again): not when it
+/// is missing, of another summary.json (its summary_crc32; one from before that key: older than
+/// summary.json), not an analysis (unreadable, no analysis_time), one with a compare run (`moldfill
+/// analyze SEED --compare X`: its paired findings are not the seed's) or made with other analysis
+/// options than `want` (one from before the options were recorded was made with the defaults).
+std::optional<json> reusable_analysis(const fs::path& run, const json& want) {
   const fs::path aj = run / "analysis.json";
   std::error_code ec;
-  if (!fs::exists(aj, ec)) return true;
+  if (!fs::exists(aj, ec)) return std::nullopt;
   try {
-    const json a = json::parse(io::read_file(aj.string()));
-    if (!a.is_object() || !a.contains("analysis_time") || !a["analysis_time"].is_number()) return true;
-    if (a.contains("compare")) return true;
-    if (a.contains("summary_crc32")) {
-      if (a["summary_crc32"] != summary_crc32(run.string())) return true;
-    } else if (fs::last_write_time(aj, ec) < fs::last_write_time(run / "summary.json", ec)) {
-      return true;
-    }
+    json a = json::parse(io::read_file(aj.string()));
+    if (!a.is_object() || !a.contains("analysis_time") || !a["analysis_time"].is_number())
+      return std::nullopt;
+    if (a.contains("compare")) return std::nullopt;
+    if (a.contains("summary_crc32")
+            ? a["summary_crc32"] != summary_crc32(run.string())
+            : fs::last_write_time(aj, ec) < fs::last_write_time(run / "summary.json", ec))
+      return std::nullopt;
     const json made =
         a.contains("analysis_options") ? a["analysis_options"] : analysis::options_json(analysis::Options{});
-    return made != want;
+    if (made != want) return std::nullopt;
+    return a;
   } catch (const std::exception&) {
-    return true;
+    return std::nullopt;
   }
 }
 
@@ -118,18 +119,19 @@ Seed load_seed(const std::string& dir, const std::string& name, const analysis::
     return s;
   }
   if (s.reason = not_a_member(dir, name); !s.reason.empty()) return s;
-  const fs::path aj = run / "analysis.json";
   try {
     analysis::Options o = opt;
     o.write_to.clear();
-    if (analysis_is_stale(run, analysis::options_json(o))) {
+    std::optional<json> a = reusable_analysis(run, analysis::options_json(o));
+    if (!a) {
       std::printf("%s: analysing\n", run.string().c_str());
       std::fflush(stdout);
       const io::OutputDirLock reading(run.string(), /*shared=*/true);
       const io::ManifestScope manifest(run.string(), /*create=*/true);
       analyze_command(run.string(), std::nullopt, o);
+      a = json::parse(io::read_file((run / "analysis.json").string()));
     }
-    s.findings = analysis::ensemble::numeric_findings(json::parse(io::read_file(aj.string())));
+    s.findings = analysis::ensemble::numeric_findings(*a);
     s.finished = true;
   } catch (const std::exception& e) {
     s.reason = std::string("its analysis failed: ") + e.what();
@@ -137,9 +139,10 @@ Seed load_seed(const std::string& dir, const std::string& name, const analysis::
   return s;
 }
 
-std::vector<Seed> load_seeds(const std::string& dir, const analysis::Options& opt) {
+std::vector<Seed> load_seeds(const std::string& dir, const std::vector<std::string>& names,
+                             const analysis::Options& opt) {
   std::vector<Seed> seeds;
-  for (const auto& name : seed_names(dir)) seeds.push_back(load_seed(dir, name, opt));
+  for (const auto& name : names) seeds.push_back(load_seed(dir, name, opt));
   return seeds;
 }
 
@@ -288,7 +291,7 @@ std::vector<analysis::statements::SeedAnalysis> seed_analyses(const std::string&
 }
 
 /// A neat run must be of the ensemble's case: every key but name, particles and output, both
-/// resolved by this program (checked before any seed is analysed, and again by neat_level).
+/// resolved by this program (checked before any seed is analysed).
 void check_neat_case(const std::string& neat, const std::string& ens_dir) {
   const std::string diff = differing_keys(
       io::dump_case(
@@ -302,9 +305,8 @@ void check_neat_case(const std::string& neat, const std::string& ens_dir) {
 }
 
 /// Statement 8's level from a neat run: its γ̇ mean over the fluid at its last state, of a run
-/// without particles of the ensemble's case at the seeds' analysis time.
-double neat_level(const std::string& neat, const std::string& ens_dir, double seeds_time) {
-  check_neat_case(neat, ens_dir);
+/// without particles of the ensemble's case (check_neat_case) at the seeds' analysis time.
+double neat_level(const std::string& neat, double seeds_time) {
   const rundata::RunData d = rundata::load_run(neat);
   rundata::print_warnings(d);
   if (!d.particles.empty())
@@ -383,7 +385,7 @@ json statements(const std::string& dir, const std::vector<Seed>& a, const std::s
                    ens.c_str(), r.model.c_str());
       continue;
     }
-    (newtonian ? levels.newtonian : levels.carreau_yasuda) = neat_level(r.dir, ens, *t);
+    (newtonian ? levels.newtonian : levels.carreau_yasuda) = neat_level(r.dir, *t);
   }
   return analysis::statements::statements_table(n, c, levels);
 }
@@ -391,9 +393,6 @@ json statements(const std::string& dir, const std::vector<Seed>& a, const std::s
 /// --compare pairs the seeds of one case with another fluid: the two ensembles' cases may differ in
 /// their name and fluid only, and the other ensemble is not this one.
 void check_compare_case(const std::string& dir, const std::string& other) {
-  // each an ensemble directory, or said what it is
-  seed_names(dir);
-  seed_names(other);
   std::error_code ec;
   if (fs::equivalent(dir, other, ec))
     throw std::invalid_argument("analyze --ensemble: --compare '" + other + "' is the ensemble '" + dir +
@@ -428,15 +427,16 @@ void check_one_analysis_time(const std::string& dir, const std::vector<Seed>& a,
                              const std::vector<Seed>& b) {
   const Seed* first = nullptr;
   std::string first_dir;
+  double t0 = 0;
   for (const auto* set : {&a, &b})
     for (const auto& s : *set) {
-      if (!s.finished || std::isnan(analysis_time_of(s))) continue;
+      const double t = s.finished ? analysis_time_of(s) : std::nan("");
+      if (std::isnan(t)) continue;
       const std::string& d = set == &a ? dir : other;
       if (!first) {
-        first = &s, first_dir = d;
+        first = &s, first_dir = d, t0 = t;
         continue;
       }
-      const double t0 = analysis_time_of(*first), t = analysis_time_of(s);
       if (!(std::abs(t - t0) <= 1e-9 * std::max(1.0, std::abs(t0))))
         throw std::invalid_argument(fmt::format(
             "analyze --ensemble: the seeds' analyses are at different times ({}/{} at t = {:g}, {}/{} at "
@@ -457,6 +457,8 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
   std::error_code ec;
   if (!opt.write_to.empty() && fs::exists(opt.write_to, ec) && !fs::is_directory(opt.write_to, ec))
     throw std::invalid_argument("analyze: -o '" + opt.write_to + "' is a file, not a directory");
+  const std::vector<std::string> names = seed_names(dir),
+                                 other_names = compare ? seed_names(*compare) : std::vector<std::string>{};
   if (compare) check_compare_case(dir, *compare);
   const std::vector<NeatRun> neat_runs = check_neat_runs(neat);
   if (std::string why; !neat.empty() && !newtonian_first(dir, *compare, why))
@@ -464,7 +466,6 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
   for (const auto& r : neat_runs)
     check_neat_case(r.dir, (r.model == fluid_model(fs::path(dir) / "ensemble.yaml")) ? dir : *compare);
   if (compare) {
-    const std::vector<std::string> names = seed_names(dir), other_names = seed_names(*compare);
     for (const auto& s : names)
       if (std::find(other_names.begin(), other_names.end(), s) != other_names.end() &&
           case_seeds(dir, s) != case_seeds(*compare, s))
@@ -473,9 +474,9 @@ int ensemble_analyze_command(const std::string& dir, const std::optional<std::st
                         "comparison needs the same seeds (both ensembles made by moldfill ensemble)",
                         s, dir, case_seeds(dir, s), *compare, case_seeds(*compare, s)));
   }
-  const std::vector<Seed> a = load_seeds(dir, opt);
+  const std::vector<Seed> a = load_seeds(dir, names, opt);
   std::vector<Seed> b;
-  if (compare) b = load_seeds(*compare, opt);
+  if (compare) b = load_seeds(*compare, other_names, opt);
   report_unfinished(dir, a);
   if (compare) report_unfinished(*compare, b);
   const auto finished = [](const std::vector<Seed>& v) {

@@ -75,20 +75,23 @@ CLI::Validator integer_in(long lo, long hi) {
       fmt::format("INT in [{} - {}]", lo, hi));
 }
 
-/// A positive finite number, said as the integer options say theirs (CLI::PositiveNumber printed
-/// its range with a 309-digit upper bound).
-CLI::Validator positive_number() {
+/// A finite number, above `lo` (`bound` ">", ">=", or "" for none), said as the integer options
+/// say theirs (CLI::PositiveNumber printed its range with a 309-digit upper bound; nan passed).
+CLI::Validator finite_number(double lo = 0, const std::string& bound = "") {
+  const std::string what =
+      bound.empty() ? "a finite number" : fmt::format("a finite number {} {:g}", bound, lo);
   return CLI::Validator(
-      [](std::string& word) -> std::string {
+      [lo, bound, what](std::string& word) -> std::string {
         const char* begin = word.data() + (!word.empty() && word[0] == '+' ? 1 : 0);
         const char* end = word.data() + word.size();
         double v = 0;
         const auto [p, ec] = std::from_chars(begin, end, v);
-        if (begin == end || ec != std::errc() || p != end || !std::isfinite(v) || v <= 0)
-          return fmt::format("must be a finite number > 0, got '{}'", word);
+        if (begin == end || ec != std::errc() || p != end || !std::isfinite(v) || (bound == ">" && v <= lo) ||
+            (bound == ">=" && v < lo))
+          return fmt::format("must be {}, got '{}'", what, word);
         return {};
       },
-      "NUMBER > 0");
+      "NUMBER");
 }
 
 /// The long option names of a command ("--restart", ...).
@@ -241,18 +244,20 @@ int run_main(int argc, char** argv) {
       "case, statement 8's level (repeatable: one per fluid)");
   moldfill::analysis::Options aopt;
   double at = 0;
-  auto* at_opt = analyze->add_option("--at", at, "analysis time (an output time; default: the last one)");
+  auto* at_opt = analyze->add_option("--at", at, "analysis time (an output time; default: the last one)")
+                     ->transform(finite_number(0, ">="));
   analyze
       ->add_option("--profile-x", aopt.profile_x,
                    "x of the gap-wise concentration profiles (default 2 4 6 8)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->transform(finite_number());
   analyze->add_option("--profile-window", aopt.profile_window, "x-width of each profile's window")
-      ->transform(positive_number())
+      ->transform(finite_number(0, ">"))
       ->capture_default_str();
   analyze->add_option("-o,--output", aopt.write_to,
                       "directory for analysis.json, wall_arrivals.csv and figures/ (default: OUTDIR)");
   analyze->add_option("--slice-width", aopt.slice_width, "cross-section width of the newer-in-the-core test")
-      ->transform(positive_number())
+      ->transform(finite_number(0, ">"))
       ->capture_default_str();
 
   // a first word that is no command: say so (CLI11 would say "A subcommand is required")
@@ -304,14 +309,6 @@ int run_main(int argc, char** argv) {
   if (*analyze && (ensemble_dir.empty() == outdir.empty()))
     throw std::invalid_argument(outdir.empty() ? "analyze: give a run's OUTDIR or --ensemble DIR"
                                                : "analyze: give either OUTDIR or --ensemble DIR, not both");
-  if (*analyze && *at_opt && !(std::isfinite(at) && at >= 0))
-    throw std::invalid_argument(
-        fmt::format("moldfill analyze: --at: must be an output time (a finite number >= 0), got {}", at));
-  if (*analyze)
-    for (const double x : aopt.profile_x)
-      if (!std::isfinite(x))
-        throw std::invalid_argument(
-            fmt::format("moldfill analyze: --profile-x: must be finite x positions, got {}", x));
   if (*analyze && !ensemble_dir.empty()) {
     if (*at_opt) aopt.at = at;
     return moldfill::app::ensemble_analyze_command(

@@ -378,8 +378,7 @@ TEST(EnsembleAnalyze, OnlyTheEnsemblesOwnRunsAnalysedAlikeAreAveragedOrPaired) {
   ASSERT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string()}, log), 0) << read_text(log);
   EXPECT_NEAR(analysis_time("seed-0002"), last, 1e-12);
   EXPECT_EQ(run_moldfill_logged({"analyze", "--ensemble", A.string(), "--at", "nan"}, log), 1);
-  EXPECT_NE(read_text(log).find("--at: must be an output time (a finite number >= 0), got nan"),
-            std::string::npos)
+  EXPECT_NE(read_text(log).find("--at: must be a finite number >= 0, got 'nan'"), std::string::npos)
       << read_text(log);
   // two fresh analyses at different times are refused, not averaged
   {
